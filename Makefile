@@ -1,0 +1,32 @@
+# Two commands: `make test` and `make demo`. Both build .venv idempotently from constraints.txt.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: test demo lint bench clean
+
+$(STAMP): pyproject.toml constraints.txt
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --disable-pip-version-check -c constraints.txt -e '.[dev]'
+	touch $(STAMP)
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests
+	$(BIN)/ruff format --check src tests
+
+test: $(STAMP) lint
+	$(BIN)/pytest -n 2 --durations=15 tests
+
+demo: $(STAMP)
+	$(BIN)/asildrive rules check
+	@for example in heavy_rain occluded_cross_traffic following_in_storm red_light_heavy_rain; do \
+		echo; echo "== $$example"; $(BIN)/asildrive decide --example $$example || exit 1; \
+	done
+	$(BIN)/asildrive bench decision --states 10000
+
+bench: $(STAMP)
+	$(BIN)/asildrive bench decision --states 10000
+
+clean:
+	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -1,0 +1,311 @@
+"""Safety agent (ASIL-D): TTC tiers, distance risk, the rule base, holistic risk and safe states.
+
+Paper, section 3.2. Formulas as pure functions (tested with the paper's numbers):
+
+- TTC = front distance / closing speed, the closing speed being the detected lead's relative
+  velocity when an approaching object is detected, else the rate of consecutive front-distance
+  measurements, else the ego speed (static-obstacle estimate).
+- Tiers: emergency < 1.5 s, warning < 3.0 s, caution < 5.0 s, else low; R_collision 1.0 / 0.7 /
+  0.4 / 0.1 (the per-tier risks are a design assumption the paper leaves open).
+- Distance risk: ``R_collision = max(R_collision, 0.9)`` when the front distance is below the
+  emergency braking distance ``v t_r + v^2 / (2 mu(wetness) g eta) + margin``.
+- Holistic risk, eq. (1): ``min(0.5 R_c + 0.1 N_faults + 0.2 L_perception + R_traffic +
+  R_intersection, 1)``, R_traffic = 0.15 on red, R_intersection = 0.1 at an intersection.
+- Safe state: normal <= 0.4 < degraded <= 0.7 < minimal-risk condition; safe stop when
+  R_collision > 0.9 (strictly: the distance rule alone gives 0.9, so at most a minimal-risk
+  condition; an emergency TTC gives 1.0 and a safe stop).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+from asildrive.knowledge.engine import RuleEngine, RuleEvaluation
+from asildrive.messages import (
+    AgentName,
+    Asil,
+    DrivingMode,
+    LaneRelation,
+    ObjectClass,
+    PerceptionState,
+    Recommendation,
+    SafeState,
+    TrafficLightState,
+)
+from asildrive.numeric import GRAVITY_MPS2, clamp, finite_or, kmh_to_mps
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class SafetyConfig:
+    # TTC tiers, paper 3.2 [s]
+    ttc_emergency_s: float = 1.5
+    ttc_warning_s: float = 3.0
+    ttc_caution_s: float = 5.0
+    # R_collision per tier: a design assumption (the paper leaves the values open)
+    risk_emergency: float = 1.0
+    risk_warning: float = 0.7
+    risk_caution: float = 0.4
+    risk_low: float = 0.1
+    distance_risk: float = 0.9  # paper 3.2: max(R, 0.9) below the emergency braking distance
+    # holistic risk, paper eq. (1)
+    w_collision: float = 0.5
+    w_fault: float = 0.1
+    w_perception: float = 0.2
+    r_traffic_red: float = 0.15
+    r_intersection: float = 0.1
+    # safe states, paper 3.2
+    normal_max_risk: float = 0.4
+    degraded_max_risk: float = 0.7
+    safe_stop_collision: float = 0.9  # strictly greater
+    # emergency braking distance
+    reaction_time_s: float = 0.2  # [s] one tick plus actuator delay
+    brake_margin_m: float = 1.0  # [m] kept at standstill
+    mu_dry: float = 0.9  # [-] tyre-road friction, dry asphalt
+    mu_wet: float = 0.6  # [-] fully wet asphalt (wetness 100)
+    brake_efficiency: float = 0.8  # [-] share of mu*g the brakes achieve
+    # TTC estimation
+    min_closing_mps: float = 0.1  # [m/s] below this nothing is approaching
+    max_rate_dt_s: float = 0.5  # [s] consecutive distances older than this are not differenced
+    # recommendations
+    caution_speed_factor: float = 0.8  # of the speed limit
+    warning_speed_factor: float = 0.5
+    degraded_speed_factor: float = 0.7
+    stop_confidence: float = 0.95
+    nominal_confidence: float = 0.9
+    perception_confidence_loss: float = 0.3  # confidence *= 1 - loss * L_perception
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class SafetyAssessment:
+    """Everything the Safety agent computed this tick (the orchestrator reads it)."""
+
+    ttc_s: float
+    ttc_source: str  # "relative_velocity", "distance_rate", "ego_speed"
+    closing_speed_mps: float
+    ttc_tier: str  # "emergency", "warning", "caution", "low"
+    emergency_brake_distance_m: float
+    r_collision: float
+    holistic_risk: float
+    safe_state: SafeState
+    rules: RuleEvaluation
+
+
+def friction(wetness: float, config: SafetyConfig) -> float:
+    """Tyre-road friction, linear from dry to fully wet (wetness in [0, 100])."""
+    share = clamp(finite_or(wetness, 100.0), 0.0, 100.0) / 100.0
+    return config.mu_dry - (config.mu_dry - config.mu_wet) * share
+
+
+def emergency_brake_distance_m(speed_mps: float, wetness: float, config: SafetyConfig) -> float:
+    """Distance to stand still under full braking: ``v t_r + v^2 / (2 mu g eta) + margin``."""
+    v = max(finite_or(speed_mps, 0.0), 0.0)
+    decel = friction(wetness, config) * GRAVITY_MPS2 * config.brake_efficiency
+    return v * config.reaction_time_s + v * v / (2.0 * decel) + config.brake_margin_m
+
+
+def ttc_tier(ttc_s: float, config: SafetyConfig) -> tuple[str, float]:
+    """The paper's TTC tier and its R_collision."""
+    if ttc_s < config.ttc_emergency_s:
+        return "emergency", config.risk_emergency
+    if ttc_s < config.ttc_warning_s:
+        return "warning", config.risk_warning
+    if ttc_s < config.ttc_caution_s:
+        return "caution", config.risk_caution
+    return "low", config.risk_low
+
+
+def collision_risk(ttc_s: float, front_m: float, brake_m: float, config: SafetyConfig) -> float:
+    """R_collision: the TTC tier's risk, raised to 0.9 below the emergency braking distance."""
+    _, risk = ttc_tier(ttc_s, config)
+    return max(risk, config.distance_risk) if front_m < brake_m else risk
+
+
+def holistic_risk(
+    r_collision: float,
+    n_faults: int,
+    l_perception: float,
+    red_light: bool,
+    at_intersection: bool,
+    config: SafetyConfig,
+) -> float:
+    """Paper eq. (1)."""
+    risk = (
+        config.w_collision * r_collision
+        + config.w_fault * n_faults
+        + config.w_perception * l_perception
+        + (config.r_traffic_red if red_light else 0.0)
+        + (config.r_intersection if at_intersection else 0.0)
+    )
+    return min(risk, 1.0)
+
+
+def safe_state(holistic: float, r_collision: float, config: SafetyConfig) -> SafeState:
+    """Paper 3.2: safe stop when R_collision > 0.9, else by holistic-risk thresholds."""
+    if r_collision > config.safe_stop_collision:
+        return SafeState.SAFE_STOP
+    if holistic > config.degraded_max_risk:
+        return SafeState.MINIMAL_RISK
+    if holistic > config.normal_max_risk:
+        return SafeState.DEGRADED
+    return SafeState.NORMAL
+
+
+def _lead_closing_speed(state: PerceptionState) -> float | None:
+    """Closing speed of the nearest approaching vehicle/obstacle ahead in the ego lane."""
+    best_d, closing = math.inf, None
+    for obj in state.objects:
+        if obj.lane is not LaneRelation.EGO_LANE or obj.kind is ObjectClass.TRAFFIC_LIGHT:
+            continue
+        if obj.distance_m < best_d and math.isfinite(obj.closing_speed_mps):
+            best_d, closing = obj.distance_m, obj.closing_speed_mps
+    return closing
+
+
+class SafetyAgent:
+    """ASIL-D guardian. Memory: the previous front distance and its timestamp."""
+
+    name = AgentName.SAFETY
+    asil = Asil.D
+
+    def __init__(
+        self, config: SafetyConfig | None = None, engine: RuleEngine | None = None
+    ) -> None:
+        self.config = config or SafetyConfig()
+        self.engine = engine or RuleEngine.default()
+        self.reset()
+
+    def reset(self) -> None:
+        self._previous: tuple[float, float] | None = None  # (timestamp_s, front_distance_m)
+
+    def closing_speed(self, state: PerceptionState) -> tuple[float, str]:
+        """Closing speed [m/s] and where it came from (see module docstring)."""
+        c = self.config
+        lead = _lead_closing_speed(state)
+        if lead is not None and lead > c.min_closing_mps:
+            return lead, "relative_velocity"
+        if self._previous is not None:
+            t0, d0 = self._previous
+            dt = state.timestamp_s - t0
+            if 0.0 < dt <= c.max_rate_dt_s:
+                return (d0 - state.front_distance_m) / dt, "distance_rate"
+        return kmh_to_mps(state.ego_speed_kmh), "ego_speed"
+
+    def assess(
+        self, state: PerceptionState, rules_state: PerceptionState | None = None
+    ) -> SafetyAssessment:
+        """Risk of this tick. ``rules_state`` (default ``state``) is what the rules read: the
+        orchestrator passes the raw input there, so unknown values reach the stop rules."""
+        c = self.config
+        closing, source = self.closing_speed(state)
+        front = state.front_distance_m
+        ttc = front / closing if closing > c.min_closing_mps else math.inf
+        self._previous = (state.timestamp_s, front)
+        brake = emergency_brake_distance_m(
+            kmh_to_mps(state.ego_speed_kmh), state.environment.wetness, c
+        )
+        tier, _ = ttc_tier(ttc, c)
+        r_col = collision_risk(ttc, front, brake, c)
+        red = state.traffic_light.state is TrafficLightState.RED
+        holistic = holistic_risk(
+            r_col,
+            state.sensors.fault_count,
+            state.sensors.perception_limitation,
+            red,
+            state.intersection.at_intersection,
+            c,
+        )
+        rules = self.engine.evaluate(rules_state if rules_state is not None else state)
+        return SafetyAssessment(
+            ttc,
+            source,
+            closing,
+            tier,
+            brake,
+            r_col,
+            holistic,
+            safe_state(holistic, r_col, c),
+            rules,
+        )
+
+    def recommend(self, state: PerceptionState) -> Recommendation:
+        return self.recommendation(state, self.assess(state))
+
+    def recommendation(self, state: PerceptionState, a: SafetyAssessment) -> Recommendation:
+        """The advice that follows from an assessment."""
+        c = self.config
+        stop = a.rules.stop or a.safe_state in (SafeState.SAFE_STOP, SafeState.MINIMAL_RISK)
+        limit = max(finite_or(state.road.speed_limit_kmh, 0.0), 0.0)
+        target = 0.0 if stop else min(limit * self._speed_factor(a), a.rules.speed_envelope_kmh)
+        confidence = (
+            c.stop_confidence
+            if stop
+            else c.nominal_confidence
+            * (1.0 - c.perception_confidence_loss * state.sensors.perception_limitation)
+        )
+        return Recommendation(
+            agent=self.name,
+            asil=self.asil,
+            target_speed_kmh=max(target, 0.0),
+            steering_offset_m=a.rules.offset_m,
+            stop=stop,
+            mode=self._mode(a),
+            confidence=clamp(confidence, 0.0, 1.0),
+            reasoning=self._reasoning(a),
+            metrics=_metrics(a),
+        )
+
+    def _speed_factor(self, a: SafetyAssessment) -> float:
+        c = self.config
+        factor = {"warning": c.warning_speed_factor, "caution": c.caution_speed_factor}.get(
+            a.ttc_tier, 1.0
+        )
+        if a.safe_state is SafeState.DEGRADED:
+            factor = min(factor, c.degraded_speed_factor)
+        return factor
+
+    @staticmethod
+    def _mode(a: SafetyAssessment) -> DrivingMode:
+        by_state = {
+            SafeState.SAFE_STOP: DrivingMode.EMERGENCY,
+            SafeState.MINIMAL_RISK: DrivingMode.MINIMAL_RISK,
+            SafeState.DEGRADED: DrivingMode.CAUTIOUS,
+        }.get(a.safe_state, DrivingMode.NORMAL)
+        by_tier = {
+            "emergency": DrivingMode.EMERGENCY,
+            "warning": DrivingMode.DEFENSIVE,
+            "caution": DrivingMode.CAUTIOUS,
+        }.get(a.ttc_tier, DrivingMode.NORMAL)
+        rules = DrivingMode.EMERGENCY if a.rules.emergency else a.rules.mode
+        return max(by_state, by_tier, rules, key=lambda m: m.rank)
+
+    @staticmethod
+    def _reasoning(a: SafetyAssessment) -> tuple[str, ...]:
+        lines = [
+            f"TTC {a.ttc_s:.2f} s ({a.ttc_source}) -> {a.ttc_tier}, "
+            f"R_collision {a.r_collision:.2f}",
+            f"holistic risk {a.holistic_risk:.2f} -> {a.safe_state.value}",
+        ]
+        g = a.rules.governing
+        if g is not None:
+            unknown = " (on unknown input)" if g.on_unknown else ""
+            lines.append(f"rule {g.rule_id}{unknown}: {g.rationale}")
+        return tuple(lines)
+
+
+def _metrics(a: SafetyAssessment) -> dict[str, Any]:
+    g = a.rules.governing
+    return {
+        "ttc_s": a.ttc_s,
+        "ttc_source": a.ttc_source,
+        "ttc_tier": a.ttc_tier,
+        "closing_speed_mps": a.closing_speed_mps,
+        "emergency_brake_distance_m": a.emergency_brake_distance_m,
+        "r_collision": a.r_collision,
+        "holistic_risk": a.holistic_risk,
+        "safe_state": a.safe_state.value,
+        "triggered_rules": list(a.rules.rule_ids),
+        "governing_rule": None if g is None else g.rule_id,
+        "rule_speed_envelope_kmh": a.rules.speed_envelope_kmh,
+    }

@@ -1,0 +1,223 @@
+"""``asildrive``: the one command, thin over the packages.
+
+Every user mistake (a missing file, malformed YAML, an unknown name) ends in one line on stderr
+naming the problem (and the valid choices) and exit code 2; a rule base with problems lists each
+as ``file:line: message`` and exits 1. No traceback reaches the user for an input mistake.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="asildrive: a multi-agent, ASIL-prioritised driving stack (research code).",
+)
+rules_app = typer.Typer(no_args_is_help=True, help="The common-sense rule base.")
+bench_app = typer.Typer(no_args_is_help=True, help="Benchmarks that print figures.")
+app.add_typer(rules_app, name="rules")
+app.add_typer(bench_app, name="bench")
+
+out = Console(highlight=False)
+err = Console(stderr=True, highlight=False)
+
+
+class UserError(Exception):
+    """An input mistake: reported as one line, exit code 2."""
+
+
+@contextlib.contextmanager
+def user_errors() -> Iterator[None]:
+    """Turn known input mistakes into one line on stderr and exit code 2."""
+    from asildrive.control.strategy import UnknownStrategyError
+    from asildrive.serialization import DataError
+
+    try:
+        yield
+    except (UserError, DataError, UnknownStrategyError, FileNotFoundError) as exc:
+        err.print(f"error: {exc}", markup=False, soft_wrap=True)
+        raise typer.Exit(2) from None
+
+
+# --------------------------------------------------------------------------------- rules
+
+
+def _rule_paths(files: list[Path] | None) -> list[Path]:
+    from asildrive.knowledge.rules import default_rule_files
+
+    if not files:
+        return default_rule_files()
+    paths: list[Path] = []
+    for f in files:
+        if f.is_dir():
+            paths += sorted(f.glob("*.yaml"))
+        elif f.exists():
+            paths.append(f)
+        else:
+            raise UserError(f"no such rules file: {f}")
+    if not paths:
+        raise UserError(f"no .yaml rule files in {', '.join(map(str, files))}")
+    return paths
+
+
+@rules_app.command("check")
+def rules_check(
+    files: Annotated[
+        list[Path] | None, typer.Argument(help="Rule files or folders (default: the shipped base).")
+    ] = None,
+) -> None:
+    """Validate rules (fields, actions, ids, expressions) and run every rule's examples."""
+    from asildrive.knowledge.rules import check_rule_files
+
+    with user_errors():
+        paths = _rule_paths(files)
+        rules, problems = check_rule_files(paths)
+    for problem in problems:
+        out.print(str(problem), markup=False, soft_wrap=True)
+    if problems:
+        err.print(f"{len(problems)} problem(s) in {len(paths)} file(s)")
+        raise typer.Exit(1)
+    examples = sum(len(r.fires) + len(r.quiet) for r in rules)
+    out.print(f"{len(rules)} rules OK in {len(paths)} file(s); {examples} examples behave")
+
+
+@rules_app.command("list")
+def rules_list(
+    files: Annotated[list[Path] | None, typer.Argument(help="Rule files or folders.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Show the rules: id, category, severity, action, rationale."""
+    from asildrive.knowledge.rules import RuleBaseError, load_rules
+
+    with user_errors():
+        try:
+            rules = sorted(load_rules(_rule_paths(files)), key=lambda r: r.id)
+        except RuleBaseError as exc:
+            raise UserError(f"{exc.problems[0]} (run 'asildrive rules check')") from None
+    if as_json:
+        rows = [
+            {
+                "id": r.id,
+                "name": r.name,
+                "category": r.category.value,
+                "severity": r.severity.value,
+                "condition": r.condition,
+                "action": {"type": r.action.type, **r.action.params},
+                "rationale": r.rationale,
+            }
+            for r in rules
+        ]
+        out.print_json(json.dumps(rows))
+        return
+    table = Table("id", "category", "severity", "action", "rationale", title=f"{len(rules)} rules")
+    for r in rules:
+        params = " ".join(f"{k}={v}" for k, v in r.action.params.items())
+        table.add_row(
+            str(r.id),
+            r.category.value,
+            r.severity.value,
+            f"{r.action.type} {params}".strip(),
+            r.rationale,
+        )
+    out.print(table)
+
+
+# --------------------------------------------------------------------------------- bench
+
+
+@bench_app.command("decision")
+def bench_decision(
+    states: Annotated[int, typer.Option(min=100, help="Number of varied states.")] = 10_000,
+    seed: Annotated[int, typer.Option(help="Seed of the state generator.")] = 0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Latency of one full decision tick: rules, four agents, orchestrator, PID, clamp."""
+    from asildrive.bench.decision import bench_decision as run
+
+    figures = run(states, seed)
+    if as_json:
+        out.print_json(json.dumps(figures))
+        return
+    table = Table("figure", "value", title=f"decision tick over {int(figures['ticks'])} states")
+    for key in ("p50_ms", "p99_ms", "max_ms", "mean_ms"):
+        table.add_row(key, f"{figures[key]:.3f}")
+    table.add_row("ticks_per_s", f"{figures['ticks_per_s']:.0f}")
+    out.print(table)
+
+
+# --------------------------------------------------------------------------------- decide
+
+
+def _load_states(path: Path) -> list[Any]:
+    import yaml
+
+    from asildrive.messages import PerceptionState
+    from asildrive.serialization import from_data
+
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise UserError(f"cannot read {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = f":{mark.line + 1}" if mark is not None else ""
+        raise UserError(f"{path}{line}: malformed YAML") from None
+    items = data if isinstance(data, list) else [data]
+    return [from_data(PerceptionState, item, f"{path.name}[{i}]") for i, item in enumerate(items)]
+
+
+@app.command("decide")
+def decide(
+    state_file: Annotated[
+        Path | None, typer.Argument(help="YAML/JSON perception state(s).")
+    ] = None,
+    example: Annotated[str | None, typer.Option(help="A shipped example state by name.")] = None,
+    strategy: Annotated[str, typer.Option(help="Control strategy.")] = "base",
+    as_json: Annotated[bool, typer.Option("--json", help="Print the last tick as JSON.")] = False,
+) -> None:
+    """Run the decision stack on perception state(s) and explain the last decision."""
+    from asildrive.examples import example_path
+    from asildrive.explain import explain
+    from asildrive.messages import to_jsonable
+    from asildrive.stack import DecisionStack
+
+    with user_errors():
+        if (state_file is None) == (example is None):
+            raise UserError("give a STATE_FILE or --example NAME (not both)")
+        path = state_file if state_file is not None else example_path(example or "")
+        if not path.exists():
+            raise UserError(f"no such state file: {path}")
+        states = _load_states(path)
+        stack = DecisionStack(strategy=strategy)
+        for state in states:
+            decision, command = stack.step(state)
+    if as_json:
+        out.print_json(
+            json.dumps({"decision": to_jsonable(decision), "command": to_jsonable(command)})
+        )
+        return
+    explain(decision, command, out)
+
+
+def main() -> None:
+    """Console entry point."""
+    try:
+        app()
+    except KeyboardInterrupt:
+        err.print("interrupted")
+        sys.exit(130)
+
+
+if __name__ == "__main__":
+    main()

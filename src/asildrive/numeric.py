@@ -1,0 +1,31 @@
+"""Small numeric guards shared by the runtime: nothing non-finite leaves a guarded function."""
+
+from __future__ import annotations
+
+import math
+
+KMH_PER_MPS = 3.6
+GRAVITY_MPS2 = 9.81
+
+
+def finite_or(value: float, default: float) -> float:
+    """``value`` if it is a finite number, else ``default``."""
+    try:
+        return value if math.isfinite(value) else default
+    except TypeError:
+        return default
+
+
+def clamp(value: float, low: float, high: float) -> float:
+    """``value`` limited to [low, high]; NaN maps to ``low`` (the conservative end)."""
+    if value != value:  # NaN
+        return low
+    return low if value < low else high if value > high else value
+
+
+def kmh_to_mps(speed_kmh: float) -> float:
+    return speed_kmh / KMH_PER_MPS
+
+
+def mps_to_kmh(speed_mps: float) -> float:
+    return speed_mps * KMH_PER_MPS

@@ -1,0 +1,226 @@
+"""The decision arbiter, top to bottom as the paper describes it (section 3.3).
+
+1. Emergency checks: emergency TTC or a front distance below the emergency braking distance; a
+   red light inside the stopping distance (while a stop before the line is still possible); a
+   pedestrian or cyclist in the path within the stopping distance; more sensor faults than the
+   ODD allows. (Invalid or stale input is the watchdog's, see ``watchdog.py``.)
+2. Veto: an ASIL-D or ASIL-C agent recommending a stop with confidence above the threshold
+   forces a stop, whatever the others say.
+3. Fusion: ``w_i = w_base,i * m_ASIL,i * c_i * b_conflict,i``; the fused target speed and
+   steering offset are the weighted means of the recommendations (a stop counts as 0 km/h).
+
+Conflict: two agents conflict when one recommends a stop and the other does not, or their target
+speeds differ by more than ``conflict_speed_kmh``. The winner of a conflict is the agent with the
+higher ASIL; every agent that wins at least one conflict gets ``b_conflict = 1.3``, all others
+1.0. After fusion the target never exceeds the Safety agent's speed envelope (its triggered
+rules and safe state): fusion may slow the car below it, never push it above.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+
+from asildrive.agents.safety import SafetyAssessment
+from asildrive.messages import (
+    AgentName,
+    AgentWeight,
+    Asil,
+    DrivingMode,
+    LaneRelation,
+    ObjectClass,
+    PerceptionState,
+    Recommendation,
+    TrafficLightState,
+    Veto,
+)
+from asildrive.numeric import clamp, kmh_to_mps
+
+
+def _default_base() -> dict[AgentName, float]:
+    # paper 3.3: base agent weights
+    return {
+        AgentName.SAFETY: 2.5,
+        AgentName.SITUATION: 1.5,
+        AgentName.PLANNING: 1.2,
+        AgentName.BEHAVIOR: 0.8,
+    }
+
+
+def _default_asil() -> dict[Asil, float]:
+    # paper 3.3: ASIL multipliers
+    return {Asil.D: 2.0, Asil.C: 1.5, Asil.B: 1.2, Asil.A: 1.0}
+
+
+@dataclasses.dataclass(frozen=True)
+class ArbiterConfig:
+    base_weights: Mapping[AgentName, float] = dataclasses.field(default_factory=_default_base)
+    asil_multipliers: Mapping[Asil, float] = dataclasses.field(default_factory=_default_asil)
+    conflict_bonus: float = 1.3  # paper 3.3: b_conflict for the winner(s)
+    conflict_speed_kmh: float = 5.0  # [km/h] target speeds further apart than this conflict
+    veto_threshold: float = 0.8  # confidence above which an ASIL-D/C stop is a veto
+    veto_levels: tuple[Asil, ...] = (Asil.D, Asil.C)
+    comfort_decel_mps2: float = 3.0  # [m/s^2] for the stopping distance of the checks
+    stop_margin_m: float = 3.0  # [m] added to stopping distances
+    max_sensor_faults: int = 1  # ODD allowance; more is an emergency
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class Emergency:
+    reason: str
+    mode: DrivingMode  # EMERGENCY = full brake, otherwise a controlled stop
+
+
+def stopping_distance_m(speed_mps: float, decel_mps2: float, margin_m: float) -> float:
+    """Distance to stop at a constant deceleration, plus a margin: ``v^2 / 2a + margin``."""
+    return speed_mps * speed_mps / (2.0 * decel_mps2) + margin_m
+
+
+def emergency_checks(
+    state: PerceptionState, safety: SafetyAssessment, config: ArbiterConfig
+) -> list[Emergency]:
+    """Step 1 of the cascade; an empty list means no emergency."""
+    found = []
+    if safety.ttc_tier == "emergency":
+        found.append(Emergency(f"emergency TTC {safety.ttc_s:.2f} s", DrivingMode.EMERGENCY))
+    if state.front_distance_m < safety.emergency_brake_distance_m:
+        found.append(
+            Emergency(
+                f"front distance {state.front_distance_m:.1f} m below emergency braking distance "
+                f"{safety.emergency_brake_distance_m:.1f} m",
+                DrivingMode.EMERGENCY,
+            )
+        )
+    v = kmh_to_mps(state.ego_speed_kmh)
+    stopping = stopping_distance_m(v, config.comfort_decel_mps2, config.stop_margin_m)
+    light = state.traffic_light
+    if (
+        light.state is TrafficLightState.RED
+        and safety.emergency_brake_distance_m <= light.distance_m <= stopping
+    ):
+        found.append(
+            Emergency(
+                f"red light {light.distance_m:.1f} m ahead, inside stopping "
+                f"distance {stopping:.1f} m",
+                DrivingMode.DEFENSIVE,
+            )
+        )
+    vru = _vulnerable_in_path(state, stopping)
+    if vru is not None:
+        near = vru[1] < safety.emergency_brake_distance_m + config.stop_margin_m
+        found.append(
+            Emergency(
+                f"{vru[0]} in path {vru[1]:.1f} m ahead",
+                DrivingMode.EMERGENCY if near else DrivingMode.DEFENSIVE,
+            )
+        )
+    if state.sensors.fault_count > config.max_sensor_faults:
+        found.append(
+            Emergency(
+                f"{state.sensors.fault_count} sensor faults > ODD allowance "
+                f"{config.max_sensor_faults}",
+                DrivingMode.MINIMAL_RISK,
+            )
+        )
+    return found
+
+
+_PATH = (LaneRelation.EGO_LANE, LaneRelation.CROSSING)
+_VRU = (ObjectClass.PEDESTRIAN, ObjectClass.CYCLIST)
+
+
+def _vulnerable_in_path(state: PerceptionState, within_m: float) -> tuple[str, float] | None:
+    nearest = None
+    for obj in state.objects:
+        in_path = obj.lane in _PATH or obj.on_crosswalk
+        if (
+            obj.kind in _VRU
+            and in_path
+            and obj.distance_m <= within_m
+            and (nearest is None or obj.distance_m < nearest[1])
+        ):
+            nearest = (obj.kind.value, obj.distance_m)
+    return nearest
+
+
+def find_veto(recommendations: Sequence[Recommendation], config: ArbiterConfig) -> Veto | None:
+    """Step 2: the highest-ASIL stop above the confidence threshold, if any."""
+    candidates = [
+        r
+        for r in recommendations
+        if r.stop and r.asil in config.veto_levels and r.confidence > config.veto_threshold
+    ]
+    if not candidates:
+        return None
+    r = max(candidates, key=lambda rec: (rec.asil.rank, rec.confidence))
+    reason = r.reasoning[-1] if r.reasoning else "stop recommended"
+    return Veto(r.agent, r.asil, r.confidence, reason)
+
+
+def _conflict(a: Recommendation, b: Recommendation, config: ArbiterConfig) -> bool:
+    if a.stop != b.stop:
+        return True
+    return not a.stop and abs(a.target_speed_kmh - b.target_speed_kmh) > config.conflict_speed_kmh
+
+
+def conflicts(
+    recommendations: Sequence[Recommendation], config: ArbiterConfig
+) -> tuple[list[str], set[AgentName]]:
+    """Conflicting pairs (as text) and the set of agents that win at least one."""
+    texts, winners = [], set()
+    recs = list(recommendations)
+    for i, a in enumerate(recs):
+        for b in recs[i + 1 :]:
+            if _conflict(a, b, config):
+                win, lose = (a, b) if a.asil.rank >= b.asil.rank else (b, a)
+                winners.add(win.agent)
+                texts.append(f"{win.agent.value} over {lose.agent.value}")
+    return texts, winners
+
+
+def fusion_weights(
+    recommendations: Sequence[Recommendation], winners: set[AgentName], config: ArbiterConfig
+) -> list[AgentWeight]:
+    """``w_i = w_base,i * m_ASIL,i * c_i * b_conflict,i`` and each weight's share."""
+    raw = []
+    for r in recommendations:
+        base = config.base_weights[r.agent]
+        mult = config.asil_multipliers[r.asil]
+        conf = clamp(r.confidence, 0.0, 1.0)
+        bonus = config.conflict_bonus if r.agent in winners else 1.0
+        raw.append((r.agent, base, mult, conf, bonus, base * mult * conf * bonus))
+    total = sum(w[-1] for w in raw)
+    return [AgentWeight(*w, share=w[-1] / total if total > 0 else 0.0) for w in raw]
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class Fused:
+    target_speed_kmh: float
+    steering_offset_m: float
+    mode: DrivingMode
+    weights: tuple[AgentWeight, ...]
+    conflicts: tuple[str, ...]
+
+
+def fuse(recommendations: Sequence[Recommendation], config: ArbiterConfig) -> Fused:
+    """Step 3: ASIL-weighted fusion of target speed, steering offset and mode."""
+    texts, winners = conflicts(recommendations, config)
+    weights = fusion_weights(recommendations, winners, config)
+    total = sum(w.weight for w in weights)
+    if total <= 0.0:  # every confidence 0: take the most cautious advice
+        slowest = min(recommendations, key=_speed)
+        return Fused(
+            _speed(slowest), slowest.steering_offset_m, slowest.mode, tuple(weights), tuple(texts)
+        )
+    target = sum(w.weight * _speed(r) for w, r in zip(weights, recommendations, strict=True))
+    offset = sum(
+        w.weight * r.steering_offset_m for w, r in zip(weights, recommendations, strict=True)
+    )
+    leader = max(zip(weights, recommendations, strict=True), key=lambda wr: wr[0].weight)[1]
+    return Fused(target / total, offset / total, leader.mode, tuple(weights), tuple(texts))
+
+
+def _speed(r: Recommendation) -> float:
+    v = r.target_speed_kmh
+    return 0.0 if r.stop or not math.isfinite(v) else max(v, 0.0)

@@ -1,0 +1,194 @@
+"""One decision tick: input checks, the four agents, then the arbiter's cascade, within a deadline.
+
+The cascade (paper 3.3): emergency checks -> watchdog minimal-risk stop -> ASIL-D/C veto ->
+ASIL-weighted fusion, with the Safety agent's envelope and the watchdog's degradation applied
+last. The tick's latency is measured from an injectable clock and compared with the deadline
+(50 ms at 20 Hz). An overrun is always counted; it feeds the watchdog only when
+``overrun_triggers_watchdog`` is set (real-time use), so simulated traces stay deterministic.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+
+from asildrive.agents.behavior import BehaviorAgent
+from asildrive.agents.planning import PlanningAgent
+from asildrive.agents.safety import SafetyAgent, SafetyAssessment
+from asildrive.agents.situation import SituationAgent
+from asildrive.messages import (
+    Decision,
+    DrivingMode,
+    OddStatus,
+    PerceptionState,
+    Recommendation,
+    SafeState,
+    Turn,
+)
+from asildrive.orchestrator.arbiter import (
+    ArbiterConfig,
+    Emergency,
+    Fused,
+    emergency_checks,
+    find_veto,
+    fuse,
+)
+from asildrive.orchestrator.validation import sanitize
+from asildrive.orchestrator.watchdog import DEGRADED, MINIMAL_RISK, Watchdog
+
+
+@dataclasses.dataclass(frozen=True)
+class OrchestratorConfig:
+    deadline_s: float = 0.050  # [s] one tick at 20 Hz
+    watchdog_ticks: int = 10  # consecutive bad ticks before a minimal-risk stop (0.5 s)
+    overrun_triggers_watchdog: bool = False  # True for real-time use
+    watchdog_speed_factor: float = 0.5  # degraded: target <= factor x speed limit
+    arbiter: ArbiterConfig = dataclasses.field(default_factory=ArbiterConfig)
+
+
+class Orchestrator:
+    """Owns the four agents, the watchdog and the tick counter."""
+
+    def __init__(
+        self,
+        config: OrchestratorConfig | None = None,
+        *,
+        seed: int = 0,
+        safety: SafetyAgent | None = None,
+        situation: SituationAgent | None = None,
+        planning: PlanningAgent | None = None,
+        behavior: BehaviorAgent | None = None,
+        clock: Callable[[], float] = time.perf_counter,
+    ) -> None:
+        self.config = config or OrchestratorConfig()
+        self.safety = safety or SafetyAgent()
+        self.situation = situation or SituationAgent()
+        self.planning = planning or PlanningAgent(seed=seed)
+        self.behavior = behavior or BehaviorAgent()
+        self.clock = clock
+        self.watchdog = Watchdog(self.config.watchdog_ticks)
+        self.reset()
+
+    def reset(self) -> None:
+        for agent in (self.safety, self.situation, self.planning, self.behavior):
+            agent.reset()
+        self.watchdog.reset()
+        self.tick_count = 0
+        self.overruns_total = 0
+        self._overrun_pending = False
+        self._last_good: PerceptionState | None = None
+        self._last_timestamp = -math.inf
+
+    def tick(self, state: PerceptionState) -> Decision:
+        """Decide for one perception state."""
+        start = self.clock()
+        clean, problems = self._checked(state)
+        status = self.watchdog.update(bool(problems))
+        assessment = self.safety.assess(clean, rules_state=state)
+        recs = (
+            self.safety.recommendation(clean, assessment),
+            self.situation.recommend(clean),
+            self.planning.recommend(clean),
+            self.behavior.recommend(clean),
+        )
+        emergencies = emergency_checks(clean, assessment, self.config.arbiter)
+        decision = self._cascade(clean, assessment, recs, emergencies, status)
+        decision = dataclasses.replace(decision, input_problems=tuple(problems))
+        return self._timed(decision, start)
+
+    def _checked(self, state: PerceptionState) -> tuple[PerceptionState, list[str]]:
+        clean, problems = sanitize(state, self._last_good)
+        ts = state.timestamp_s
+        if ts == ts and ts <= self._last_timestamp:
+            problems.append(f"stale input: timestamp {ts} not after {self._last_timestamp}")
+        if self._overrun_pending and self.config.overrun_triggers_watchdog:
+            problems.append("deadline overrun on the previous tick")
+        if ts == ts and math.isfinite(ts):
+            self._last_timestamp = max(self._last_timestamp, ts)
+        if not problems:
+            self._last_good = clean
+        return clean, problems
+
+    def _cascade(
+        self,
+        state: PerceptionState,
+        safety: SafetyAssessment,
+        recs: tuple[Recommendation, ...],
+        emergencies: list[Emergency],
+        status: str,
+    ) -> Decision:
+        fused = fuse(recs, self.config.arbiter)
+        veto = find_veto(recs, self.config.arbiter)
+        base = self._base(state, safety, recs, fused, status)
+        if emergencies:
+            mode = max((e.mode for e in emergencies), key=lambda m: m.rank)
+            return _stopped(base, mode, "emergency", emergency=tuple(e.reason for e in emergencies))
+        if status == MINIMAL_RISK:
+            return _stopped(base, DrivingMode.MINIMAL_RISK, "watchdog")
+        if veto is not None:
+            vetoing = next(r for r in recs if r.agent is veto.agent)
+            return dataclasses.replace(_stopped(base, vetoing.mode, "veto"), veto=veto)
+        return base
+
+    def _base(
+        self,
+        state: PerceptionState,
+        safety: SafetyAssessment,
+        recs: tuple[Recommendation, ...],
+        fused: Fused,
+        status: str,
+    ) -> Decision:
+        safety_rec, situation_rec, planning_rec, _ = recs
+        envelope = (
+            safety.rules.speed_envelope_kmh if safety_rec.stop else safety_rec.target_speed_kmh
+        )
+        target = min(fused.target_speed_kmh, envelope)
+        if status == DEGRADED:
+            target = min(target, self.config.watchdog_speed_factor * state.road.speed_limit_kmh)
+        self.tick_count += 1
+        governing = safety.rules.governing
+        return Decision(
+            tick=self.tick_count,
+            timestamp_s=state.timestamp_s,
+            target_speed_kmh=max(target, 0.0),
+            steering_offset_m=fused.steering_offset_m,
+            stop=False,
+            mode=fused.mode,
+            turn=planning_rec.turn or Turn.LANE_FOLLOW,
+            safe_state=_safe_state(safety, status),
+            odd_status=OddStatus(situation_rec.metrics.get("odd_status", OddStatus.NORMAL.value)),
+            decided_by="fusion",
+            recommendations=recs,
+            weights=fused.weights,
+            conflicts=fused.conflicts,
+            triggered_rules=safety.rules.rule_ids,
+            governing_rule=None if governing is None else governing.rule_id,
+            watchdog=status,
+        )
+
+    def _timed(self, decision: Decision, start: float) -> Decision:
+        latency = self.clock() - start
+        overrun = latency > self.config.deadline_s
+        self.overruns_total += overrun
+        self._overrun_pending = overrun
+        return dataclasses.replace(
+            decision,
+            latency_ms=latency * 1e3,
+            deadline_overrun=overrun,
+            overruns_total=self.overruns_total,
+        )
+
+
+def _safe_state(safety: SafetyAssessment, status: str) -> SafeState:
+    floor = {DEGRADED: SafeState.DEGRADED, MINIMAL_RISK: SafeState.MINIMAL_RISK}.get(
+        status, SafeState.NORMAL
+    )
+    return max(safety.safe_state, floor, key=lambda s: s.rank)
+
+
+def _stopped(base: Decision, mode: DrivingMode, by: str, **extra: object) -> Decision:
+    return dataclasses.replace(
+        base, target_speed_kmh=0.0, stop=True, mode=mode, decided_by=by, **extra
+    )

@@ -1,0 +1,36 @@
+"""The runtime decision stack: PerceptionState -> Decision -> ControlCommand, safety clamp last.
+
+This is the part of a tick that does not depend on a simulator; the episode loop of a world
+backend calls :meth:`DecisionStack.step` once per tick.
+"""
+
+from __future__ import annotations
+
+from asildrive.control.clamp import safety_clamp
+from asildrive.control.strategy import ControlStrategy, make_strategy
+from asildrive.messages import ControlCommand, Decision, PerceptionState
+from asildrive.orchestrator.orchestrator import Orchestrator
+
+TICK_S = 0.05  # [s] 20 Hz, the paper's fixed deadline
+
+
+class DecisionStack:
+    def __init__(
+        self,
+        orchestrator: Orchestrator | None = None,
+        strategy: ControlStrategy | str = "base",
+        *,
+        seed: int = 0,
+    ) -> None:
+        self.orchestrator = orchestrator or Orchestrator(seed=seed)
+        self.strategy = make_strategy(strategy) if isinstance(strategy, str) else strategy
+
+    def step(self, state: PerceptionState, dt: float = TICK_S) -> tuple[Decision, ControlCommand]:
+        """One full tick: decide, control, clamp."""
+        decision = self.orchestrator.tick(state)
+        command = self.strategy.control(decision, state, dt)
+        return decision, safety_clamp(command, decision)
+
+    def reset(self) -> None:
+        self.orchestrator.reset()
+        self.strategy.reset()
