@@ -2,9 +2,9 @@
 
 Paper, section 3.2. Formulas as pure functions (tested with the paper's numbers):
 
-- TTC = front distance / closing speed, the closing speed being the detected lead's relative
-  velocity when an approaching object is detected, else the rate of consecutive front-distance
-  measurements, else the ego speed (static-obstacle estimate).
+- TTC = front distance / closing speed, the closing speed being the relative velocity of the
+  object detected ahead in the ego lane, else the rate of consecutive front-distance
+  measurements, else the ego speed (static-obstacle estimate). Not closing: TTC = inf.
 - Tiers: emergency < 1.5 s, warning < 3.0 s, caution < 5.0 s, else low; R_collision 1.0 / 0.7 /
   0.4 / 0.1 (the per-tier risks are a design assumption the paper leaves open).
 - Distance risk: ``R_collision = max(R_collision, 0.9)`` when the front distance is below the
@@ -68,6 +68,7 @@ class SafetyConfig:
     # TTC estimation
     min_closing_mps: float = 0.1  # [m/s] below this nothing is approaching
     max_rate_dt_s: float = 0.5  # [s] consecutive distances older than this are not differenced
+    lead_match_m: float = 2.0  # [m] a lead this close to the front distance is what it measures
     # recommendations
     caution_speed_factor: float = 0.8  # of the speed limit
     warning_speed_factor: float = 0.5
@@ -152,15 +153,16 @@ def safe_state(holistic: float, r_collision: float, config: SafetyConfig) -> Saf
     return SafeState.NORMAL
 
 
-def _lead_closing_speed(state: PerceptionState) -> float | None:
-    """Closing speed of the nearest approaching vehicle/obstacle ahead in the ego lane."""
+def _lead_closing_speed(state: PerceptionState, match_m: float) -> float | None:
+    """Closing speed of the object ahead in the ego lane that the front distance measures."""
     best_d, closing = math.inf, None
     for obj in state.objects:
         if obj.lane is not LaneRelation.EGO_LANE or obj.kind is ObjectClass.TRAFFIC_LIGHT:
             continue
-        if obj.distance_m < best_d and math.isfinite(obj.closing_speed_mps):
+        ahead = abs(obj.bearing_deg) <= 90.0
+        if ahead and obj.distance_m < best_d and math.isfinite(obj.closing_speed_mps):
             best_d, closing = obj.distance_m, obj.closing_speed_mps
-    return closing
+    return closing if abs(best_d - state.front_distance_m) <= match_m else None
 
 
 class SafetyAgent:
@@ -182,8 +184,8 @@ class SafetyAgent:
     def closing_speed(self, state: PerceptionState) -> tuple[float, str]:
         """Closing speed [m/s] and where it came from (see module docstring)."""
         c = self.config
-        lead = _lead_closing_speed(state)
-        if lead is not None and lead > c.min_closing_mps:
+        lead = _lead_closing_speed(state, c.lead_match_m)
+        if lead is not None:  # a detected object ahead: its relative velocity
             return lead, "relative_velocity"
         if self._previous is not None:
             t0, d0 = self._previous

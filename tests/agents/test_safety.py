@@ -1,0 +1,183 @@
+"""Safety agent: the paper's TTC tiers, eq. (1) and safe-state thresholds, with hand numbers."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from asildrive.agents.safety import (
+    SafetyAgent,
+    SafetyConfig,
+    collision_risk,
+    emergency_brake_distance_m,
+    friction,
+    holistic_risk,
+    safe_state,
+    ttc_tier,
+)
+from asildrive.knowledge.engine import RuleEngine
+from asildrive.messages import (
+    DetectedObject,
+    DrivingMode,
+    Environment,
+    LaneRelation,
+    ObjectClass,
+    PerceptionState,
+    SafeState,
+    SensorFault,
+    SensorHealth,
+)
+
+CFG = SafetyConfig()
+NO_RULES = RuleEngine([])
+
+
+def _lead(distance: float, closing: float) -> DetectedObject:
+    return DetectedObject(ObjectClass.VEHICLE, 0.9, distance, closing, 0.0, LaneRelation.EGO_LANE)
+
+
+@pytest.mark.parametrize(
+    ("ttc", "tier", "risk"),
+    [
+        (0.0, "emergency", 1.0),
+        (1.499, "emergency", 1.0),
+        (1.5, "warning", 0.7),
+        (2.999, "warning", 0.7),
+        (3.0, "caution", 0.4),
+        (4.999, "caution", 0.4),
+        (5.0, "low", 0.1),
+        (math.inf, "low", 0.1),
+    ],
+)
+def test_ttc_tier_boundaries(ttc: float, tier: str, risk: float) -> None:
+    assert ttc_tier(ttc, CFG) == (tier, risk)
+
+
+def test_friction_and_emergency_brake_distance() -> None:
+    assert friction(0.0, CFG) == pytest.approx(0.9)
+    assert friction(100.0, CFG) == pytest.approx(0.6)
+    assert friction(50.0, CFG) == pytest.approx(0.75)
+    # 10 m/s dry: 10*0.2 + 100 / (2 * 0.9 * 9.81 * 0.8) + 1 = 2 + 7.079 + 1
+    assert emergency_brake_distance_m(10.0, 0.0, CFG) == pytest.approx(10.079, abs=1e-3)
+    # wet roads need more room
+    assert emergency_brake_distance_m(10.0, 100.0, CFG) > emergency_brake_distance_m(10.0, 0, CFG)
+    assert emergency_brake_distance_m(0.0, 0.0, CFG) == pytest.approx(CFG.brake_margin_m)
+    assert math.isfinite(emergency_brake_distance_m(math.nan, math.nan, CFG))
+
+
+def test_distance_risk_raises_to_point_nine() -> None:
+    assert collision_risk(10.0, front_m=5.0, brake_m=8.0, config=CFG) == 0.9
+    assert collision_risk(10.0, front_m=9.0, brake_m=8.0, config=CFG) == 0.1
+    assert collision_risk(1.0, front_m=5.0, brake_m=8.0, config=CFG) == 1.0  # max, not overwrite
+
+
+def test_holistic_risk_equation() -> None:
+    # 0.5*0.7 + 0.1*1 + 0.2*0.5 + 0.15 + 0.1 = 0.35 + 0.1 + 0.1 + 0.15 + 0.1
+    assert holistic_risk(0.7, 1, 0.5, True, True, CFG) == pytest.approx(0.8)
+    assert holistic_risk(0.1, 0, 0.0, False, False, CFG) == pytest.approx(0.05)
+    assert holistic_risk(0.4, 0, 0.0, True, False, CFG) == pytest.approx(0.35)
+    assert holistic_risk(1.0, 3, 1.0, True, True, CFG) == 1.0  # capped
+
+
+@pytest.mark.parametrize(
+    ("holistic", "r_collision", "state"),
+    [
+        (0.4, 0.1, SafeState.NORMAL),
+        (0.4001, 0.1, SafeState.DEGRADED),
+        (0.7, 0.4, SafeState.DEGRADED),
+        (0.7001, 0.4, SafeState.MINIMAL_RISK),
+        (1.0, 0.9, SafeState.MINIMAL_RISK),  # 0.9 is not > 0.9
+        (0.5, 1.0, SafeState.SAFE_STOP),
+    ],
+)
+def test_safe_state_thresholds(holistic: float, r_collision: float, state: SafeState) -> None:
+    assert safe_state(holistic, r_collision, CFG) is state
+
+
+def test_distance_rule_alone_is_a_minimal_risk_condition_at_most() -> None:
+    # lead 5 m ahead, not closing, at 30 km/h: TTC inf, but inside the braking distance
+    agent = SafetyAgent(engine=NO_RULES)
+    faults = SensorHealth(faults=(SensorFault.CAMERA_DROPOUT,) * 3)
+    state = PerceptionState(
+        ego_speed_kmh=30.0, objects=(_lead(5.0, 0.0),), front_distance_m=5.0, sensors=faults
+    )
+    a = agent.assess(state)
+    assert a.ttc_tier == "low" and a.r_collision == 0.9
+    # 0.5 * 0.9 + 0.1 * 3 = 0.75 > 0.7
+    assert a.holistic_risk == pytest.approx(0.75)
+    assert a.safe_state is SafeState.MINIMAL_RISK
+
+
+def test_emergency_ttc_gives_a_safe_stop() -> None:
+    agent = SafetyAgent(engine=NO_RULES)
+    state = PerceptionState(ego_speed_kmh=30.0, objects=(_lead(12.0, 10.0),), front_distance_m=12)
+    a = agent.assess(state)
+    assert a.ttc_source == "relative_velocity"
+    assert a.ttc_s == pytest.approx(1.2)
+    assert a.r_collision == 1.0 and a.safe_state is SafeState.SAFE_STOP
+    rec = agent.recommendation(state, a)
+    assert rec.stop and rec.mode is DrivingMode.EMERGENCY and rec.confidence > 0.8
+
+
+def test_ttc_from_consecutive_distances_then_ego_speed() -> None:
+    agent = SafetyAgent(engine=NO_RULES)
+    first = agent.assess(PerceptionState(timestamp_s=0.0, ego_speed_kmh=36.0, front_distance_m=40))
+    assert first.ttc_source == "ego_speed"
+    assert first.ttc_s == pytest.approx(4.0)  # 40 m at 10 m/s
+    second = agent.assess(
+        PerceptionState(timestamp_s=0.1, ego_speed_kmh=36.0, front_distance_m=39.5)
+    )
+    assert second.ttc_source == "distance_rate"
+    assert second.closing_speed_mps == pytest.approx(5.0)
+    assert second.ttc_s == pytest.approx(7.9)
+    agent.reset()
+    assert agent.assess(PerceptionState(timestamp_s=0.2, front_distance_m=30)).ttc_source == (
+        "ego_speed"
+    )
+
+
+def test_following_at_the_same_speed_is_not_an_emergency() -> None:
+    agent = SafetyAgent(engine=NO_RULES)
+    state = PerceptionState(ego_speed_kmh=30.0, objects=(_lead(16.0, 0.0),), front_distance_m=16)
+    a = agent.assess(state)
+    assert a.ttc_s == math.inf and a.safe_state is SafeState.NORMAL
+
+
+def test_recommendation_slows_in_warning_and_degraded() -> None:
+    agent = SafetyAgent(engine=NO_RULES)
+    warning = PerceptionState(ego_speed_kmh=30.0, objects=(_lead(20, 10.0),), front_distance_m=20)
+    rec = agent.recommend(warning)  # TTC 2 s: warning tier, holistic 0.35 normal
+    assert rec.target_speed_kmh == pytest.approx(15.0)
+    assert rec.mode is DrivingMode.DEFENSIVE
+    degraded = PerceptionState(
+        ego_speed_kmh=10.0,
+        sensors=SensorHealth(faults=(SensorFault.LIDAR_DROPOUT,) * 4, perception_limitation=0.0),
+    )
+    rec = agent.recommend(degraded)  # 0.05 + 0.4 = 0.45: degraded
+    assert rec.metrics["safe_state"] == "degraded"
+    assert rec.target_speed_kmh == pytest.approx(30.0 * CFG.degraded_speed_factor)
+
+
+def test_confidence_drops_with_perception_limitation() -> None:
+    agent = SafetyAgent(engine=NO_RULES)
+    clear = agent.recommend(PerceptionState())
+    limited = agent.recommend(PerceptionState(sensors=SensorHealth(perception_limitation=1.0)))
+    assert clear.confidence == pytest.approx(0.9)
+    assert limited.confidence == pytest.approx(0.9 * 0.7)
+
+
+def test_rules_read_the_raw_state_and_fire_on_unknown() -> None:
+    agent = SafetyAgent()
+    raw = PerceptionState(ego_speed_kmh=20.0, front_distance_m=math.nan)
+    a = agent.assess(PerceptionState(ego_speed_kmh=20.0), rules_state=raw)
+    assert any(t.on_unknown for t in a.rules.triggered)
+    assert a.rules.stop
+
+
+def test_heavy_rain_slows_with_rule_53() -> None:
+    agent = SafetyAgent()
+    rain = Environment(weather_preset="HardRainNoon", precipitation=90, wetness=100)
+    rec = agent.recommend(PerceptionState(ego_speed_kmh=28.0, environment=rain))
+    assert 53 in rec.metrics["triggered_rules"]
+    assert rec.target_speed_kmh < 30.0 * 0.75

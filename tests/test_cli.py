@@ -1,0 +1,139 @@
+"""The CLI in-process: user mistakes get one line and a non-zero exit, never a traceback."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from asildrive.cli import app
+
+RUNNER = CliRunner()
+
+GOOD_RULE = """\
+rules:
+  - id: 7
+    category: weather
+    condition: "precipitation >= 60"
+    action: {type: speed_factor, factor: 0.5}
+    severity: high
+    rationale: Slow down in heavy rain.
+    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    examples:
+      fires: [{precipitation: 80}]
+      quiet: [{precipitation: 10}]
+"""
+
+
+def _run(*args: str):
+    result = RUNNER.invoke(app, list(args))
+    assert "Traceback" not in result.output
+    return result
+
+
+def test_rules_check_passes_on_the_shipped_base() -> None:
+    result = _run("rules", "check")
+    assert result.exit_code == 0, result.output
+    assert "rules OK" in result.output
+
+
+def test_rules_check_reports_file_line(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(GOOD_RULE.replace("precipitation >= 60", "rain >= 60"))
+    result = _run("rules", "check", str(bad))
+    assert result.exit_code == 1
+    assert f"{bad}:4: rule 7: condition column 1: unknown field 'rain'" in result.output
+
+
+def test_rules_check_rejects_code_without_running_it(tmp_path: Path) -> None:
+    marker = tmp_path / "pwned"
+    evil = tmp_path / "evil.yaml"
+    evil.write_text(
+        GOOD_RULE.replace('"precipitation >= 60"', f"\"__import__('os').system('touch {marker}')\"")
+    )
+    result = _run("rules", "check", str(evil))
+    assert result.exit_code == 1 and "evil.yaml:4" in result.output
+    assert not marker.exists()
+
+
+@pytest.mark.parametrize(
+    ("text", "line"),
+    [('rules: [\n  - id: 1\n    condition: "speed >"\n', 2), ("not: [valid\n", 2)],
+)
+def test_rules_check_malformed_yaml(tmp_path: Path, text: str, line: int) -> None:
+    path = tmp_path / "broken.yaml"
+    path.write_text(text)
+    result = _run("rules", "check", str(path))
+    assert result.exit_code == 1
+    assert f"{path}:{line}: malformed YAML" in result.output
+
+
+def test_rules_check_missing_file(tmp_path: Path) -> None:
+    result = _run("rules", "check", str(tmp_path / "missing.yaml"))
+    assert result.exit_code == 2 and "no such rules file" in result.output
+
+
+def test_rules_list_json(tmp_path: Path) -> None:
+    path = tmp_path / "one.yaml"
+    path.write_text(GOOD_RULE)
+    result = _run("rules", "list", str(path), "--json")
+    assert result.exit_code == 0
+    rows = json.loads(result.output)
+    assert rows[0]["id"] == 7 and rows[0]["action"] == {"type": "speed_factor", "factor": 0.5}
+
+
+def test_rules_list_table_of_the_base() -> None:
+    result = _run("rules", "list")
+    assert result.exit_code == 0 and "53" in result.output
+
+
+def test_bench_decision_json() -> None:
+    result = _run("bench", "decision", "--states", "300", "--json")
+    assert result.exit_code == 0, result.output
+    figures = json.loads(result.output)
+    assert {"p50_ms", "p99_ms", "max_ms"} <= figures.keys()
+    assert 0 < figures["p50_ms"] <= figures["p99_ms"] <= figures["max_ms"]
+
+
+def test_decide_example_explains() -> None:
+    result = _run("decide", "--example", "red_light_heavy_rain")
+    assert result.exit_code == 0, result.output
+    assert "STOP" in result.output and "safety" in result.output
+
+
+def test_decide_json_from_a_file(tmp_path: Path) -> None:
+    path = tmp_path / "state.yaml"
+    path.write_text("ego_speed_kmh: 20\nenvironment: {precipitation: 90, wetness: 90}\n")
+    result = _run("decide", str(path), "--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert data["decision"]["target_speed_kmh"] < 20.0
+    assert 0.0 <= data["command"]["throttle"] <= 1.0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("decide", "--example", "nope"), "unknown example 'nope' (choose from:"),
+        (("decide",), "give a STATE_FILE or --example NAME"),
+        (
+            ("decide", "--example", "heavy_rain", "--strategy", "warp"),
+            "unknown strategy 'warp' (choose from: base)",
+        ),
+    ],
+)
+def test_decide_user_mistakes(args: tuple[str, ...], message: str) -> None:
+    result = _run(*args)
+    assert result.exit_code == 2 and message in result.output
+
+
+def test_decide_bad_state_file(tmp_path: Path) -> None:
+    path = tmp_path / "s.yaml"
+    path.write_text("traffic_light: {state: purple}\n")
+    result = _run("decide", str(path))
+    assert result.exit_code == 2 and "choose from: none, red" in result.output
+    path.write_text("not: [valid\n")
+    result = _run("decide", str(path))
+    assert result.exit_code == 2 and "malformed YAML" in result.output
