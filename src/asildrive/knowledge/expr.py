@@ -120,7 +120,8 @@ class _Parser:
 
     def take(self) -> Token:
         token = self.tokens[self.pos]
-        self.pos += 1
+        if token.kind != "end":  # never move past the end
+            self.pos += 1
         return token
 
     def accept(self, text: str) -> bool:

@@ -332,12 +332,23 @@ def scene_facts(state: PerceptionState) -> dict[str, Any]:
 
 
 def _add_gaps(scene: dict[str, Any], state: PerceptionState) -> None:
-    ego_mps = kmh_to_mps(state.ego_speed_kmh)
+    """Time gap and TTC to the lead: inf when there is none, NaN (unknown) on unknown inputs."""
     lead = scene["lead_distance_m"]
-    scene["time_gap_s"] = lead / ego_mps if ego_mps > 0.1 and lead < INF else INF
-    closing = scene["lead_closing_speed_mps"]
-    front = min(state.front_distance_m, lead)
-    scene["ttc_s"] = front / closing if closing > 0.1 and lead < INF else INF
+    if lead == INF:
+        scene["time_gap_s"] = scene["ttc_s"] = INF
+        return
+    ego_mps = kmh_to_mps(state.ego_speed_kmh)
+    scene["time_gap_s"] = _ratio(lead, ego_mps)
+    front = state.front_distance_m
+    nearest = front if front < lead else lead if front == front else front  # NaN stays NaN
+    scene["ttc_s"] = _ratio(nearest, scene["lead_closing_speed_mps"])
+
+
+def _ratio(distance: float, speed: float, min_speed: float = 0.1) -> float:
+    """distance / speed; inf when not moving towards it; NaN when either is unknown."""
+    if distance != distance or speed != speed:
+        return math.nan
+    return distance / speed if speed > min_speed else INF
 
 
 def valid_choices(field: Field) -> tuple[str, ...]:

@@ -131,7 +131,18 @@ class _LineDict(dict):
     key_lines: dict[str, int]
 
 
+class _LineList(list):
+    """A list that remembers the line of each item."""
+
+    item_lines: list[int]
+
+
 class _LineLoader(yaml.SafeLoader):
+    def construct_sequence(self, node: yaml.SequenceNode, deep: bool = False) -> _LineList:
+        items = _LineList(super().construct_sequence(node, deep=True))
+        items.item_lines = [item.start_mark.line + 1 for item in node.value]
+        return items
+
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> _LineDict:
         mapping = _LineDict(super().construct_mapping(node, deep=True))
         mapping.line = node.start_mark.line + 1
@@ -145,6 +156,9 @@ class _LineLoader(yaml.SafeLoader):
 
 _LineLoader.add_constructor(
     yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _LineLoader.construct_mapping
+)
+_LineLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _LineLoader.construct_sequence
 )
 
 
@@ -198,17 +212,18 @@ def _rules_of(file: str, data: Any) -> tuple[list[Rule], list[RuleProblem]]:
         line = getattr(data, "line", 1)
         return [], [RuleProblem(file, line, "expected a top-level 'rules:' list")]
     rules, problems = [], []
-    for item in items:
-        rule, item_problems = _rule_of(file, item)
+    lines = getattr(items, "item_lines", [1] * len(items))
+    for item, line in zip(items, lines, strict=True):
+        rule, item_problems = _rule_of(file, item, line)
         problems += item_problems
         if rule is not None:
             rules.append(rule)
     return rules, problems
 
 
-def _rule_of(file: str, raw: Any) -> tuple[Rule | None, list[RuleProblem]]:
+def _rule_of(file: str, raw: Any, line: int) -> tuple[Rule | None, list[RuleProblem]]:
     if not isinstance(raw, _LineDict):
-        return None, [RuleProblem(file, 1, "each rule must be a mapping")]
+        return None, [RuleProblem(file, line, "each rule must be a mapping")]
     at = _Locator(file, raw)
     label = f"rule {raw.get('id', '?')}"
     msgs = [at.key(k, f"{label}: missing key {k!r}") for k in REQUIRED_KEYS if k not in raw]
@@ -256,6 +271,12 @@ class _Locator:
 
     def key(self, key: str, message: str) -> RuleProblem:
         return RuleProblem(self.file, self.raw.key_lines.get(key, self.raw.line), message)
+
+    def example_line(self, key: str, n: int) -> int:
+        """The line of example ``n`` of ``fires`` / ``quiet`` (else of ``examples:``)."""
+        items = self.raw["examples"].get(key)
+        lines = getattr(items, "item_lines", None)
+        return lines[n] if lines else self.raw.key_lines.get("examples", self.raw.line)
 
 
 class _Fields:
@@ -366,7 +387,8 @@ def _example_problems(rule: Rule, at: _Locator) -> list[RuleProblem]:
         for n, example in enumerate(getattr(rule, key)):
             if fires_on_facts(rule, example) != expected:
                 verb = "did not fire" if expected else "fired"
-                problems.append(at.key("examples", f"rule {rule.id}: example {key}[{n}] {verb}"))
+                message = f"rule {rule.id}: example {key}[{n}] {verb}"
+                problems.append(RuleProblem(at.file, at.example_line(key, n), message))
     return problems
 
 
