@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import random
 import statistics
 import time
 
-from asildrive.bench.states import random_states
-from asildrive.stack import DecisionStack
+from asildrive.bench.states import random_state
+from asildrive.stack import TICK_S, DecisionStack
 
 WARMUP_TICKS = 200
 
@@ -20,14 +21,18 @@ def percentile(sorted_values: list[float], q: float) -> float:
 
 
 def bench_decision(n_states: int = 10_000, seed: int = 0) -> dict[str, float]:
-    """Time ``DecisionStack.step`` over ``n_states`` varied states; figures in milliseconds."""
-    states = random_states(n_states + WARMUP_TICKS, seed)
+    """Time ``DecisionStack.step`` over ``n_states`` varied states; figures in milliseconds.
+
+    States are drawn one at a time outside the timed region, so the heap stays the size of a
+    drive's (garbage collection stays on, as it would in a real drive)."""
+    rng = random.Random(seed)
     stack = DecisionStack(seed=seed)
-    for state in states[:WARMUP_TICKS]:
-        stack.step(state)
+    for i in range(WARMUP_TICKS):
+        stack.step(random_state(rng, i * TICK_S))
     latencies = []
     clock = time.perf_counter_ns
-    for state in states[WARMUP_TICKS:]:  # garbage collection stays on, as in a real drive
+    for i in range(WARMUP_TICKS, WARMUP_TICKS + n_states):
+        state = random_state(rng, i * TICK_S)
         t0 = clock()
         stack.step(state)
         latencies.append((clock() - t0) / 1e6)
