@@ -79,7 +79,7 @@ def test_default_state_is_inside_the_odd() -> None:
         ({"environment": Environment(sun_altitude_deg=-0.1)}, "lighting"),
         ({"road": RoadInfo(road_type=RoadType.HIGHWAY)}, "road_type"),
         ({"sensors": SensorHealth(faults=(SensorFault.LIDAR_DROPOUT,))}, "sensor_health"),
-        ({"sensors": SensorHealth(perception_limitation=0.51)}, "sensor_health"),
+        ({"sensors": SensorHealth(perception_limitation=0.91)}, "sensor_health"),
         ({"road": RoadInfo(traffic_density=0.71)}, "traffic_density"),
     ],
 )
@@ -93,7 +93,7 @@ def test_values_at_the_thresholds_are_inside() -> None:
         environment=Environment(precipitation=50.0, fog_density=40.0, sun_altitude_deg=0.0),
         visibility=Visibility(range_m=50.0),
         road=RoadInfo(road_type=RoadType.RESIDENTIAL, traffic_density=0.7),
-        sensors=SensorHealth(perception_limitation=0.5),
+        sensors=SensorHealth(perception_limitation=0.9),
     )
     assert odd_violations(state, ODD) == ()
 

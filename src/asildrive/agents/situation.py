@@ -58,7 +58,7 @@ class OddConfig:
     min_visibility_m: float = 50.0  # m
     min_sun_altitude_deg: float = 0.0  # deg; below it counts as night
     allowed_road_types: tuple[RoadType, ...] = (RoadType.URBAN, RoadType.RESIDENTIAL)
-    max_perception_limitation: float = 0.5  # [0, 1]
+    max_perception_limitation: float = 0.9  # [0, 1]; weather alone is counted under "weather"
     max_traffic_density: float = 0.7  # [0, 1]
     edge_case_violations: int = 1  # count at or above which the class is EDGE_CASE
     degraded_violations: int = 2  # ... DEGRADED

@@ -2,8 +2,9 @@
 
 1. Emergency checks: emergency TTC or a front distance below the emergency braking distance; a
    red light inside the stopping distance (while a stop before the line is still possible); a
-   pedestrian or cyclist in the path within the stopping distance; more sensor faults than the
-   ODD allows. (Invalid or stale input is the watchdog's, see ``watchdog.py``.)
+   pedestrian or cyclist in the path within the stopping distance, or any within 2 m of the
+   front; more sensor faults than the ODD allows. (Invalid or stale input is the watchdog's,
+   see ``watchdog.py``.)
 2. Veto: an ASIL-D or ASIL-C agent recommending a stop with confidence above the threshold
    forces a stop, whatever the others say.
 3. Fusion: ``w_i = w_base,i * m_ASIL,i * c_i * b_conflict,i``; the fused target speed and
@@ -64,6 +65,7 @@ class ArbiterConfig:
     comfort_decel_mps2: float = 3.0  # [m/s^2] for the stopping distance of the checks
     stop_margin_m: float = 3.0  # [m] added to stopping distances
     max_sensor_faults: int = 1  # ODD allowance; more is an emergency
+    vru_clearance_m: float = 2.0  # [m] a pedestrian/cyclist this close to the front: hold
 
 
 @dataclasses.dataclass(frozen=True, slots=True)
@@ -115,6 +117,15 @@ def emergency_checks(
                 DrivingMode.EMERGENCY if near else DrivingMode.DEFENSIVE,
             )
         )
+    close = _vulnerable_close(state, config.vru_clearance_m)
+    if close is not None:
+        found.append(
+            Emergency(
+                f"{close[0]} {close[1]:.1f} m from the front, inside the "
+                f"clearance of {config.vru_clearance_m:.1f} m",
+                DrivingMode.DEFENSIVE,
+            )
+        )
     if state.sensors.fault_count > config.max_sensor_faults:
         found.append(
             Emergency(
@@ -133,7 +144,7 @@ _VRU = (ObjectClass.PEDESTRIAN, ObjectClass.CYCLIST)
 def _vulnerable_in_path(state: PerceptionState, within_m: float) -> tuple[str, float] | None:
     nearest = None
     for obj in state.objects:
-        in_path = obj.lane in _PATH or obj.on_crosswalk
+        in_path = (obj.lane in _PATH or obj.on_crosswalk) and abs(obj.bearing_deg) <= 90.0
         if (
             obj.kind in _VRU
             and in_path
@@ -142,6 +153,16 @@ def _vulnerable_in_path(state: PerceptionState, within_m: float) -> tuple[str, f
         ):
             nearest = (obj.kind.value, obj.distance_m)
     return nearest
+
+
+def _vulnerable_close(state: PerceptionState, clearance_m: float) -> tuple[str, float] | None:
+    """A pedestrian or cyclist right at the front corners, in any lane: do not move off."""
+    near = [
+        (o.kind.value, o.distance_m)
+        for o in state.objects
+        if o.kind in _VRU and o.distance_m < clearance_m and abs(o.bearing_deg) <= 120.0
+    ]
+    return min(near, key=lambda n: n[1]) if near else None
 
 
 def find_veto(recommendations: Sequence[Recommendation], config: ArbiterConfig) -> Veto | None:

@@ -50,7 +50,7 @@ rules:
   - id: 4
     name: red_light_hold_at_line
     category: traffic_signals
-    condition: "light_state == 'red' and light_distance_m >= 0 and light_distance_m < 5"
+    condition: "light_state == 'red' and light_distance_m >= 0 and light_distance_m < 5 and ego_speed_kmh < 12"
     action: {type: stop}
     severity: critical
     rationale: At the stop line of a red light hold the vehicle stopped until the light changes.
@@ -61,6 +61,7 @@ rules:
       quiet:
         - {light_state: red, light_distance_m: 6, ego_speed_kmh: 0}
         - {light_state: green, light_distance_m: 3, ego_speed_kmh: 0}
+        - {light_state: red, light_distance_m: 3, ego_speed_kmh: 30}
 
   - id: 5
     name: yellow_light_stop_if_possible
@@ -150,13 +151,14 @@ rules:
     name: red_light_heavy_rain_stop_now
     category: traffic_signals
     condition: "light_state == 'red' and (precipitation >= 60 or wetness >= 70) and light_distance_m >= 0 and light_distance_m < 15"
-    action: {type: stop}
+    action: {type: stop_before, distance: light_distance_m, margin_m: 2.0, decel_mps2: 1.5}
     severity: critical
-    rationale: In heavy rain a red light close ahead calls for an immediate controlled stop rather than late braking on a slippery road.
+    rationale: In heavy rain a red light close ahead calls for a gentle controlled stop before the line rather than late braking on a slippery road.
     provenance: {source: llm, model: claude-sonnet, reviewed: human}
     examples:
       fires:
         - {light_state: red, light_distance_m: 9, precipitation: 85, wetness: 100, ego_speed_kmh: 20}
+        - {light_state: red, light_distance_m: 2, precipitation: 85, wetness: 100, ego_speed_kmh: 0}
       quiet:
         - {light_state: red, light_distance_m: 18, precipitation: 85, wetness: 100, ego_speed_kmh: 20}
         - {light_state: red, light_distance_m: 9, precipitation: 55, wetness: 65, ego_speed_kmh: 20}

@@ -1,0 +1,231 @@
+"""The one tick loop: world -> perception -> decision stack -> command -> world, with the trace.
+
+``asildrive run``, campaigns, benchmarks and (later) the RL environments all drive episodes
+through :func:`run_episode`, so there is exactly one tick path to test and time.
+
+Trace schema ``asildrive.trace/1`` (``trace.jsonl``, one JSON object per tick):
+``v`` (schema version), ``tick``, ``t`` (s), ``perception`` (the PerceptionState), ``decision``
+(the Decision: every recommendation with confidence and reasoning, fusion weights, veto,
+emergency reasons, triggered and governing rules, safe state, watchdog, timing fields),
+``command`` (ControlCommand), ``events`` (oracle events this tick), and for replay: ``ego``
+(pose, size, speed), ``actors`` (id, kind, pose, size, speed, parked, perceived) within 80 m,
+``lights`` (stop-line position and state), ``path`` (the planned path ahead), ``weather``.
+Non-finite numbers are written as ``null``. Timing fields (``latency_ms``,
+``deadline_overrun``, ``overruns_total``) are the only ones that differ between two runs of the
+same scenario and seed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import statistics
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import orjson
+
+from asildrive.bench.decision import percentile
+from asildrive.messages import ControlCommand, Decision, PerceptionState
+from asildrive.perception.privileged import PrivilegedPerception
+from asildrive.stack import DecisionStack
+from asildrive.world import oracles
+from asildrive.world.base import Event, EventKind, Observation, Simulator
+from asildrive.world.scenario import Scenario
+
+TRACE_SCHEMA = 1
+_OPTS = orjson.OPT_SERIALIZE_NUMPY
+
+
+@dataclasses.dataclass
+class EpisodeResult:
+    summary: dict[str, Any]
+    ticks: int
+
+
+class TraceWriter:
+    def __init__(self, path: Path) -> None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = path.open("wb")
+
+    def write(self, record: dict[str, Any]) -> None:
+        self._file.write(orjson.dumps(record, option=_OPTS))
+        self._file.write(b"\n")
+
+    def close(self) -> None:
+        self._file.close()
+
+
+def tick_record(
+    obs: Observation, state: PerceptionState, decision: Decision, command: ControlCommand
+) -> dict[str, Any]:
+    """One trace line (see the module docstring)."""
+    perceived = {_track_key(o) for o in state.objects}
+    e = obs.ego
+    return {
+        "v": TRACE_SCHEMA,
+        "tick": obs.tick,
+        "t": obs.time_s,
+        "perception": state,
+        "decision": decision,
+        "command": command,
+        "events": [
+            {"kind": ev.kind.value, "detail": ev.detail, "other": ev.other} for ev in obs.events
+        ],
+        "ego": {
+            "x": e.x,
+            "y": e.y,
+            "yaw": e.yaw,
+            "speed_mps": e.speed_mps,
+            "length_m": e.length_m,
+            "width_m": e.width_m,
+            "edge": e.edge_id,
+            "distance_m": e.distance_m,
+            "steer": e.steer,
+        },
+        "actors": [
+            {
+                "id": a.id,
+                "kind": a.kind.value,
+                "x": a.x,
+                "y": a.y,
+                "yaw": a.yaw,
+                "length_m": a.length_m,
+                "width_m": a.width_m,
+                "speed_mps": a.speed_mps,
+                "parked": a.parked,
+                "occluded": a.id in obs.occluded_ids,
+            }
+            for a in obs.actors
+        ],
+        "perceived_count": len(perceived),
+        "lights": [{"id": li.id, "x": li.x, "y": li.y, "state": li.state} for li in obs.lights],
+        "path": obs.path,
+        "weather": obs.weather.name,
+    }
+
+
+def _track_key(obj: Any) -> tuple:
+    return (obj.kind.value, round(obj.distance_m))
+
+
+@dataclasses.dataclass
+class _Tally:
+    events: list[Event] = dataclasses.field(default_factory=list)
+    rules: Counter = dataclasses.field(default_factory=Counter)
+    safe_states: Counter = dataclasses.field(default_factory=Counter)
+    lane_errors: list[float] = dataclasses.field(default_factory=list)
+    latencies: list[float] = dataclasses.field(default_factory=list)
+    overruns: int = 0
+    last_progress_tick: int = 0
+    last_progress_m: float = 0.0
+
+    def add(self, obs: Observation, decision: Decision) -> None:
+        self.events += obs.events
+        self.rules.update(decision.triggered_rules)
+        self.safe_states[decision.safe_state.value] += 1
+        self.lane_errors.append(abs(obs.lane.center_offset_m))
+        self.latencies.append(decision.latency_ms)
+        self.overruns += decision.deadline_overrun
+        if obs.ego.distance_m - self.last_progress_m >= oracles.THRESHOLDS.blocked_progress_m:
+            self.last_progress_tick, self.last_progress_m = obs.tick, obs.ego.distance_m
+
+    def blocked(self, tick: int, dt: float) -> bool:
+        return (tick - self.last_progress_tick) * dt >= oracles.THRESHOLDS.blocked_after_s
+
+
+_ENDING = {
+    EventKind.COLLISION_VEHICLE,
+    EventKind.COLLISION_PEDESTRIAN,
+    EventKind.COLLISION_CYCLIST,
+    EventKind.COLLISION_STATIC,
+    EventKind.OFF_ROAD,
+}
+
+
+def run_episode(
+    world: Simulator,
+    scenario: Scenario,
+    seed: int,
+    *,
+    strategy: str = "base",
+    out_dir: Path | None = None,
+    steps: int | None = None,
+) -> EpisodeResult:
+    """Drive one episode; writes ``trace.jsonl`` and ``summary.json`` under ``out_dir``."""
+    perception = PrivilegedPerception(seed)
+    stack = DecisionStack(seed=seed, strategy=strategy)
+    writer = TraceWriter(out_dir / "trace.jsonl") if out_dir else None
+    tally = _Tally()
+    obs = world.reset(scenario, seed)
+    limit = steps or scenario.steps
+    ticks = 0
+    try:
+        for ticks in range(1, limit + 1):  # noqa: B007 - ticks is read after the loop
+            state = perception.perceive(obs)
+            decision, command = stack.step(state)
+            tally.add(obs, decision)
+            if writer:
+                writer.write(tick_record(obs, state, decision, command))
+            if {e.kind for e in obs.events} & _ENDING or tally.blocked(obs.tick, 0.05):
+                break
+            obs = world.step(command, decision)
+    finally:
+        if writer:
+            writer.close()
+    summary = summarize(scenario, seed, obs, tally, ticks, world, strategy)
+    if out_dir:
+        (out_dir / "summary.json").write_bytes(orjson.dumps(summary, option=orjson.OPT_INDENT_2))
+    return EpisodeResult(summary, ticks)
+
+
+def summarize(
+    scenario: Scenario,
+    seed: int,
+    obs: Observation,
+    tally: _Tally,
+    ticks: int,
+    world: Any,
+    strategy: str,
+) -> dict[str, Any]:
+    """The episode's summary (keys are a contract: see the README)."""
+    events = tally.events
+    kinds = Counter(e.kind for e in events)
+    collisions = {
+        k: kinds[getattr(EventKind, f"COLLISION_{k.upper()}")]
+        for k in ("vehicle", "pedestrian", "cyclist", "static")
+    }
+    collisions["total"] = sum(collisions.values())
+    distance = obs.ego.distance_m
+    blocked = tally.blocked(obs.tick, 0.05)
+    completed = distance >= scenario.target_distance_m
+    outcome = oracles.outcome(events, distance, completed, blocked)
+    score, completion, penalty = oracles.driving_score(events, distance, scenario.target_distance_m)
+    lat = sorted(tally.latencies)
+    hazard = world.hazard.record() if hasattr(world, "hazard") else {"kind": "none"}
+    return {
+        "scenario": scenario.name,
+        "seed": seed,
+        "strategy": strategy,
+        "weather": scenario.weather,
+        "outcome": outcome.value,
+        "steps": ticks,
+        "distance_m": round(distance, 3),
+        "collisions": collisions,
+        "red_light_violations": kinds[EventKind.RED_LIGHT],
+        "stop_sign_violations": kinds[EventKind.STOP_SIGN],
+        "crosswalk_yield_failures": kinds[EventKind.CROSSWALK_YIELD],
+        "off_road": kinds[EventKind.OFF_ROAD],
+        "lane_invasions": kinds[EventKind.LANE_INVASION],
+        "mean_lane_error_m": round(statistics.fmean(tally.lane_errors), 4)
+        if tally.lane_errors
+        else 0.0,
+        "rule_triggers": {str(k): v for k, v in sorted(tally.rules.items())},
+        "safe_states": dict(sorted(tally.safe_states.items())),
+        "deadline_overruns": tally.overruns,
+        "tick_latency_ms": {"p50": percentile(lat, 50), "p99": percentile(lat, 99)},
+        "driving_score": round(score, 4),
+        "route_completion": round(completion, 4),
+        "infraction_penalty": round(penalty, 4),
+        "hazard": hazard,
+    }

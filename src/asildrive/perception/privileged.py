@@ -1,0 +1,244 @@
+"""Privileged perception: ground truth -> PerceptionState through a documented noise and miss model.
+
+Model (numbers in :class:`PrivilegedConfig`):
+
+- An actor is *seen* when it is within the camera range of the weather, not occluded (line of
+  sight from the ego's front bumper blocked by a building or a parked / standing vehicle), and
+  a draw succeeds with the weather's detection probability at its distance
+  (``asildrive.world.weather.detection_probability``: falls with distance, rain, fog, night).
+- Once seen, an object is *tracked*: it stays reported for ``track_hold_ticks`` while it is in
+  range and in line of sight, without new detection draws (then it must be re-acquired), as a
+  tracker behind a detector would hold it.
+- A seen object's range, bearing and closing speed get Gaussian noise whose size grows with
+  distance and with the perception limitation of the weather; its confidence is the detection
+  probability, jittered.
+- Free space ahead (front / front-left / front-right) is LiDAR-like: the nearest actor body in
+  each sector of the ego frame, including hidden ones only when they are in line of sight,
+  within the LiDAR range of the weather; nothing there reads as that range.
+- Faults: camera dropout or a frozen camera removes object detections, reads the light as
+  unknown and halves lane confidence; LiDAR dropout leaves free space to the camera (3x noise);
+  delayed data ages the timestamp by ``delay_s``. Each active fault adds to the perception
+  limitation.
+- The perception limitation ``L_perception`` is the weather's plus ``occlusion_weight`` times the
+  share of nearby actors hidden, plus ``fault_limitation`` per fault, capped at 1.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import random
+
+from asildrive.messages import (
+    DetectedObject,
+    LaneRelation,
+    ObjectClass,
+    PerceptionState,
+    SensorFault,
+    SensorHealth,
+    TrafficLightInfo,
+    TrafficLightState,
+    Visibility,
+    WeatherTrend,
+)
+from asildrive.numeric import clamp
+from asildrive.world.base import ActorState, Observation
+from asildrive.world.weather import (
+    camera_range_m,
+    detection_probability,
+    lidar_range_m,
+    perception_limitation,
+    visibility_range_m,
+)
+
+CAMERA_FAULTS = (SensorFault.CAMERA_DROPOUT, SensorFault.CAMERA_FROZEN)
+LIDAR_FAULTS = (SensorFault.LIDAR_DROPOUT, SensorFault.LIDAR_FROZEN)
+
+
+@dataclasses.dataclass(frozen=True)
+class PrivilegedConfig:
+    distance_noise_frac: float = 0.01  # sigma = frac * d (clear weather) ...
+    distance_noise_floor_m: float = 0.05  # ... + floor
+    noise_limitation_gain: float = 3.0  # sigma *= 1 + gain * L_perception
+    bearing_noise_deg: float = 0.5
+    speed_noise_mps: float = 0.15
+    confidence_jitter: float = 0.03
+    corridor_half_width_m: float = 1.3  # |y| of the front sector (ego half width + margin)
+    side_sector_width_m: float = 3.5  # lateral extent of the front-left / front-right sectors
+    side_sector_range_m: float = 30.0
+    occlusion_weight: float = 0.3  # L_perception added at 100 % of nearby actors hidden
+    fault_limitation: float = 0.35  # L_perception added per active fault
+    delay_s: float = 0.2  # delayed-data fault: age of the data
+    near_m: float = 40.0  # actors this close count for the occlusion share
+    track_hold_ticks: int = 20  # a detected object stays tracked this long while in view
+
+
+class PrivilegedPerception:
+    """Seeded: the same observation sequence and seed give the same states."""
+
+    def __init__(self, seed: int, config: PrivilegedConfig | None = None) -> None:
+        self.config = config or PrivilegedConfig()
+        self.rng = random.Random(f"perception-{seed}")
+        self._frozen: tuple[DetectedObject, ...] = ()
+        self._tracks: dict[str, int] = {}  # actor id -> tick it was (re)acquired
+
+    def perceive(self, obs: Observation) -> PerceptionState:
+        c, w = self.config, obs.weather
+        faults = obs.faults
+        camera_ok = not any(f in faults for f in CAMERA_FAULTS)
+        objects = self._detect(obs) if camera_ok else ()
+        if SensorFault.CAMERA_FROZEN in faults:
+            objects = self._frozen
+        elif camera_ok:
+            self._frozen = objects
+        lidar_ok = not any(f in faults for f in LIDAR_FAULTS)
+        front = self._free_space(obs, lidar_ok or camera_ok, 1.0 if lidar_ok else 3.0)
+        limitation = self._limitation(obs)
+        lane = dataclasses.replace(
+            obs.lane,
+            confidence=obs.lane.confidence * (1.0 if camera_ok else 0.5) * (1.0 - 0.5 * limitation),
+        )
+        light = (
+            obs.traffic_light
+            if camera_ok
+            else TrafficLightInfo(TrafficLightState.UNKNOWN, obs.traffic_light.distance_m)
+        )
+        delay = c.delay_s if SensorFault.DELAYED_DATA in faults else 0.0
+        return PerceptionState(
+            timestamp_s=max(obs.time_s - delay, 0.0),
+            ego_speed_kmh=obs.ego.speed_mps * 3.6,
+            objects=objects,
+            front_distance_m=front[0],
+            front_left_distance_m=front[1],
+            front_right_distance_m=front[2],
+            lane=lane,
+            intersection=obs.intersection,
+            traffic_light=light,
+            environment=w.to_environment(WeatherTrend(obs.weather_trend)),
+            visibility=Visibility(visibility_range_m(w), obs.cross_traffic_observable),
+            road=obs.road,
+            sensors=SensorHealth(tuple(faults), limitation),
+        )
+
+    # --- objects ---------------------------------------------------------------------------
+
+    def _detect(self, obs: Observation) -> tuple[DetectedObject, ...]:
+        w = obs.weather
+        cam = camera_range_m(w)
+        sigma_gain = 1.0 + self.config.noise_limitation_gain * perception_limitation(w)
+        found, tracks = [], {}
+        for actor in obs.actors:
+            rel = _relative(obs, actor)
+            if rel.distance > cam or actor.id in obs.occluded_ids:
+                continue
+            p = detection_probability(w, rel.distance)
+            acquired = self._tracks.get(actor.id)
+            if acquired is not None and obs.tick - acquired <= self.config.track_hold_ticks:
+                tracks[actor.id] = acquired  # still tracked
+            elif self.rng.random() < p:
+                tracks[actor.id] = obs.tick  # (re-)acquired by the detector
+            else:
+                continue
+            found.append(self._noisy(actor, rel, p, sigma_gain, obs))
+        self._tracks = tracks  # out of view or missed: the track is lost
+        return tuple(found)
+
+    def _noisy(
+        self, actor: ActorState, rel: _Relative, p: float, gain: float, obs: Observation
+    ) -> DetectedObject:
+        c, g = self.config, self.rng.gauss
+        sigma = (c.distance_noise_frac * rel.distance + c.distance_noise_floor_m) * gain
+        lane = obs.relations.get(actor.id, LaneRelation.UNKNOWN)
+        return DetectedObject(
+            kind=ObjectClass.STATIC if actor.parked else actor.kind,
+            confidence=clamp(p + g(0.0, c.confidence_jitter), 0.05, 1.0),
+            distance_m=max(rel.distance + g(0.0, sigma), 0.0),
+            closing_speed_mps=rel.closing + g(0.0, c.speed_noise_mps * gain),
+            bearing_deg=clamp(rel.bearing + g(0.0, c.bearing_noise_deg * gain), -180.0, 180.0),
+            lane=lane,
+            on_crosswalk=lane is LaneRelation.CROSSING and actor.kind is ObjectClass.PEDESTRIAN,
+            speed_mps=max(actor.speed_mps + g(0.0, c.speed_noise_mps), 0.0),
+        )
+
+    # --- free space ------------------------------------------------------------------------
+
+    def _free_space(
+        self, obs: Observation, any_sensor: bool, noise: float
+    ) -> tuple[float, float, float]:
+        c = self.config
+        reach = lidar_range_m(obs.weather)
+        if not any_sensor:
+            return reach, reach, reach  # blind: the watchdog and faults take over
+        front, left, right = reach, reach, reach
+        for actor in obs.actors:
+            if actor.id in obs.occluded_ids and not actor.parked:
+                continue
+            x, y, half_w = _ego_frame(obs, actor)
+            if x <= 0.0:
+                continue
+            if abs(y) <= c.corridor_half_width_m + half_w:
+                front = min(front, x)
+            elif x <= c.side_sector_range_m and 0 < y - half_w <= c.side_sector_width_m + 1.3:
+                left = min(left, math.hypot(x, y))
+            elif x <= c.side_sector_range_m and 0 < -y - half_w <= c.side_sector_width_m + 1.3:
+                right = min(right, math.hypot(x, y))
+        sigma = 0.03 * noise
+        return tuple(
+            clamp(v + self.rng.gauss(0.0, sigma), 0.0, reach) if v < reach else reach
+            for v in (front, left, right)
+        )  # type: ignore[return-value]
+
+    def _limitation(self, obs: Observation) -> float:
+        c = self.config
+        near = [a for a in obs.actors if _distance(obs, a) <= c.near_m]
+        hidden = sum(1 for a in near if a.id in obs.occluded_ids) / len(near) if near else 0.0
+        total = (
+            perception_limitation(obs.weather)
+            + c.occlusion_weight * hidden
+            + c.fault_limitation * len(obs.faults)
+        )
+        return clamp(total, 0.0, 1.0)
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class _Relative:
+    distance: float  # from the ego's front bumper to the actor's nearest extent (approx.)
+    bearing: float  # [deg], > 0 left
+    closing: float  # [m/s], > 0 approaching
+
+
+def _front(obs: Observation) -> tuple[float, float]:
+    e = obs.ego
+    return (e.x + e.length_m / 2.0 * math.cos(e.yaw), e.y + e.length_m / 2.0 * math.sin(e.yaw))
+
+
+def _distance(obs: Observation, actor: ActorState) -> float:
+    fx, fy = _front(obs)
+    return math.hypot(actor.x - fx, actor.y - fy)
+
+
+def _relative(obs: Observation, actor: ActorState) -> _Relative:
+    e = obs.ego
+    fx, fy = _front(obs)
+    dx, dy = actor.x - fx, actor.y - fy
+    rng = math.hypot(dx, dy)
+    bearing = math.degrees(math.atan2(dy, dx) - e.yaw)
+    bearing = (bearing + 180.0) % 360.0 - 180.0
+    rvx = actor.speed_mps * math.cos(actor.yaw) - e.speed_mps * math.cos(e.yaw)
+    rvy = actor.speed_mps * math.sin(actor.yaw) - e.speed_mps * math.sin(e.yaw)
+    closing = -(dx * rvx + dy * rvy) / rng if rng > 1e-6 else 0.0
+    surface = max(rng - actor.length_m / 2.0, 0.0)
+    return _Relative(surface, bearing, closing)
+
+
+def _ego_frame(obs: Observation, actor: ActorState) -> tuple[float, float, float]:
+    """Actor's nearest x ahead of the front bumper, its lateral y, and its half width there."""
+    e = obs.ego
+    fx, fy = _front(obs)
+    dx, dy = actor.x - fx, actor.y - fy
+    c, s = math.cos(e.yaw), math.sin(e.yaw)
+    x, y = c * dx + s * dy, -s * dx + c * dy
+    rel_yaw = actor.yaw - e.yaw
+    half_l = (abs(math.cos(rel_yaw)) * actor.length_m + abs(math.sin(rel_yaw)) * actor.width_m) / 2
+    half_w = (abs(math.sin(rel_yaw)) * actor.length_m + abs(math.cos(rel_yaw)) * actor.width_m) / 2
+    return x - half_l, y, half_w

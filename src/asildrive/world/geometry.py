@@ -1,0 +1,197 @@
+"""Plane geometry the world needs every tick: paths, projections, boxes and line of sight."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+Point = tuple[float, float]
+
+
+@dataclasses.dataclass(frozen=True)
+class Path:
+    """A polyline resampled at ``spacing_m``, with arc length, heading and curvature per point."""
+
+    xy: np.ndarray  # (N, 2)
+    s: np.ndarray  # (N,) arc length [m]
+    heading: np.ndarray  # (N,) [rad], counter-clockwise from east
+    curvature: np.ndarray  # (N,) [1/m], > 0 left
+
+    @classmethod
+    def from_points(cls, points: Sequence[Point], spacing_m: float = 1.0) -> Path:
+        pts = _dedupe(np.asarray(points, dtype=float))
+        seg = np.hypot(*np.diff(pts, axis=0).T)
+        s_in = np.concatenate(([0.0], np.cumsum(seg)))
+        n = max(int(s_in[-1] / spacing_m) + 1, 2)
+        s = np.linspace(0.0, s_in[-1], n)
+        xy = np.column_stack((np.interp(s, s_in, pts[:, 0]), np.interp(s, s_in, pts[:, 1])))
+        d = np.gradient(xy, s, axis=0) if n > 2 else np.diff(xy, axis=0).repeat(2, axis=0)
+        heading = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+        curvature = _smooth(np.gradient(heading, s), 5) if n > 2 else np.zeros(n)
+        return cls(xy, s, heading, curvature)
+
+    @property
+    def length(self) -> float:
+        return float(self.s[-1])
+
+    def project(self, x: float, y: float, hint: int = 0, window: int = 60) -> tuple[int, float]:
+        """Index of the nearest point near ``hint`` and the signed lateral offset (> 0 left)."""
+        lo, hi = max(hint - window, 0), min(hint + window, len(self.s))
+        d = self.xy[lo:hi] - (x, y)
+        i = lo + int(np.argmin(np.einsum("ij,ij->i", d, d)))
+        h = self.heading[i]
+        dx, dy = x - self.xy[i, 0], y - self.xy[i, 1]
+        return i, -math.sin(h) * dx + math.cos(h) * dy
+
+    def ahead(self, index: int, distance_m: float, step: int = 2) -> list[Point]:
+        """Points of the path from ``index`` over the next ``distance_m``."""
+        end = int(np.searchsorted(self.s, self.s[index] + distance_m))
+        return [(float(p[0]), float(p[1])) for p in self.xy[index : end + 1 : step]]
+
+
+def _dedupe(pts: np.ndarray) -> np.ndarray:
+    keep = np.concatenate(([True], np.hypot(*np.diff(pts, axis=0).T) > 1e-6))
+    pts = pts[keep]
+    return pts if len(pts) >= 2 else np.vstack((pts, (*pts, 0.001, 0.0)))
+
+
+def _smooth(values: np.ndarray, width: int) -> np.ndarray:
+    kernel = np.ones(width) / width
+    padded = np.pad(values, width // 2, mode="edge")
+    return np.convolve(padded, kernel, mode="valid")[: len(values)]
+
+
+def box_corners(x: float, y: float, yaw: float, length: float, width: float) -> list[Point]:
+    """Corners of an oriented rectangle centred at (x, y)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    hl, hw = length / 2.0, width / 2.0
+    return [
+        (x + c * dx - s * dy, y + s * dx + c * dy)
+        for dx, dy in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))
+    ]
+
+
+def _axes(poly: Sequence[Point]) -> list[Point]:
+    n = len(poly)
+    return [
+        (-(poly[(i + 1) % n][1] - poly[i][1]), poly[(i + 1) % n][0] - poly[i][0]) for i in range(n)
+    ]
+
+
+def convex_overlap(a: Sequence[Point], b: Sequence[Point]) -> bool:
+    """Separating-axis test for two convex polygons."""
+    for ax, ay in _axes(a) + _axes(b):
+        pa = [ax * x + ay * y for x, y in a]
+        pb = [ax * x + ay * y for x, y in b]
+        if max(pa) < min(pb) or max(pb) < min(pa):
+            return False
+    return True
+
+
+def _segments_cross(p: Point, q: Point, a: Point, b: Point) -> bool:
+    def orient(u: Point, v: Point, w: Point) -> float:
+        return (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0])
+
+    d1, d2 = orient(a, b, p), orient(a, b, q)
+    d3, d4 = orient(p, q, a), orient(p, q, b)
+    return d1 * d2 < 0.0 and d3 * d4 < 0.0
+
+
+def segment_hits_polygon(p: Point, q: Point, poly: Sequence[Point]) -> bool:
+    """Whether segment p-q crosses an edge of ``poly`` (line of sight blocked)."""
+    n = len(poly)
+    return any(_segments_cross(p, q, poly[i], poly[(i + 1) % n]) for i in range(n))
+
+
+def point_in_polygon(x: float, y: float, poly: Sequence[Point]) -> bool:
+    inside = False
+    n = len(poly)
+    for i in range(n):
+        (x1, y1), (x2, y2) = poly[i], poly[(i + 1) % n]
+        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
+            inside = not inside
+    return inside
+
+
+GRID_M = 0.5  # [m] resolution of the occlusion raster
+
+
+@dataclasses.dataclass(frozen=True)
+class Obstacles:
+    """Static occluders (building footprints), rasterised once for fast line-of-sight tests.
+
+    A sight line is blocked when any sample along it (every ``GRID_M / 2``) falls in a building
+    cell; all targets of a tick are tested in one vectorised call.
+    """
+
+    polygons: tuple[tuple[Point, ...], ...]
+    origin: tuple[float, float]
+    grid: np.ndarray  # (H, W) bool, True inside a building
+
+    @classmethod
+    def of(cls, polygons: Sequence[Sequence[Point]]) -> Obstacles:
+        polys = tuple(tuple((float(x), float(y)) for x, y in p) for p in polygons)
+        if not polys:
+            return cls((), (0.0, 0.0), np.zeros((1, 1), dtype=bool))
+        xs = [x for p in polys for x, _ in p]
+        ys = [y for p in polys for _, y in p]
+        origin = (min(xs) - 1.0, min(ys) - 1.0)
+        w = int((max(xs) - origin[0]) / GRID_M) + 2
+        h = int((max(ys) - origin[1]) / GRID_M) + 2
+        grid = np.zeros((h, w), dtype=bool)
+        cx = origin[0] + (np.arange(w) + 0.5) * GRID_M
+        cy = origin[1] + (np.arange(h) + 0.5) * GRID_M
+        gx, gy = np.meshgrid(cx, cy)
+        for poly in polys:
+            grid |= _inside(gx, gy, np.asarray(poly))
+        return cls(polys, origin, grid)
+
+    def visible(self, eye: Point, targets: np.ndarray) -> np.ndarray:
+        """Bool per target (N, 2): True when no building lies on the sight line."""
+        n = len(targets)
+        if not self.polygons or n == 0:
+            return np.ones(n, dtype=bool)
+        d = targets - np.asarray(eye)
+        length = np.hypot(d[:, 0], d[:, 1])
+        steps = int(np.max(length) / (GRID_M / 2.0)) + 2
+        t = np.linspace(0.0, 1.0, steps)[None, :, None]
+        pts = np.asarray(eye)[None, None, :] + t * d[:, None, :]  # (N, steps, 2)
+        ix = ((pts[..., 0] - self.origin[0]) / GRID_M).astype(int)
+        iy = ((pts[..., 1] - self.origin[1]) / GRID_M).astype(int)
+        h, w = self.grid.shape
+        inside = (ix >= 0) & (ix < w) & (iy >= 0) & (iy < h)
+        hit = np.zeros(ix.shape, dtype=bool)
+        hit[inside] = self.grid[iy[inside], ix[inside]]
+        return ~hit.any(axis=1)
+
+    def occupied(self, points: np.ndarray) -> np.ndarray:
+        """Bool per point (N, 2): inside a building."""
+        if not self.polygons or len(points) == 0:
+            return np.zeros(len(points), dtype=bool)
+        ix = ((points[:, 0] - self.origin[0]) / GRID_M).astype(int)
+        iy = ((points[:, 1] - self.origin[1]) / GRID_M).astype(int)
+        h, w = self.grid.shape
+        inside = (ix >= 0) & (ix < w) & (iy >= 0) & (iy < h)
+        out = np.zeros(len(points), dtype=bool)
+        out[inside] = self.grid[iy[inside], ix[inside]]
+        return out
+
+    def blocks(self, p: Point, q: Point) -> bool:
+        """Whether a building blocks the line of sight from p to q."""
+        return not bool(self.visible(p, np.asarray([q], dtype=float))[0])
+
+
+def _inside(gx: np.ndarray, gy: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd point-in-polygon over a grid of points."""
+    inside = np.zeros(gx.shape, dtype=bool)
+    x1, y1 = poly[:, 0], poly[:, 1]
+    x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
+    for a, b, c, e in zip(x1, y1, x2, y2, strict=True):
+        if b == e:
+            continue
+        crosses = ((b > gy) != (e > gy)) & (gx < a + (gy - b) * (c - a) / (e - b))
+        inside ^= crosses
+    return inside

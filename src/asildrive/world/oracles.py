@@ -1,0 +1,227 @@
+"""Oracles: what happened to the ego, judged on its true pose; outcome thresholds in one place.
+
+Events per tick: collisions by kind (vehicle, pedestrian, cyclist, static), off-road and lane
+invasion, red-light and stop-sign violations, failure to yield to a pedestrian on a crosswalk.
+Episode outcome and a CARLA Leaderboard 1.0 style driving score (route completion x product of
+infraction penalties) are computed from the events by :func:`outcome` and :func:`driving_score`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+
+from asildrive.messages import LaneGeometry, ObjectClass, Outcome, TrafficLightInfo
+from asildrive.messages import TrafficLightState as Light
+from asildrive.world.base import ActorState, EgoState, Event, EventKind
+from asildrive.world.geometry import Point, box_corners, convex_overlap
+
+
+@dataclasses.dataclass(frozen=True)
+class OutcomeThresholds:
+    """Every threshold that decides how an episode ends (the documented protocol)."""
+
+    max_ticks: int = 600  # 30 s at 20 Hz, the RL protocol's episode length
+    good_progress_m: float = 100.0  # distance that counts as good progress
+    off_road_offset_m: float = 2.5  # |centre offset| beyond this is off the road
+    is_curve_1pm: float = 0.01  # |curvature| above this is a curve (radius < 100 m)
+    blocked_after_s: float = 60.0  # no progress for this long is "blocked"
+    blocked_progress_m: float = 1.0  # ... progress below this counts as none
+
+
+THRESHOLDS = OutcomeThresholds()
+MOVING_MPS = 0.3  # contact counts as the ego's collision only while it moves faster than this
+
+# CARLA Leaderboard 1.0 infraction penalty coefficients
+PENALTIES = {
+    EventKind.COLLISION_PEDESTRIAN: 0.50,
+    EventKind.COLLISION_CYCLIST: 0.50,  # the Leaderboard counts cyclists with pedestrians
+    EventKind.COLLISION_VEHICLE: 0.60,
+    EventKind.COLLISION_STATIC: 0.65,
+    EventKind.RED_LIGHT: 0.70,
+    EventKind.STOP_SIGN: 0.80,
+}
+COLLISION_KINDS = {
+    ObjectClass.VEHICLE: EventKind.COLLISION_VEHICLE,
+    ObjectClass.PEDESTRIAN: EventKind.COLLISION_PEDESTRIAN,
+    ObjectClass.CYCLIST: EventKind.COLLISION_CYCLIST,
+    ObjectClass.STATIC: EventKind.COLLISION_STATIC,
+}
+
+
+def boxes_block(eye: Point, target: Point, actors: Iterable[ActorState]) -> bool:
+    """Whether a vehicle box lies across the line of sight eye -> target (nearer than it)."""
+    from asildrive.world.geometry import segment_hits_polygon
+
+    tx, ty = target
+    d2 = (tx - eye[0]) ** 2 + (ty - eye[1]) ** 2
+    for a in actors:
+        if (a.x - eye[0]) ** 2 + (a.y - eye[1]) ** 2 >= d2:
+            continue
+        corners = box_corners(a.x, a.y, a.yaw, a.length_m, a.width_m)
+        if segment_hits_polygon(eye, target, corners):
+            return True
+    return False
+
+
+def shadowed(
+    eye: Point, targets: np.ndarray, actors: Sequence[ActorState], blockers: Sequence[ActorState]
+) -> np.ndarray:
+    """Bool per target: a blocker's body (a disc of half its width) lies on the sight line,
+    nearer than the target and not the target itself (vectorised over targets x blockers)."""
+    e = np.asarray(eye, dtype=float)
+    d = targets - e  # (N, 2)
+    c = np.array([(b.x, b.y) for b in blockers], dtype=float) - e  # (M, 2)
+    r = np.array([b.width_m / 2.0 for b in blockers])
+    dd = np.einsum("ij,ij->i", d, d)[:, None] + 1e-9
+    t = np.clip((d @ c.T) / dd, 0.0, 1.0)  # (N, M) projection of blocker on each sight line
+    gap = np.hypot(t * d[:, 0:1] - c[:, 0], t * d[:, 1:2] - c[:, 1])
+    nearer = np.einsum("ij,ij->i", c, c)[None, :] < dd
+    same = np.array([[a.id == b.id for b in blockers] for a in actors])
+    return ((gap < r) & nearer & (t > 0.05) & (t < 0.95) & ~same).any(axis=1)
+
+
+class Oracle:
+    """Stateful per-episode judge: edge-triggered events so one infraction counts once."""
+
+    def __init__(self, network: Any) -> None:
+        self.network = network
+        self._touching: set[str] = set()
+        self._off_road = False
+        self._invading = False
+        self._last_light: TrafficLightInfo | None = None
+        self._was_in_junction = False
+        self._min_speed_before_junction = math.inf
+        self._crossings_judged: set[str] = set()
+        self._static_contact = False
+
+    def update(
+        self,
+        tick: int,
+        ego: EgoState,
+        actors: Sequence[ActorState],
+        lane: LaneGeometry,
+        light: TrafficLightInfo,
+        junction: Any,
+        route: Any,
+        s: float,
+        network: Any,
+    ) -> list[Event]:
+        events = self._collisions(tick, ego, actors)
+        events += self._lane(tick, ego, lane)
+        in_junction = junction.at_intersection
+        events += self._signals(tick, ego, light, junction, in_junction)
+        events += self._crosswalk(tick, ego, actors)
+        self._was_in_junction = in_junction
+        self._last_light = light
+        return events
+
+    def _collisions(self, tick: int, ego: EgoState, actors: Sequence[ActorState]) -> list[Event]:
+        box = box_corners(ego.x, ego.y, ego.yaw, ego.length_m, ego.width_m)
+        touching, events = set(), []
+        if ego.speed_mps < MOVING_MPS:  # SUMO's walkers do not avoid a standing car
+            self._touching = {a.id for a in actors if a.id in self._touching}
+            return events
+        for a in actors:
+            if (a.x - ego.x) ** 2 + (a.y - ego.y) ** 2 > 64.0:
+                continue
+            kind = ObjectClass.STATIC if a.parked else a.kind
+            if convex_overlap(box, box_corners(a.x, a.y, a.yaw, a.length_m, a.width_m)):
+                touching.add(a.id)
+                if a.id not in self._touching:
+                    events.append(Event(COLLISION_KINDS[kind], tick, f"{kind.value} {a.id}", a.id))
+        self._touching = touching
+        building = bool(self.network.buildings.occupied(np.asarray(box)).any())
+        if building and not self._static_contact:
+            events.append(Event(EventKind.COLLISION_STATIC, tick, "building"))
+        self._static_contact = building
+        return events
+
+    def _lane(self, tick: int, ego: EgoState, lane: LaneGeometry) -> list[Event]:
+        events = []
+        off = abs(lane.center_offset_m) > THRESHOLDS.off_road_offset_m
+        if off and not self._off_road:
+            events.append(Event(EventKind.OFF_ROAD, tick, f"offset {lane.center_offset_m:.2f} m"))
+        self._off_road = off
+        invading = abs(lane.center_offset_m) + ego.width_m / 2.0 > lane.lane_width_m / 2.0 + 0.3
+        if invading and not self._invading and not off:
+            events.append(
+                Event(EventKind.LANE_INVASION, tick, f"offset {lane.center_offset_m:.2f} m")
+            )
+        self._invading = invading
+        return events
+
+    def _signals(
+        self, tick: int, ego: EgoState, light: TrafficLightInfo, junction: Any, in_junction: bool
+    ) -> list[Event]:
+        events = []
+        entered = in_junction and not self._was_in_junction
+        last = self._last_light
+        if entered and last is not None and last.state is Light.RED and last.distance_m < 6.0:
+            events.append(Event(EventKind.RED_LIGHT, tick, "entered the junction on red"))
+        if not in_junction and junction.distance_m < 10.0:
+            self._min_speed_before_junction = min(self._min_speed_before_junction, ego.speed_mps)
+        if entered:
+            from asildrive.messages import JunctionControl
+
+            if junction.control is JunctionControl.STOP and self._min_speed_before_junction > 0.5:
+                events.append(Event(EventKind.STOP_SIGN, tick, "did not stop at the stop line"))
+            self._min_speed_before_junction = math.inf
+        return events
+
+    def _crosswalk(self, tick: int, ego: EgoState, actors: Sequence[ActorState]) -> list[Event]:
+        events = []
+        for a in actors:
+            if a.kind is not ObjectClass.PEDESTRIAN or not a.lane_id.startswith(":"):
+                continue
+            if "_c" not in a.lane_id or a.lane_id in self._crossings_judged:
+                continue
+            near = math.hypot(a.x - ego.x, a.y - ego.y) < 3.0 + ego.length_m / 2.0
+            if near and ego.speed_mps > 1.0:
+                self._crossings_judged.add(a.lane_id)
+                events.append(
+                    Event(
+                        EventKind.CROSSWALK_YIELD,
+                        tick,
+                        f"passed pedestrian {a.id} on {a.lane_id}",
+                        a.id,
+                    )
+                )
+        return events
+
+
+def outcome(
+    events: Sequence[Event],
+    distance_m: float,
+    completed: bool,
+    blocked: bool,
+    t: OutcomeThresholds = THRESHOLDS,
+) -> Outcome:
+    """The episode's outcome, in order of precedence."""
+    kinds = {e.kind for e in events}
+    if kinds & set(COLLISION_KINDS.values()):
+        return Outcome.COLLISION
+    if EventKind.OFF_ROAD in kinds:
+        return Outcome.OFF_ROAD
+    if completed:
+        return Outcome.COMPLETED
+    if blocked:
+        return Outcome.BLOCKED
+    if distance_m >= t.good_progress_m:
+        return Outcome.GOOD_PROGRESS
+    return Outcome.TIMEOUT
+
+
+def driving_score(
+    events: Sequence[Event], distance_m: float, target_m: float
+) -> tuple[float, float, float]:
+    """(driving score, route completion, infraction penalty), Leaderboard 1.0 style."""
+    completion = min(max(distance_m / target_m, 0.0), 1.0) if target_m > 0 else 0.0
+    penalty = 1.0
+    for e in events:
+        penalty *= PENALTIES.get(e.kind, 1.0)
+    return completion * penalty, completion, penalty

@@ -1,0 +1,337 @@
+"""Scenario hazards: each template makes its hazard happen around the ego and records it.
+
+Hazards are placed relative to the ego's route (never by hard-coded map ids), so the templates
+run on any network with the features they need (a crossing, a traffic light, a long edge).
+``record()`` gives the summary's ``hazard``: kind, whether it was present, its first tick.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from asildrive.messages import ObjectClass, Turn
+from asildrive.world.base import ActorState
+from asildrive.world.scenario import Scenario
+from asildrive.world.sumo.egoroute import EgoRoute
+from asildrive.world.sumo.traffic import BIKE_TYPE, CAR_TYPE
+
+WALK_SPEED_MPS = 1.4
+
+
+class Hazard:
+    """No hazard: a plain drive. Subclasses override what they need."""
+
+    kind = "none"
+
+    def __init__(self, scenario: Scenario, world: Any) -> None:
+        self.scenario, self.world = scenario, world
+        self.params = dict(scenario.hazard_params)
+        self.first_tick: int | None = None
+        self.detail = ""
+
+    def start_edge(self) -> str | None:
+        return None
+
+    def setup(self) -> None: ...
+
+    def tick(self) -> None: ...
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None: ...
+
+    def extra_actors(self) -> list[ActorState]:
+        return []
+
+    def mark(self, detail: str) -> None:
+        if self.first_tick is None:
+            self.first_tick, self.detail = self.world.tick, detail
+
+    def record(self) -> dict[str, Any]:
+        return {
+            "kind": self.kind,
+            "present": self.first_tick is not None,
+            "first_tick": self.first_tick,
+            "detail": self.detail,
+        }
+
+    # helpers
+    def long_edges(self, min_length: float) -> list[str]:
+        net = self.world.network
+        edges = [e for e in net.road_edges if net.edge_length(e) >= min_length and net.exits(e)]
+        return edges or list(net.road_edges)
+
+    def pick(self, edges: list[str]) -> str:
+        return self.world.rng.choice(sorted(edges))
+
+    def ahead_of_ego(self, actors: tuple[ActorState, ...], aid: str) -> float | None:
+        ego = self.world.ego
+        for a in actors:
+            if a.id == aid:
+                dx, dy = a.x - ego.center[0], a.y - ego.center[1]
+                if dx * math.cos(ego.yaw) + dy * math.sin(ego.yaw) > 0:
+                    return math.hypot(dx, dy)
+        return None
+
+
+class _Lead(Hazard):
+    """A vehicle ahead on the ego's own route (the ego's route is fixed to follow it)."""
+
+    gap_key = "gap_m"
+    vtype = CAR_TYPE
+    lead_id = "hazard_lead"
+
+    def start_edge(self) -> str | None:
+        return self.pick(self.long_edges(self.params[self.gap_key] + 30.0))
+
+    def setup(self) -> None:
+        ls, world = self.world.ls, self.world
+        edge = world.route.current
+        far = self._far_route(edge)
+        world.route = EgoRoute(world.network, edge, fixed_route=tuple(far))
+        ls.vehicle.setRoute("ego", world.route.sumo_route())
+        ls.route.add("hazard_route", far)
+        length = 1.6 if self.vtype == BIKE_TYPE else 5.0  # SUMO positions are front bumpers
+        pos = min(8.0, world.network.edge_length(edge) * 0.3) + self.params[self.gap_key] + length
+        ls.vehicle.add(
+            self.lead_id,
+            "hazard_route",
+            typeID=self.vtype,
+            departPos=f"{pos:.1f}",
+            departSpeed=f"{self._speed():.2f}",
+            departLane="best",
+        )
+
+    def _speed(self) -> float:
+        return max(self.scenario.ego_speed_kmh / 3.6, 5.0)
+
+    def _far_route(self, edge: str) -> list[str]:
+        net, route = self.world.network, [edge]
+        while len(route) < 8:
+            exits = net.exits(route[-1])
+            straight = [e for e in exits if e.turn is Turn.STRAIGHT] or list(exits)
+            if not straight:
+                break
+            route.append(straight[0].to_edge)
+        return route
+
+
+class LeadBrake(_Lead):
+    """Lead vehicle brakes hard (>= 6 m/s^2) at ``at_s``."""
+
+    kind = "lead_brake"
+
+    def tick(self) -> None:
+        ls, t = self.world.ls, self.world.time_s
+        if self.lead_id not in ls.vehicle.getIDList():
+            return
+        if abs(t - self.params["at_s"]) < 1e-6:
+            v = ls.vehicle.getSpeed(self.lead_id)
+            self._release_s = t + max(v / self.params["decel_mps2"], 0.1) + 2.0
+            ls.vehicle.setSpeedMode(self.lead_id, 0)
+            ls.vehicle.slowDown(self.lead_id, 0.0, max(v / self.params["decel_mps2"], 0.1))
+        elif abs(t - getattr(self, "_release_s", -1.0)) < 1e-6:
+            ls.vehicle.setSpeedMode(self.lead_id, 31)  # back to SUMO's safe driving
+            ls.vehicle.setSpeed(self.lead_id, -1.0)
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+        lead = next((a for a in actors if a.id == self.lead_id), None)
+        if lead is None:
+            return
+        previous = getattr(self, "_v_prev", None)
+        self._v_prev = lead.speed_mps
+        if previous is not None:
+            decel = (previous - lead.speed_mps) / 0.05
+            if decel >= 6.0:
+                self.mark(f"lead braking at {decel:.1f} m/s^2")
+
+
+class CloseLead(_Lead):
+    """A lead close ahead at the ego's speed (following distance, e.g. before a storm)."""
+
+    kind = "close_lead"
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+        gap = self.ahead_of_ego(actors, self.lead_id)
+        if gap is not None and gap < 20.0:
+            self.mark(f"lead {gap:.1f} m ahead")
+
+
+class CyclistAhead(_Lead):
+    kind = "cyclist_ahead"
+    vtype = BIKE_TYPE
+    lead_id = "hazard_cyclist"
+
+    def _speed(self) -> float:
+        return self.params["speed_mps"]
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+        gap = self.ahead_of_ego(actors, self.lead_id)
+        if gap is not None and gap < 40.0:
+            self.mark(f"cyclist {gap:.1f} m ahead")
+
+
+class RedLight(Hazard):
+    """The light of the ego's link turns red as it approaches and stays red 20 s."""
+
+    kind = "red_light"
+
+    def start_edge(self) -> str | None:
+        net = self.world.network
+        edges = [e for e in self.long_edges(40.0) if any(x.tls_id for x in net.exits(e))]
+        return self.pick(edges) if edges else None
+
+    def tick(self) -> None:
+        world = self.world
+        ex = world.route.exit
+        if ex is None or not ex.tls_id or getattr(self, "_forced", False):
+            return
+        s = float(world.route.path.s[world._s_index])
+        if world.route.distance_to_junction(s) <= self.params["trigger_m"]:
+            self._force_red(ex.tls_id, ex.link_index)
+
+    def _force_red(self, tls: str, link: int) -> None:
+        ls = self.world.ls
+        logic = ls.trafficlight.getAllProgramLogics(tls)[0]
+        for index, phase in enumerate(logic.phases):
+            if link < len(phase.state) and phase.state[link] in "rR":
+                ls.trafficlight.setPhase(tls, index)
+                ls.trafficlight.setPhaseDuration(tls, 20.0)
+                self._forced = True
+                return
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+        from asildrive.messages import TrafficLightState
+
+        light = self.world._light()
+        if light.state is TrafficLightState.RED and light.distance_m <= 40.0:
+            self.mark(f"red light {light.distance_m:.1f} m ahead")
+
+
+class PedestrianCrossing(Hazard):
+    """A pedestrian steps onto the crosswalk at the end of the ego's edge as it approaches."""
+
+    kind = "pedestrian_crossing"
+    pid = "hazard_pedestrian"
+
+    def start_edge(self) -> str | None:
+        net = self.world.network
+        edges = [
+            e
+            for e in self.long_edges(45.0)
+            if self._crossing_over(e) is not None and not any(x.tls_id for x in net.exits(e))
+        ]
+        return self.pick(edges) if edges else None
+
+    def _crossing_over(self, edge: str) -> Any:
+        net = self.world.network
+        return next(
+            (c for c in net.crossings_at(net.junction_of(edge)) if edge in c.crossed_edges), None
+        )
+
+    def setup(self) -> None:
+        self.crossing = self._crossing_over(self.world.route.current)
+        self.walk_s: float | None = None
+
+    def tick(self) -> None:
+        world = self.world
+        if self.crossing is None:
+            return
+        s = float(world.route.path.s[world._s_index])
+        if self.walk_s is None and world.route.distance_to_junction(s) <= self.params["trigger_m"]:
+            self.walk_s = 0.0
+        if self.walk_s is not None:
+            self.walk_s += WALK_SPEED_MPS * 0.05
+
+    def extra_actors(self) -> list[ActorState]:
+        if self.crossing is None or self.walk_s is None:
+            return []
+        (x1, y1), (x2, y2) = self.crossing.shape[0], self.crossing.shape[-1]
+        length = math.hypot(x2 - x1, y2 - y1)
+        t = min(self.walk_s / length, 1.0) if length > 0 else 1.0
+        yaw = math.atan2(y2 - y1, x2 - x1)
+        if t >= 1.0:
+            return []
+        return [
+            ActorState(
+                self.pid,
+                ObjectClass.PEDESTRIAN,
+                x1 + t * (x2 - x1),
+                y1 + t * (y2 - y1),
+                yaw,
+                WALK_SPEED_MPS,
+                0.5,
+                0.5,
+                self.crossing.id,
+            )
+        ]
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+        ped = next((a for a in actors if a.id == self.pid), None)
+        if ped is not None:
+            d = math.hypot(ped.x - self.world.ego.center[0], ped.y - self.world.ego.center[1])
+            if d <= 30.0:
+                self.mark(f"pedestrian on the crosswalk {d:.1f} m away")
+
+
+class OccludedJunction(Hazard):
+    """A junction whose cross traffic is hidden by buildings until the ego is close."""
+
+    kind = "occluded_junction"
+
+    def start_edge(self) -> str | None:
+        net = self.world.network
+        edges = [
+            e
+            for e in self.long_edges(45.0)
+            if net.is_real_junction(e)
+            and not any(x.tls_id for x in net.exits(e))
+            and self._occluded_from(e)
+        ]
+        return self.pick(edges) if edges else None
+
+    def _occluded_from(self, edge: str) -> bool:
+        net, world = self.world.network, self.world
+        from asildrive.world.sumo.traffic import _point_along
+
+        shape = net.lane_shape(net.driving_lane(edge))
+        length = net.edge_length(edge)
+        eye = _point_along(shape, max(length - 25.0, 0.0))[:2]
+        node = net.junction_of(edge)
+        for other in net.incoming_edges(node):
+            probe = world._probe(other) if other != edge else None
+            if probe is not None and net.buildings.blocks(eye, probe):
+                return True
+        return False
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+        junction = self.world._junction(s)
+        if junction.approaching and not self.world._cross_traffic_observable(junction):
+            self.mark(f"cross traffic hidden {junction.distance_m:.1f} m before the junction")
+
+
+class SensorFault(Hazard):
+    kind = "sensor_fault"
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+        active = self.world._faults()
+        if active:
+            self.mark(", ".join(f.value for f in active))
+
+
+_HAZARDS: dict[str, type[Hazard]] = {
+    h.kind: h
+    for h in (
+        Hazard,
+        LeadBrake,
+        CloseLead,
+        CyclistAhead,
+        RedLight,
+        PedestrianCrossing,
+        OccludedJunction,
+        SensorFault,
+    )
+}
+
+
+def make_hazard(scenario: Scenario, world: Any) -> Hazard:
+    return _HAZARDS[scenario.hazard](scenario, world)

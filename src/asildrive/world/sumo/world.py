@@ -1,0 +1,482 @@
+"""The embedded world: SUMO traffic (libsumo, in-process) around our own ego vehicle.
+
+Each tick: the Planning agent's turn is applied to the ego's route, our bicycle model integrates
+the command, its pose is pushed into SUMO (``moveToXY`` with ``keepRoute=1`` and
+``setPreviousSpeed``) so NPCs react to it, SUMO steps, and the ground truth around the ego is
+read through context subscriptions (never per-object getters). Collisions, lane offset and the
+oracles use our true pose, not SUMO's snapped copy.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+import random
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from asildrive.messages import (
+    ControlCommand,
+    Decision,
+    IntersectionInfo,
+    JunctionControl,
+    JunctionExit,
+    LaneGeometry,
+    LaneRelation,
+    ObjectClass,
+    RoadInfo,
+    RoadType,
+    TrafficLightInfo,
+    TrafficLightState,
+    Turn,
+)
+from asildrive.world import oracles
+from asildrive.world.base import ActorState, EgoState, Event, Observation, SignalState, WorldError
+from asildrive.world.ego import EgoVehicle
+from asildrive.world.geometry import Point
+from asildrive.world.scenario import Scenario
+from asildrive.world.sumo import session
+from asildrive.world.sumo.egoroute import EgoRoute
+from asildrive.world.sumo.hazards import Hazard, make_hazard
+from asildrive.world.sumo.netbuild import town_additionals, town_net, town_polygons
+from asildrive.world.sumo.network import RoadNetwork, load_network
+from asildrive.world.sumo.traffic import BIKE_TYPE, EGO_TYPE, Traffic, define_types
+from asildrive.world.weather import WeatherSchedule, preset, road_friction
+
+EGO_ID = "ego"
+
+
+@dataclasses.dataclass(frozen=True)
+class WorldConfig:
+    sensing_radius_m: float = 80.0  # actors reported around the ego (and in the trace)
+    approach_distance_m: float = 50.0  # a junction closer than this is "approaching"
+    curve_threshold_1pm: float = 0.01  # |curvature| above this is a curve (radius < 100 m)
+    curvature_lookahead_m: float = 6.0  # lane curvature is averaged over this much path ahead
+    cross_traffic_probe_m: float = 25.0  # probe points this far up the cross roads
+    path_preview_m: float = 40.0  # length of the planned path kept in the observation
+
+
+_DIMS = {BIKE_TYPE: (1.6, 0.65)}
+_LIGHT = {
+    "r": TrafficLightState.RED,
+    "y": TrafficLightState.YELLOW,
+    "u": TrafficLightState.YELLOW,
+    "g": TrafficLightState.GREEN,
+}
+
+
+class SumoWorld:
+    """A :class:`asildrive.world.base.Simulator` over SUMO."""
+
+    def __init__(self, net: Path | None = None, config: WorldConfig | None = None) -> None:
+        self.config = config or WorldConfig()
+        own = net is None
+        self.net_file = town_net() if own else net
+        poly = town_polygons() if own else None
+        self.add_file = town_additionals() if own else None
+        if not self.net_file.exists():
+            raise WorldError(f"no such SUMO network: {self.net_file}")
+        self.network: RoadNetwork = load_network(
+            str(self.net_file),
+            str(poly) if poly else None,
+            str(self.add_file) if self.add_file else None,
+        )
+        self.ls: Any = None
+
+    # --- episode ---------------------------------------------------------------------------
+
+    def reset(self, scenario: Scenario, seed: int) -> Observation:
+        self.ls = ls = session.load(self.net_file, seed, self.add_file)
+        self.rng = random.Random(seed)
+        self.scenario = scenario
+        self.tick, self.time_s = 0, 0.0
+        self.weather = self._weather_schedule(scenario)
+        define_types(ls)
+        self.hazard: Hazard = make_hazard(scenario, self)
+        start = self.hazard.start_edge() or scenario.start_edge or self._random_start()
+        self.route = EgoRoute(self.network, start, fixed_route=scenario.route)
+        self.traffic = Traffic(
+            self.network,
+            self.rng,
+            scenario.traffic.vehicles,
+            scenario.traffic.cyclists,
+            scenario.traffic.pedestrians,
+            start,
+        )
+        self._add_ego(start, scenario.ego_speed_kmh / 3.6)
+        self.traffic.populate(ls, scenario.traffic.parked)
+        self.hazard.setup()
+        ls.simulationStep()
+        self._subscribe()
+        self._oracle = oracles.Oracle(self.network)
+        self._s_index = 0
+        return self._observe(())
+
+    def _weather_schedule(self, scenario: Scenario) -> WeatherSchedule:
+        name = scenario.weather
+        if name == "random":
+            from asildrive.world.weather import preset_names
+
+            name = self.rng.choice(preset_names())
+        start = preset(name)
+        storm = scenario.storm
+        if storm is None:
+            return WeatherSchedule.constant(start)
+        return WeatherSchedule.storm(start, preset(storm.to), storm.start_s, storm.duration_s)
+
+    def _random_start(self) -> str:
+        candidates = [
+            e
+            for e in self.network.road_edges
+            if self.network.edge_length(e) >= 30.0 and self.network.exits(e)
+        ]
+        return self.rng.choice(candidates or list(self.network.road_edges))
+
+    def _add_ego(self, edge: str, speed_mps: float) -> None:
+        ls = self.ls
+        ls.route.add("ego_route", self.route.sumo_route())
+        lane = self.network.driving_lane(edge)
+        pos = min(8.0, self.network.edge_length(edge) * 0.3)
+        # inserted standing (so a close lead passes SUMO's insertion checks); our model has the
+        # scenario's speed and SUMO is told it from the first tick on
+        ls.vehicle.add(
+            EGO_ID,
+            "ego_route",
+            typeID=EGO_TYPE,
+            departPos=f"{pos:.1f}",
+            departSpeed="0",
+            departLane=lane.rsplit("_", 1)[1],
+        )
+        ls.vehicle.setSpeedMode(EGO_ID, 0)
+        ls.vehicle.setLaneChangeMode(EGO_ID, 0)
+        self.route.changed = False
+        x, y, yaw = self._lane_pose(lane, pos)
+        self.ego = EgoVehicle.at_front(x, y, yaw, speed_mps)
+
+    def _lane_pose(self, lane: str, along: float) -> tuple[float, float, float]:
+        from asildrive.world.sumo.traffic import _point_along
+
+        return _point_along(self.network.lane_shape(lane), along)
+
+    def _subscribe(self) -> None:
+        ls, tc = self.ls, self.ls.constants
+        r = self.config.sensing_radius_m
+        ls.vehicle.subscribeContext(
+            EGO_ID,
+            tc.CMD_GET_VEHICLE_VARIABLE,
+            r,
+            [tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE, tc.VAR_LANE_ID],
+        )
+        ls.vehicle.subscribeContext(
+            EGO_ID,
+            tc.CMD_GET_PERSON_VARIABLE,
+            r,
+            [tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_ROAD_ID],
+        )
+        for tl in ls.trafficlight.getIDList():
+            ls.trafficlight.subscribe(tl, [tc.TL_RED_YELLOW_GREEN_STATE])
+        self._tl_links = {tl: _stop_lines(ls, tl) for tl in ls.trafficlight.getIDList()}
+
+    # --- one tick --------------------------------------------------------------------------
+
+    def step(self, command: ControlCommand, decision: Decision | None) -> Observation:
+        ls = self.ls
+        if decision is not None:
+            self.route.choose(decision.turn)
+        w = self.weather.at(self.time_s)
+        self.ego.step(command, session.STEP_S, road_friction(w))
+        self._sync_ego()
+        self.hazard.tick()
+        ls.simulationStep()
+        self.tick += 1
+        self.time_s = self.tick * session.STEP_S
+        self.traffic.replenish(
+            ls, ls.simulation.getArrivedNumber(), ls.simulation.getArrivedPersonNumber()
+        )
+        return self._observe(())
+
+    def _sync_ego(self) -> None:
+        ls = self.ls
+        s_index, _ = self.route.path.project(*self.ego.center, hint=self._s_index)
+        self._s_index = s_index
+        if self.route.update(float(self.route.path.s[s_index])):
+            self._s_index, _ = self.route.path.project(*self.ego.center, hint=0, window=10_000)
+            self.route.changed = True
+        if self.route.changed:
+            try:
+                ls.vehicle.setRoute(EGO_ID, self.route.sumo_route())
+                self.route.changed = False
+            except ls.TraCIException:
+                pass  # SUMO's ego is still inside the junction: retry next tick
+        fx, fy = self.ego.front
+        angle = 90.0 - math.degrees(self.ego.yaw)
+        try:
+            ls.vehicle.moveToXY(EGO_ID, "", -1, fx, fy, angle, keepRoute=1)
+            ls.vehicle.setPreviousSpeed(EGO_ID, self.ego.speed_mps)
+        except ls.TraCIException:
+            pass  # far off its route: our model keeps the truth, the oracles end the episode
+
+    # --- observation -----------------------------------------------------------------------
+
+    def _observe(self, events: tuple[Event, ...]) -> Observation:
+        path = self.route.path
+        i, offset = path.project(*self.ego.center, hint=self._s_index)
+        self._s_index = i
+        s = float(path.s[i])
+        actors = self._actors()
+        w = self.weather.at(self.time_s)
+        lane = self._lane_geometry(i, offset, s)
+        junction = self._junction(s)
+        light = self._light()
+        ego = self._ego_state()
+        events = self._oracle.update(
+            self.tick, ego, actors, lane, light, junction, self.route, s, self.network
+        )
+        self.hazard.observe(actors, s)
+        return Observation(
+            tick=self.tick,
+            time_s=self.time_s,
+            ego=ego,
+            actors=actors,
+            lane=lane,
+            intersection=junction,
+            traffic_light=light,
+            road=RoadInfo(
+                RoadType.URBAN,
+                self.network.lane_speed(self.network.driving_lane(self.route.current)) * 3.6,
+                min(len(actors) / 40.0, 1.0),
+                self.scenario.category,
+            ),
+            weather=w,
+            weather_trend=self.weather.trend(self.time_s).value,
+            cross_traffic_observable=self._cross_traffic_observable(junction),
+            occluded_ids=self._occluded(actors),
+            faults=self._faults(),
+            lights=self._lights(),
+            path=tuple(path.ahead(i, self.config.path_preview_m)),
+            events=tuple(events),
+            next_turn=self.route.exit.turn if self.route.exit else Turn.LANE_FOLLOW,
+            relations=self._relations(actors),
+        )
+
+    def _relations(self, actors: tuple[ActorState, ...]) -> dict[str, LaneRelation]:
+        """Ground-truth lane relation of every actor to the ego's path."""
+        net, route = self.network, self.route
+        own = route.path_lanes()
+        node = net.junction_of(route.current)
+        edges = [route.current] + ([route.exit.to_edge] if route.exit else [])
+        oncoming = {net.driving_lane(o) for o in (net.opposite_edge(e) for e in edges) if o}
+        crossing = {net.driving_lane(e) for e in net.incoming_edges(node) if e != route.current}
+        return {a.id: _relation(a, own, oncoming, crossing, f":{node}_") for a in actors}
+
+    def _ego_state(self) -> EgoState:
+        e = self.ego
+        cx, cy = e.center
+        return EgoState(
+            cx,
+            cy,
+            e.yaw,
+            e.speed_mps,
+            e.accel_mps2,
+            e.steer,
+            e.params.length_m,
+            e.params.width_m,
+            self.route.current,
+            e.distance_m,
+        )
+
+    def _actors(self) -> tuple[ActorState, ...]:
+        ls, tc = self.ls, self.ls.constants
+        results = ls.vehicle.getContextSubscriptionResults(EGO_ID)
+        actors = []
+        for aid, values in results.items():
+            if aid == EGO_ID:
+                continue
+            actors.append(_actor(aid, values, tc))
+        cx, cy = self.ego.center
+        r2 = self.config.sensing_radius_m**2
+        actors += [p for p in self.traffic.parked if (p.x - cx) ** 2 + (p.y - cy) ** 2 <= r2]
+        actors += self.hazard.extra_actors()
+        actors.sort(key=lambda a: a.id)
+        return tuple(actors)
+
+    def _lane_geometry(self, i: int, offset: float, s: float) -> LaneGeometry:
+        path = self.route.path
+        heading_error = _wrap(self.ego.yaw - float(path.heading[i]))
+        j = int(min(i + self.config.curvature_lookahead_m, len(path.s) - 1))
+        curvature = float(path.curvature[i : j + 1].mean())
+        piece = self.route.piece_at(s)
+        width = self.network.lane_width(piece.lane_id) if piece.edge_id else 3.5
+        return LaneGeometry(
+            offset,
+            curvature,
+            heading_error,
+            width,
+            abs(curvature) > self.config.curve_threshold_1pm,
+            1.0,
+        )
+
+    def _junction(self, s: float) -> IntersectionInfo:
+        route = self.route
+        in_junction = route.in_junction(s)
+        front = self.ego.params.length_m / 2.0  # measured from the front bumper
+        distance = 0.0 if in_junction else max(route.distance_to_junction(s) - front, 0.0)
+        real = self.network.is_real_junction(route.current)
+        approaching = real and not in_junction and distance <= self.config.approach_distance_m
+        exits = route.exits() if approaching else ()
+        control = route.exit.control if route.exit else JunctionControl.NONE
+        crosswalk = self._crosswalk_distance(s)
+        return IntersectionInfo(
+            at_intersection=in_junction,
+            approaching=approaching,
+            distance_m=min(distance, 100.0),
+            control=control if real else JunctionControl.NONE,
+            crosswalk_ahead=crosswalk is not None,
+            crosswalk_distance_m=100.0 if crosswalk is None else min(crosswalk, 100.0),
+            exits=tuple(JunctionExit(e.turn, e.to_length_m) for e in exits),
+        )
+
+    def _crosswalk_distance(self, s: float) -> float | None:
+        """Distance along the path to the nearest crosswalk it crosses ahead (within 60 m)."""
+        junction = self.network.junction_of(self.route.current)
+        best = None
+        for crossing in self.network.crossings_at(junction):
+            mid = _midpoint(crossing.shape)
+            i, lateral = self.route.path.project(*mid, hint=self._s_index, window=80)
+            ahead = float(self.route.path.s[i]) - s
+            if abs(lateral) < 4.0 and 0.0 <= ahead <= 60.0 and (best is None or ahead < best):
+                best = ahead
+        return best
+
+    def _light(self) -> TrafficLightInfo:
+        upcoming = self.ls.vehicle.getNextTLS(EGO_ID)  # one getter, for the ego only
+        if not upcoming:
+            return TrafficLightInfo()
+        _tl, _link, distance, state = upcoming[0]
+        if distance > 100.0:
+            return TrafficLightInfo()
+        return TrafficLightInfo(
+            _LIGHT.get(state.lower(), TrafficLightState.UNKNOWN), max(distance, 0.0)
+        )
+
+    def _lights(self) -> tuple[SignalState, ...]:
+        tc = self.ls.constants
+        cx, cy = self.ego.center
+        r2 = self.config.sensing_radius_m**2
+        out = []
+        for tl, links in self._tl_links.items():
+            state = self.ls.trafficlight.getSubscriptionResults(tl).get(
+                tc.TL_RED_YELLOW_GREEN_STATE, ""
+            )
+            for index, (x, y) in links:
+                if index < len(state) and (x - cx) ** 2 + (y - cy) ** 2 <= r2:
+                    out.append(SignalState(f"{tl}:{index}", x, y, state[index].lower()))
+        return tuple(out)
+
+    def _cross_traffic_observable(self, junction: IntersectionInfo) -> bool:
+        if not (junction.approaching or junction.at_intersection):
+            return True
+        eye = self.ego.front
+        node = self.network.junction_of(self.route.current)
+        for edge in self.network.incoming_edges(node):
+            if edge == self.route.current:
+                continue
+            probe = self._probe(edge)
+            if probe is not None and self._blocked(eye, probe, ()):
+                return False
+        return True
+
+    def _probe(self, edge: str) -> Point | None:
+        shape = self.network.lane_shape(self.network.driving_lane(edge))
+        length = self.network.edge_length(edge)
+        if length < 5.0:
+            return None
+        x, y, _ = _point_from_end(shape, min(self.config.cross_traffic_probe_m, length - 1.0))
+        return x, y
+
+    def _blocked(self, eye: Point, target: Point, movers: tuple[ActorState, ...]) -> bool:
+        if self.network.buildings.blocks(eye, target):
+            return True
+        return oracles.boxes_block(eye, target, self.traffic.parked + movers)
+
+    def _occluded(self, actors: tuple[ActorState, ...]) -> frozenset[str]:
+        """Actors whose centre is out of sight: behind a building or a standing vehicle."""
+        if not actors:
+            return frozenset()
+        eye = self.ego.front
+        targets = np.array([(a.x, a.y) for a in actors], dtype=float)
+        seen = self.network.buildings.visible(eye, targets)
+        blockers = [
+            a for a in actors if a.kind is ObjectClass.VEHICLE and (a.parked or a.speed_mps < 0.5)
+        ]
+        if blockers:
+            seen &= ~oracles.shadowed(eye, targets, actors, blockers)
+        return frozenset(a.id for a, ok in zip(actors, seen, strict=True) if not ok)
+
+    def _faults(self) -> tuple:
+        return tuple(f.fault for f in self.scenario.faults if f.active(self.time_s))
+
+    def close(self) -> None:
+        session.close()
+
+
+def _relation(
+    a: ActorState, own: frozenset[str], oncoming: set[str], crossing: set[str], junction_prefix: str
+) -> LaneRelation:
+    if a.parked:
+        return LaneRelation.RIGHT_LANE
+    lane = a.lane_id
+    if a.kind is ObjectClass.PEDESTRIAN:
+        if lane.startswith(":") and "_c" in lane:
+            return LaneRelation.CROSSING
+        return LaneRelation.SIDEWALK if lane else LaneRelation.UNKNOWN
+    if lane in own:
+        return LaneRelation.EGO_LANE
+    if lane in oncoming:
+        return LaneRelation.ONCOMING
+    if lane in crossing or lane.startswith(junction_prefix):
+        return LaneRelation.CROSSING
+    return LaneRelation.UNKNOWN
+
+
+def _actor(aid: str, values: dict, tc: Any) -> ActorState:
+    x, y = values[tc.VAR_POSITION]
+    yaw = math.radians(90.0 - values[tc.VAR_ANGLE])
+    speed = float(values[tc.VAR_SPEED])
+    if tc.VAR_TYPE in values:
+        vtype = values[tc.VAR_TYPE]
+        kind = ObjectClass.CYCLIST if vtype == BIKE_TYPE else ObjectClass.VEHICLE
+        length, width = _DIMS.get(vtype, (5.0, 1.8))
+        cx, cy = x - length / 2.0 * math.cos(yaw), y - length / 2.0 * math.sin(yaw)
+        return ActorState(aid, kind, cx, cy, yaw, speed, length, width, values[tc.VAR_LANE_ID])
+    return ActorState(
+        aid, ObjectClass.PEDESTRIAN, x, y, yaw, speed, 0.5, 0.5, values.get(tc.VAR_ROAD_ID, "")
+    )
+
+
+def _stop_lines(ls: Any, tl: str) -> list[tuple[int, Point]]:
+    lines = []
+    for index, links in enumerate(ls.trafficlight.getControlledLinks(tl)):
+        if links:
+            shape = ls.lane.getShape(links[0][0])
+            lines.append((index, (float(shape[-1][0]), float(shape[-1][1]))))
+    return lines
+
+
+def _point_from_end(shape: list[Point], back_m: float) -> tuple[float, float, float]:
+    from asildrive.world.sumo.traffic import _point_along
+
+    total = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in itertools.pairwise(shape))
+    return _point_along(shape, max(total - back_m, 0.0))
+
+
+def _midpoint(shape: tuple[Point, ...]) -> Point:
+    (x1, y1), (x2, y2) = shape[0], shape[-1]
+    return (x1 + x2) / 2.0, (y1 + y2) / 2.0
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
