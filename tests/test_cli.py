@@ -137,3 +137,98 @@ def test_decide_bad_state_file(tmp_path: Path) -> None:
     path.write_text("not: [valid\n")
     result = _run("decide", str(path))
     assert result.exit_code == 2 and "malformed YAML" in result.output
+
+
+# --- the world commands (SUMO in-process, one simulation per worker) ---------------------------
+
+
+def test_scenarios_lists_the_templates() -> None:
+    result = _run("scenarios")
+    assert result.exit_code == 0
+    for name in ("random", "heavy_rain", "pedestrian_crosswalk", "sensor_dropout"):
+        assert name in result.output
+
+
+def test_run_writes_trace_and_summary(tmp_path: Path) -> None:
+    result = _run(
+        "run",
+        "--scenario",
+        "heavy_rain",
+        "--seed",
+        "2",
+        "--steps",
+        "60",
+        "--out",
+        str(tmp_path),
+        "--json",
+    )
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.output)
+    for key in (
+        "outcome",
+        "collisions",
+        "red_light_violations",
+        "crosswalk_yield_failures",
+        "rule_triggers",
+        "safe_states",
+        "driving_score",
+        "hazard",
+    ):
+        assert key in summary
+    assert summary["steps"] == 60 and summary["collisions"]["total"] == 0
+    lines = (tmp_path / "trace.jsonl").read_text().splitlines()
+    assert len(lines) == 60
+    tick = json.loads(lines[-1])
+    assert {"perception", "decision", "command", "ego", "actors", "lights", "path"} <= set(tick)
+    assert len(tick["decision"]["recommendations"]) == 4
+
+
+def test_run_campaign_and_rule_coverage(tmp_path: Path) -> None:
+    result = _run(
+        "run",
+        "--scenario",
+        "random",
+        "--seed",
+        "3",
+        "--episodes",
+        "2",
+        "--steps",
+        "40",
+        "--out",
+        str(tmp_path / "camp"),
+    )
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "camp" / "campaign.json").exists()
+    assert len(list((tmp_path / "camp").glob("ep*/summary.json"))) == 2
+    result = _run("rules", "coverage", str(tmp_path / "camp"), "--json")
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output)
+    assert report["episodes"] == 2 and report["rules"] >= 100
+    assert all("reason" in r for r in report["per_rule"] if r["count"] == 0)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("run", "--scenario", "nope"), "unknown scenario 'nope' (choose from: random"),
+        (("run", "--weather", "Foggy"), "unknown --weather preset 'Foggy' (choose from: Clear"),
+        (("run", "--strategy", "warp"), "unknown strategy 'warp' (choose from: base)"),
+        (("run", "--net", "/nonexistent/x.net.xml"), "no such SUMO network"),
+        (("rules", "coverage", "/nonexistent/run"), "no such run folder"),
+        (
+            ("world", "import", "--opendrive", "/nonexistent/t.xodr", "--out", "/tmp/x.net.xml"),
+            "no such OpenDRIVE file",
+        ),
+    ],
+)
+def test_world_user_mistakes(tmp_path: Path, args: tuple[str, ...], message: str) -> None:
+    extra = ("--out", str(tmp_path / "o")) if args[0] == "run" else ()
+    result = _run(*args, *extra)
+    assert result.exit_code == 2 and message in result.output, result.output
+
+
+def test_run_bad_scenario_file(tmp_path: Path) -> None:
+    path = tmp_path / "s.yaml"
+    path.write_text("name: x\nhazard: {kind: meteor}\n")
+    result = _run("run", "--scenario", str(path), "--out", str(tmp_path / "o"))
+    assert result.exit_code == 2 and "unknown hazard 'meteor' (choose from: none" in result.output

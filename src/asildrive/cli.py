@@ -16,7 +16,7 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.table import Table
+from rich.table import Column, Table
 
 app = typer.Typer(
     add_completion=False,
@@ -26,8 +26,10 @@ app = typer.Typer(
 )
 rules_app = typer.Typer(no_args_is_help=True, help="The common-sense rule base.")
 bench_app = typer.Typer(no_args_is_help=True, help="Benchmarks that print figures.")
+world_app = typer.Typer(no_args_is_help=True, help="World maps: import a CARLA OpenDRIVE town.")
 app.add_typer(rules_app, name="rules")
 app.add_typer(bench_app, name="bench")
+app.add_typer(world_app, name="world")
 
 out = Console(highlight=False)
 err = Console(stderr=True, highlight=False)
@@ -42,10 +44,11 @@ def user_errors() -> Iterator[None]:
     """Turn known input mistakes into one line on stderr and exit code 2."""
     from asildrive.control.strategy import UnknownStrategyError
     from asildrive.serialization import DataError
+    from asildrive.world.base import WorldError
 
     try:
         yield
-    except (UserError, DataError, UnknownStrategyError, FileNotFoundError) as exc:
+    except (UserError, DataError, UnknownStrategyError, WorldError, FileNotFoundError) as exc:
         err.print(f"error: {exc}", markup=False, soft_wrap=True)
         raise typer.Exit(2) from None
 
@@ -208,6 +211,123 @@ def decide(
         )
         return
     explain(decision, command, out)
+
+
+# --------------------------------------------------------------------------------- world
+
+
+@app.command("scenarios")
+def scenarios() -> None:
+    """List the scenarios: random and the named templates."""
+    from asildrive.world.scenario import load_scenario, scenario_names
+
+    table = Table("weather", "hazard", "description")
+    table.columns.insert(0, Column("scenario", no_wrap=True))
+    for name in scenario_names():
+        sc = load_scenario(name, 0)
+        table.add_row(
+            name,
+            "drawn from the seed" if name == "random" else sc.weather,
+            sc.hazard,
+            sc.description,
+        )
+    out.print(table)
+
+
+@app.command("run")
+def run(
+    out_dir: Annotated[
+        Path, typer.Option("--out", help="Folder for trace.jsonl and summary.json.")
+    ],
+    scenario: Annotated[str, typer.Option(help="random, a template name, or a .yaml file.")] = (
+        "random"
+    ),
+    seed: Annotated[int, typer.Option(help="Seed of the episode (first of a campaign).")] = 0,
+    weather: Annotated[str | None, typer.Option(help="Override the weather preset.")] = None,
+    strategy: Annotated[str, typer.Option(help="Control strategy.")] = "base",
+    steps: Annotated[int | None, typer.Option(min=1, help="Ticks (default: the scenario's).")] = (
+        None
+    ),
+    net: Annotated[Path | None, typer.Option(help="Another SUMO network (.net.xml).")] = None,
+    episodes: Annotated[int, typer.Option(min=1, help="Run K seeds in a row.")] = 1,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+) -> None:
+    """Drive closed-loop episodes in the embedded SUMO world."""
+    from asildrive.evaluation.campaign import run_campaign
+
+    with user_errors():
+        result = run_campaign(
+            out_dir,
+            scenario,
+            seed,
+            episodes,
+            weather=weather,
+            strategy=strategy,
+            steps=steps,
+            net=net,
+            progress=not as_json,
+        )
+    if as_json:
+        data = result.summaries[0] if episodes == 1 else result.aggregate
+        out.print_json(json.dumps(data))
+        return
+    result.print_table(out)
+
+
+@world_app.command("import")
+def world_import(
+    opendrive: Annotated[Path, typer.Option(help="A CARLA OpenDRIVE town (.xodr).")],
+    out_net: Annotated[Path, typer.Option("--out", help="The SUMO network to write.")],
+) -> None:
+    """Convert an OpenDRIVE town into a SUMO network (sidewalks, crossings, signals guessed)."""
+    from asildrive.world.sumo.netbuild import import_opendrive
+
+    with user_errors():
+        path = import_opendrive(opendrive, out_net)
+    out.print(f"wrote {path}")
+
+
+@rules_app.command("coverage")
+def rules_coverage(
+    run_dirs: Annotated[list[Path], typer.Argument(help="Run or campaign folders.")],
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Which rules fired how often across runs, and why the rest did not."""
+    from asildrive.evaluation.coverage import rule_coverage
+
+    with user_errors():
+        report = rule_coverage(run_dirs)
+    if as_json:
+        out.print_json(json.dumps(report))
+        return
+    out.print(
+        f"{report['fired']} of {report['rules']} rules fired "
+        f"({report['coverage']:.0%}) across {report['episodes']} episode(s)"
+    )
+    table = Table("rule", "category", "fired", "reason if never")
+    for row in report["per_rule"]:
+        table.add_row(str(row["id"]), row["category"], str(row["count"]), row.get("reason", ""))
+    out.print(table)
+
+
+@bench_app.command("sim")
+def bench_sim(
+    ticks: Annotated[int, typer.Option(min=50, help="Ticks to time.")] = 2000,
+    seed: Annotated[int, typer.Option(help="Seed.")] = 0,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Closed-loop ticks/s (world + perception + stack + PID + trace) vs bare SUMO steps/s."""
+    from asildrive.bench.sim import bench_sim as run_bench
+
+    with user_errors():
+        figures = run_bench(ticks, seed)
+    if as_json:
+        out.print_json(json.dumps(figures))
+        return
+    table = Table("figure", "value", title="closed loop on one core")
+    for key, value in figures.items():
+        table.add_row(key, f"{value:.1f}" if isinstance(value, float) else str(value))
+    out.print(table)
 
 
 def main() -> None:

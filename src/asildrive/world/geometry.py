@@ -55,7 +55,7 @@ class Path:
 def _dedupe(pts: np.ndarray) -> np.ndarray:
     keep = np.concatenate(([True], np.hypot(*np.diff(pts, axis=0).T) > 1e-6))
     pts = pts[keep]
-    return pts if len(pts) >= 2 else np.vstack((pts, (*pts, 0.001, 0.0)))
+    return pts if len(pts) >= 2 else np.vstack((pts, pts + np.array([1e-3, 0.0])))
 
 
 def _smooth(values: np.ndarray, width: int) -> np.ndarray:
@@ -117,13 +117,14 @@ def point_in_polygon(x: float, y: float, poly: Sequence[Point]) -> bool:
 
 
 GRID_M = 0.5  # [m] resolution of the occlusion raster
+SIGHT_STEP_M = 2.0  # [m] sample spacing along a sight line (buildings are >= 10 m deep)
 
 
 @dataclasses.dataclass(frozen=True)
 class Obstacles:
     """Static occluders (building footprints), rasterised once for fast line-of-sight tests.
 
-    A sight line is blocked when any sample along it (every ``GRID_M / 2``) falls in a building
+    A sight line is blocked when any sample along it (every ``SIGHT_STEP_M``) falls in a building
     cell; all targets of a tick are tested in one vectorised call.
     """
 
@@ -156,7 +157,7 @@ class Obstacles:
             return np.ones(n, dtype=bool)
         d = targets - np.asarray(eye)
         length = np.hypot(d[:, 0], d[:, 1])
-        steps = int(np.max(length) / (GRID_M / 2.0)) + 2
+        steps = int(np.max(length) / SIGHT_STEP_M) + 2
         t = np.linspace(0.0, 1.0, steps)[None, :, None]
         pts = np.asarray(eye)[None, None, :] + t * d[:, None, :]  # (N, steps, 2)
         ix = ((pts[..., 0] - self.origin[0]) / GRID_M).astype(int)

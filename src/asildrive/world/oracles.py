@@ -81,7 +81,11 @@ def shadowed(
     t = np.clip((d @ c.T) / dd, 0.0, 1.0)  # (N, M) projection of blocker on each sight line
     gap = np.hypot(t * d[:, 0:1] - c[:, 0], t * d[:, 1:2] - c[:, 1])
     nearer = np.einsum("ij,ij->i", c, c)[None, :] < dd
-    same = np.array([[a.id == b.id for b in blockers] for a in actors])
+    index = {a.id: i for i, a in enumerate(actors)}
+    same = np.zeros(gap.shape, dtype=bool)
+    for j, b in enumerate(blockers):
+        if b.id in index:
+            same[index[b.id], j] = True
     return ((gap < r) & nearer & (t > 0.05) & (t < 0.95) & ~same).any(axis=1)
 
 

@@ -35,7 +35,7 @@ from asildrive.world.weather import UnknownPresetError, preset, preset_names
 HAZARDS = {
     "none": {},
     "lead_brake": {"gap_m": 22.0, "at_s": 8.0, "decel_mps2": 7.0},
-    "pedestrian_crossing": {"trigger_m": 40.0},
+    "pedestrian_crossing": {"trigger_m": 30.0},
     "red_light": {"trigger_m": 60.0},
     "occluded_junction": {"trigger_m": 45.0},
     "cyclist_ahead": {"gap_m": 35.0, "speed_mps": 4.0},

@@ -210,12 +210,14 @@ def _clamp01(x: float) -> float:
     return 0.0 if x < 0.0 else 1.0 if x > 1.0 else x
 
 
+@functools.lru_cache(maxsize=256)  # called every tick with the same few weathers
 def daylight(w: Weather, cfg: WeatherEffectsConfig = DEFAULT_EFFECTS) -> float:
     """Ambient light in [0, 1]: 0 below ``twilight_low_deg``, 1 above ``twilight_high_deg``."""
     span = cfg.twilight_high_deg - cfg.twilight_low_deg
     return _clamp01((w.sun_altitude_angle - cfg.twilight_low_deg) / span)
 
 
+@functools.lru_cache(maxsize=256)  # called every tick with the same few weathers
 def road_friction(w: Weather, cfg: WeatherEffectsConfig = DEFAULT_EFFECTS) -> float:
     """Tyre-road friction coefficient (-): ``mu_dry`` dry, down to ``mu_wet - mu_puddle_drop``.
 
@@ -247,6 +249,7 @@ def _extinction_range(rain: float, fog: float, fog_start_m: float, contrast_ln: 
     return math.inf if total <= 0.0 else (contrast_ln + fog * fog_start_m) / total
 
 
+@functools.lru_cache(maxsize=256)  # called every tick with the same few weathers
 def visibility_range_m(w: Weather, cfg: WeatherEffectsConfig = DEFAULT_EFFECTS) -> float:
     """Visual range (m): min of the Koschmieder range in rain + fog and the light range.
 
@@ -262,12 +265,14 @@ def visibility_range_m(w: Weather, cfg: WeatherEffectsConfig = DEFAULT_EFFECTS) 
     )
 
 
+@functools.lru_cache(maxsize=256)  # called every tick with the same few weathers
 def camera_range_m(w: Weather, cfg: WeatherEffectsConfig = DEFAULT_EFFECTS) -> float:
     """Camera range (m): the visibility (capped at ``camera_max_m``) less the lens-rain loss."""
     lens = 1.0 - cfg.camera_lens_rain_loss * w.precipitation / 100.0
     return min(cfg.camera_max_m, visibility_range_m(w, cfg)) * lens
 
 
+@functools.lru_cache(maxsize=256)  # called every tick with the same few weathers
 def lidar_range_m(w: Weather, cfg: WeatherEffectsConfig = DEFAULT_EFFECTS) -> float:
     """LiDAR range (m): the extinction range with the camera's coefficients scaled by
     ``lidar_rain_scale`` / ``lidar_fog_scale`` (< 1: degrades less), capped at ``lidar_max_m``;
@@ -282,6 +287,7 @@ def _near_fog(w: Weather, range_m: float) -> float:
     return w.fog_density / 100.0 * _clamp01(1.0 - w.fog_distance / range_m)
 
 
+@functools.lru_cache(maxsize=256)  # called every tick with the same few weathers
 def lidar_dropout(w: Weather, cfg: WeatherEffectsConfig = DEFAULT_EFFECTS) -> float:
     """Fraction of LiDAR points lost, in [0, dropout_max]:
     ``dropout_max * (1 - exp(-(k_rain * precipitation + k_fog * near_fog)))`` (fractions)."""
@@ -309,6 +315,7 @@ def detection_probability(
     return _clamp01(base * falloff * (1.0 - penalty))
 
 
+@functools.lru_cache(maxsize=256)  # called every tick with the same few weathers
 def perception_limitation(w: Weather, cfg: WeatherEffectsConfig = DEFAULT_EFFECTS) -> float:
     """The paper's ``L_perception`` in [0, 1]: 0 in clear daylight, ~0.9 in HardRainNight.
 

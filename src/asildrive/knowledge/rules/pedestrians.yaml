@@ -50,13 +50,14 @@ rules:
     name: pedestrian_in_path_stop
     category: pedestrians
     condition: "pedestrian_in_path and pedestrian_distance_m < 15"
-    action: {type: stop}
+    action: {type: stop_before, distance: pedestrian_distance_m, margin_m: 4.0, decel_mps2: 2.5}
     severity: critical
-    rationale: A pedestrian in or crossing the lane close ahead means the vehicle must stop and wait.
+    rationale: A pedestrian in or crossing the lane close ahead means the vehicle must stop short of them and wait.
     provenance: {source: llm, model: claude-sonnet, reviewed: human}
     examples:
       fires:
         - {pedestrian_in_path: true, pedestrian_distance_m: 12, ego_speed_kmh: 25}
+        - {pedestrian_in_path: true, pedestrian_distance_m: 4, ego_speed_kmh: 0}
       quiet:
         - {pedestrian_in_path: true, pedestrian_distance_m: 16, ego_speed_kmh: 25}
 

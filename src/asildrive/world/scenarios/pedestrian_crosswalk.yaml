@@ -4,5 +4,5 @@ weather: ClearNoon
 traffic: {vehicles: 10, pedestrians: 10, cyclists: 0, parked: 2}
 ego: {speed_kmh: 25}
 steps: 400
-hazard: {kind: pedestrian_crossing, trigger_m: 40}
+hazard: {kind: pedestrian_crossing, trigger_m: 30}
 category: vulnerable_road_users

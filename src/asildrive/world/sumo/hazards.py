@@ -16,7 +16,7 @@ from asildrive.world.scenario import Scenario
 from asildrive.world.sumo.egoroute import EgoRoute
 from asildrive.world.sumo.traffic import BIKE_TYPE, CAR_TYPE
 
-WALK_SPEED_MPS = 1.4
+WALK_SPEED_MPS = 1.0  # [m/s] an unhurried walker, so the crossing lasts ~9 s
 
 
 class Hazard:

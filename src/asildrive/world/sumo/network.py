@@ -101,18 +101,23 @@ class RoadNetwork:
             raise KeyError(f"edge {edge_id} has no driving lane")
         return lane
 
+    @functools.cache  # noqa: B019
     def lane_shape(self, lane_id: str) -> list[Point]:
         return [(float(x), float(y)) for x, y in self.net.getLane(lane_id).getShape()]
 
+    @functools.cache  # noqa: B019
     def lane_width(self, lane_id: str) -> float:
         return float(self.net.getLane(lane_id).getWidth())
 
+    @functools.cache  # noqa: B019
     def lane_speed(self, lane_id: str) -> float:
         return float(self.net.getLane(lane_id).getSpeed())
 
+    @functools.cache  # noqa: B019
     def edge_length(self, edge_id: str) -> float:
         return float(self.net.getEdge(edge_id).getLength())
 
+    @functools.cache  # noqa: B019
     def opposite_edge(self, edge_id: str) -> str | None:
         """The edge running the other way between the same two junctions."""
         edge = self.net.getEdge(edge_id)
@@ -170,12 +175,14 @@ class RoadNetwork:
             lane_id = nxt[0] if nxt else ""
         return tuple(chain)
 
+    @functools.cache  # noqa: B019
     def junction_of(self, edge_id: str) -> str:
         return self.net.getEdge(edge_id).getToNode().getID()
 
     def junction_type(self, junction_id: str) -> str:
         return self.net.getNode(junction_id).getType()
 
+    @functools.cache  # noqa: B019
     def is_real_junction(self, edge_id: str) -> bool:
         """Whether the end of ``edge_id`` is a junction with a choice or crossing traffic."""
         node = self.net.getEdge(edge_id).getToNode()
@@ -183,6 +190,7 @@ class RoadNetwork:
         legs |= {e.getToNode().getID() for e in node.getOutgoing() if e.getFunction() == ""}
         return len(legs) >= 3
 
+    @functools.cache  # noqa: B019
     def incoming_edges(self, junction_id: str) -> tuple[str, ...]:
         node = self.net.getNode(junction_id)
         return tuple(

@@ -10,6 +10,7 @@ oracles use our true pose, not SUMO's snapped copy.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import math
 import random
@@ -178,7 +179,13 @@ class SumoWorld:
         )
         for tl in ls.trafficlight.getIDList():
             ls.trafficlight.subscribe(tl, [tc.TL_RED_YELLOW_GREEN_STATE])
-        self._tl_links = {tl: _stop_lines(ls, tl) for tl in ls.trafficlight.getIDList()}
+        self._stop_lines = [
+            (tl, index, x, y)
+            for tl in ls.trafficlight.getIDList()
+            for index, (x, y) in _stop_lines(ls, tl)
+        ]
+        self._stop_xy = np.array([(x, y) for _, _, x, y in self._stop_lines]).reshape(-1, 2)
+        self._crossings_cache: tuple[object, tuple[float, ...]] = (None, ())
 
     # --- one tick --------------------------------------------------------------------------
 
@@ -341,15 +348,21 @@ class SumoWorld:
 
     def _crosswalk_distance(self, s: float) -> float | None:
         """Distance along the path to the nearest crosswalk it crosses ahead (within 60 m)."""
-        junction = self.network.junction_of(self.route.current)
-        best = None
-        for crossing in self.network.crossings_at(junction):
-            mid = _midpoint(crossing.shape)
-            i, lateral = self.route.path.project(*mid, hint=self._s_index, window=80)
-            ahead = float(self.route.path.s[i]) - s
-            if abs(lateral) < 4.0 and 0.0 <= ahead <= 60.0 and (best is None or ahead < best):
-                best = ahead
-        return best
+        ahead = [c - s for c in self._crossing_s() if 0.0 <= c - s <= 60.0]
+        return min(ahead) if ahead else None
+
+    def _crossing_s(self) -> tuple[float, ...]:
+        """Arc lengths of the crosswalks on the current path (cached per path)."""
+        path = self.route.path
+        if self._crossings_cache[0] is path:
+            return self._crossings_cache[1]
+        found = []
+        for crossing in self.network.crossings_at(self.network.junction_of(self.route.current)):
+            i, lateral = path.project(*_midpoint(crossing.shape), hint=0, window=10_000)
+            if abs(lateral) < 4.0:
+                found.append(float(path.s[i]))
+        self._crossings_cache = (path, tuple(found))
+        return self._crossings_cache[1]
 
     def _light(self) -> TrafficLightInfo:
         upcoming = self.ls.vehicle.getNextTLS(EGO_ID)  # one getter, for the ego only
@@ -363,31 +376,41 @@ class SumoWorld:
         )
 
     def _lights(self) -> tuple[SignalState, ...]:
+        """Signals within the sensing radius, for the replay."""
+        if not self._stop_lines:
+            return ()
         tc = self.ls.constants
         cx, cy = self.ego.center
-        r2 = self.config.sensing_radius_m**2
+        d2 = (self._stop_xy[:, 0] - cx) ** 2 + (self._stop_xy[:, 1] - cy) ** 2
+        states: dict[str, str] = {}
         out = []
-        for tl, links in self._tl_links.items():
-            state = self.ls.trafficlight.getSubscriptionResults(tl).get(
-                tc.TL_RED_YELLOW_GREEN_STATE, ""
-            )
-            for index, (x, y) in links:
-                if index < len(state) and (x - cx) ** 2 + (y - cy) ** 2 <= r2:
-                    out.append(SignalState(f"{tl}:{index}", x, y, state[index].lower()))
+        for k in np.nonzero(d2 <= self.config.sensing_radius_m**2)[0]:
+            tl, index, x, y = self._stop_lines[k]
+            if tl not in states:
+                states[tl] = self.ls.trafficlight.getSubscriptionResults(tl).get(
+                    tc.TL_RED_YELLOW_GREEN_STATE, ""
+                )
+            if index < len(states[tl]):
+                out.append(SignalState(f"{tl}:{index}", x, y, states[tl][index].lower()))
         return tuple(out)
 
     def _cross_traffic_observable(self, junction: IntersectionInfo) -> bool:
+        """False when buildings or parked cars hide a cross road of the junction ahead."""
         if not (junction.approaching or junction.at_intersection):
             return True
+        probes = self._probes(self.network.junction_of(self.route.current), self.route.current)
+        if not len(probes):
+            return True
         eye = self.ego.front
-        node = self.network.junction_of(self.route.current)
-        for edge in self.network.incoming_edges(node):
-            if edge == self.route.current:
-                continue
-            probe = self._probe(edge)
-            if probe is not None and self._blocked(eye, probe, ()):
-                return False
-        return True
+        if not self.network.buildings.visible(eye, probes).all():
+            return False
+        parked = self.traffic.parked
+        return not parked or not oracles.shadowed(eye, probes, (), parked).any()
+
+    @functools.cache  # noqa: B019 - one world object lives for the process
+    def _probes(self, node: str, approach: str) -> np.ndarray:
+        points = [self._probe(e) for e in self.network.incoming_edges(node) if e != approach]
+        return np.array([p for p in points if p is not None], dtype=float).reshape(-1, 2)
 
     def _probe(self, edge: str) -> Point | None:
         shape = self.network.lane_shape(self.network.driving_lane(edge))

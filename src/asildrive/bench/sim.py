@@ -1,0 +1,53 @@
+"""``asildrive bench sim``: closed-loop ticks/s against bare SUMO steps/s of the same scenario."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from pathlib import Path
+
+from asildrive.episode import run_episode
+from asildrive.world.scenario import Scenario, Traffic
+
+BENCH_TRAFFIC = Traffic(vehicles=30, pedestrians=30, cyclists=0, parked=4)
+
+
+def bench_scenario(ticks: int) -> Scenario:
+    return Scenario(
+        name="bench",
+        weather="ClearNoon",
+        traffic=BENCH_TRAFFIC,
+        ego_speed_kmh=20.0,
+        steps=ticks,
+        target_distance_m=1e5,
+    )
+
+
+def bench_sim(ticks: int = 2000, seed: int = 0) -> dict[str, float]:
+    """One core: world + privileged perception + stack + PID + trace, then SUMO alone."""
+    from asildrive.world.sumo.world import SumoWorld
+
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    world = SumoWorld()
+    scenario = bench_scenario(ticks)
+    with tempfile.TemporaryDirectory() as tmp:
+        run_episode(world, scenario, seed, out_dir=Path(tmp), steps=50)  # warm caches
+        t0 = time.perf_counter()
+        result = run_episode(world, scenario, seed, out_dir=Path(tmp), steps=ticks)
+        closed = result.ticks / (time.perf_counter() - t0)
+    world.reset(scenario, seed)
+    ls = world.ls
+    t0 = time.perf_counter()
+    for _ in range(ticks):
+        ls.simulationStep()
+    bare = ticks / (time.perf_counter() - t0)
+    actors = len(world._actors())
+    return {
+        "ticks_per_s": closed,
+        "sumo_steps_per_s": bare,
+        "ratio": closed / bare,
+        "ticks": float(result.ticks),
+        "actors_in_range": float(actors),
+    }
