@@ -20,13 +20,12 @@ test: $(STAMP) lint
 
 demo: $(STAMP)
 	$(BIN)/asildrive rules check
-	@for example in heavy_rain occluded_cross_traffic following_in_storm red_light_heavy_rain; do \
-		echo; echo "== $$example"; $(BIN)/asildrive decide --example $$example || exit 1; \
-	done
-	$(BIN)/asildrive bench decision --states 10000
+	$(BIN)/asildrive decide --example red_light_heavy_rain
+	$(BIN)/asildrive run --scenario random --seed 0 --episodes 5 --out runs/demo
 
 bench: $(STAMP)
 	$(BIN)/asildrive bench decision --states 10000
+	$(BIN)/asildrive bench sim --ticks 2000
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

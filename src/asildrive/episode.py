@@ -173,7 +173,7 @@ def run_episode(
     finally:
         if writer:
             writer.close()
-    summary = summarize(scenario, seed, obs, tally, ticks, world, strategy)
+    summary = summarize(scenario, seed, obs, tally, ticks, world, strategy, limit)
     if out_dir:
         (out_dir / "summary.json").write_bytes(orjson.dumps(summary, option=orjson.OPT_INDENT_2))
     return EpisodeResult(summary, ticks)
@@ -187,6 +187,7 @@ def summarize(
     ticks: int,
     world: Any,
     strategy: str,
+    planned: int,
 ) -> dict[str, Any]:
     """The episode's summary (keys are a contract: see the README)."""
     events = tally.events
@@ -198,9 +199,11 @@ def summarize(
     collisions["total"] = sum(collisions.values())
     distance = obs.ego.distance_m
     blocked = tally.blocked(obs.tick, 0.05)
-    completed = distance >= scenario.target_distance_m
+    completed = distance >= scenario.reference_distance_m(planned)
     outcome = oracles.outcome(events, distance, completed, blocked)
-    score, completion, penalty = oracles.driving_score(events, distance, scenario.target_distance_m)
+    score, completion, penalty = oracles.driving_score(
+        events, distance, scenario.reference_distance_m(planned)
+    )
     lat = sorted(tally.latencies)
     hazard = world.hazard.record() if hasattr(world, "hazard") else {"kind": "none"}
     return {

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pytest
@@ -50,7 +51,7 @@ def test_full_throttle_accelerates_monotonically_and_is_capped() -> None:
     for _ in range(1200):  # 60 s
         ego.step(ControlCommand(throttle=1.0), DT, 0.9)
         speeds.append(ego.speed_mps)
-    assert all(b >= a for a, b in zip(speeds, speeds[1:], strict=False))
+    assert all(b >= a for a, b in itertools.pairwise(speeds))
     assert speeds[40] > 5.0  # ~3.3 m/s^2 after the pedal lag: ~6 m/s after 2 s
     assert max(speeds) == pytest.approx(P.max_speed_mps)
     assert max(speeds) <= P.max_speed_mps

@@ -92,15 +92,15 @@ def test_short_two_point_path() -> None:
     np.testing.assert_allclose(path.curvature, 0.0)
 
 
-@pytest.mark.xfail(
-    reason="geometry._dedupe: the <2-points fallback `np.vstack((pts, (*pts, 0.001, 0.0)))` "
-    "builds an inhomogeneous tuple and raises ValueError instead of padding the point",
-    strict=True,
-)
-def test_all_duplicate_points_give_a_tiny_path_instead_of_raising() -> None:
-    path = Path.from_points([(1.0, 2.0), (1.0, 2.0)])
+@pytest.mark.parametrize("points", [[(1.0, 2.0), (1.0, 2.0)], [(1.0, 2.0)]])
+def test_degenerate_input_gives_a_tiny_finite_path(points: list[tuple[float, float]]) -> None:
+    path = Path.from_points(points)
     assert len(path.s) == 2
-    assert np.all(np.isfinite(path.xy))
+    assert path.length == pytest.approx(1e-3)
+    np.testing.assert_allclose(path.xy[0], (1.0, 2.0))
+    assert np.all(np.isfinite(path.xy)) and np.all(np.isfinite(path.heading))
+    np.testing.assert_allclose(path.curvature, 0.0)
+    assert path.project(1.0, 3.0) == (0, pytest.approx(1.0))
 
 
 # --- project / ahead ----------------------------------------------------------------------

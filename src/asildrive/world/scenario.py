@@ -12,7 +12,7 @@ A scenario file::
     hazard: {kind: lead_brake, ...}  # optional, see HAZARDS
     faults: [{fault: camera_dropout, start_s: 3, duration_s: 5}]
     category: adverse_weather        # ScenarioCategory
-    target_distance_m: 250           # route completion reference for the driving score
+    target_distance_m: 250           # route completion reference (default: 15 km/h x duration)
 
 Every problem is a :class:`ScenarioError` naming the file, line and valid choices.
 """
@@ -32,6 +32,8 @@ from asildrive.messages import ScenarioCategory, SensorFault
 from asildrive.world.base import WorldError
 from asildrive.world.weather import UnknownPresetError, preset, preset_names
 
+RANDOM_FAULT_PROBABILITY = 0.2  # share of random episodes with one injected sensor fault
+REFERENCE_SPEED_MPS = 4.17  # half the 30 km/h limit: the driving score's reference progress
 HAZARDS = {
     "none": {},
     "lead_brake": {"gap_m": 22.0, "at_s": 8.0, "decel_mps2": 7.0},
@@ -54,7 +56,6 @@ KEYS = (
     "faults",
     "category",
     "target_distance_m",
-    "seed_offset",
 )
 TRAFFIC_KEYS = ("vehicles", "pedestrians", "cyclists", "parked")
 EGO_KEYS = ("speed_kmh", "start_edge", "route")
@@ -104,8 +105,14 @@ class Scenario:
     hazard_params: Mapping[str, float] = dataclasses.field(default_factory=dict)
     faults: tuple[FaultWindow, ...] = ()
     category: ScenarioCategory = ScenarioCategory.NOMINAL
-    target_distance_m: float = 200.0
+    target_distance_m: float | None = None  # default: REFERENCE_SPEED_MPS x duration
     source: str = ""
+
+    def reference_distance_m(self, steps: int | None = None) -> float:
+        """Route-completion reference: the explicit target, else half the limit x duration."""
+        if self.target_distance_m:
+            return self.target_distance_m
+        return REFERENCE_SPEED_MPS * (steps or self.steps) * 0.05
 
     def with_overrides(self, *, weather: str | None = None, steps: int | None = None) -> Scenario:
         changes: dict[str, Any] = {}
@@ -170,23 +177,40 @@ def _scenario(d: Mapping[str, Any], source: str) -> Scenario:
         _check_preset(weather, "weather")
     hazard = d.get("hazard") or {"kind": "none"}
     kind, params = _hazard(hazard)
+    ego = _section(d, "ego", Mapping, {})
+    _known(ego, EGO_KEYS, "ego")
+    route = ego.get("route") or []
+    if not isinstance(route, list) or not all(isinstance(e, str) for e in route):
+        raise ScenarioError("ego.route must be a list of edge ids")
     return Scenario(
         name=str(d.get("name", Path(source).stem)),
         description=str(d.get("description", "")),
         weather=weather,
         storm=_storm(d.get("storm")),
-        traffic=_traffic(d.get("traffic") or {}),
-        ego_speed_kmh=_number(d.get("ego", {}) or {}, "speed_kmh", 0.0, 0.0, 60.0),
-        start_edge=(d.get("ego") or {}).get("start_edge"),
-        route=tuple((d.get("ego") or {}).get("route") or ()),
-        steps=int(_number(d, "steps", 600, 1, 100_000)),
+        traffic=_traffic(_section(d, "traffic", Mapping, {})),
+        ego_speed_kmh=_number(ego, "speed_kmh", 0.0, 0.0, 60.0),
+        start_edge=None if ego.get("start_edge") is None else str(ego["start_edge"]),
+        route=tuple(route),
+        steps=_integer(d, "steps", 600, 1, 100_000),
         hazard=kind,
         hazard_params=params,
-        faults=tuple(_fault(f) for f in d.get("faults") or ()),
+        faults=tuple(_fault(f) for f in _section(d, "faults", list, [])),
         category=_enum(ScenarioCategory, d.get("category", "nominal"), "category"),
-        target_distance_m=_number(d, "target_distance_m", 200.0, 1.0, 1e5),
+        target_distance_m=_number(d, "target_distance_m", 0.0, 1.0, 1e5)
+        if "target_distance_m" in d
+        else None,
         source=source,
     )
+
+
+def _section(d: Mapping[str, Any], key: str, kind: type, default: Any) -> Any:
+    value = d.get(key)
+    if value is None:
+        return default
+    if not isinstance(value, kind):
+        shape = "a mapping" if kind is Mapping else "a list"
+        raise ScenarioError(f"{key} must be {shape}, got {value!r}")
+    return value
 
 
 def _known(d: Mapping[str, Any], keys: tuple[str, ...], what: str) -> None:
@@ -200,6 +224,13 @@ def _number(d: Mapping[str, Any], key: str, default: float, lo: float, hi: float
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
         raise ScenarioError(f"{key} must be a number in [{lo}, {hi}], got {value!r}")
     return float(value)
+
+
+def _integer(d: Mapping[str, Any], key: str, default: int, lo: int, hi: int) -> int:
+    value = d.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+        raise ScenarioError(f"{key} must be an integer in [{lo}, {hi}], got {value!r}")
+    return value
 
 
 def _enum(cls: type, value: Any, what: str) -> Any:
@@ -239,7 +270,7 @@ def _traffic(raw: Any) -> Traffic:
         raise ScenarioError("traffic must be a mapping")
     _known(raw, TRAFFIC_KEYS, "traffic")
     defaults = Traffic()
-    return Traffic(**{k: int(_number(raw, k, getattr(defaults, k), 0, 400)) for k in TRAFFIC_KEYS})
+    return Traffic(**{k: _integer(raw, k, getattr(defaults, k), 0, 400) for k in TRAFFIC_KEYS})
 
 
 def _hazard(raw: Any) -> tuple[str, dict[str, float]]:
@@ -264,7 +295,7 @@ def _fault(raw: Any) -> FaultWindow:
 
 
 def random_scenario(seed: int) -> Scenario:
-    """Weather, light, traffic, pedestrians, cyclists and spawn all drawn from ``seed``."""
+    """Weather, light, traffic, pedestrians, cyclists, spawn and sensor faults from ``seed``."""
     rng = random.Random(f"scenario-{seed}")
     weather = rng.choice(preset_names())
     storm = None
@@ -288,6 +319,14 @@ def random_scenario(seed: int) -> Scenario:
         traffic=traffic,
         ego_speed_kmh=rng.choice((0.0, 10.0, 20.0)),
         steps=600,
+        faults=_random_faults(rng),
         category=ScenarioCategory.NOMINAL,
         source="random",
     )
+
+
+def _random_faults(rng: random.Random) -> tuple[FaultWindow, ...]:
+    if rng.random() >= RANDOM_FAULT_PROBABILITY:
+        return ()
+    fault = rng.choice(list(SensorFault))
+    return (FaultWindow(fault, rng.uniform(3.0, 20.0), rng.uniform(1.0, 6.0)),)

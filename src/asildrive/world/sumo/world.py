@@ -58,6 +58,8 @@ class WorldConfig:
     curvature_lookahead_m: float = 6.0  # lane curvature is averaged over this much path ahead
     cross_traffic_probe_m: float = 25.0  # probe points this far up the cross roads
     path_preview_m: float = 40.0  # length of the planned path kept in the observation
+    light_range_m: float = 150.0  # the governing light is reported from this far
+    jam_vehicles: int = 25  # moving vehicles within the sensing radius that make density 1
 
 
 _DIMS = {BIKE_TYPE: (1.6, 0.65)}
@@ -254,7 +256,7 @@ class SumoWorld:
             road=RoadInfo(
                 RoadType.URBAN,
                 self.network.lane_speed(self.network.driving_lane(self.route.current)) * 3.6,
-                min(len(actors) / 40.0, 1.0),
+                self._density(actors),
                 self.scenario.category,
             ),
             weather=w,
@@ -278,6 +280,11 @@ class SumoWorld:
         oncoming = {net.driving_lane(o) for o in (net.opposite_edge(e) for e in edges) if o}
         crossing = {net.driving_lane(e) for e in net.incoming_edges(node) if e != route.current}
         return {a.id: _relation(a, own, oncoming, crossing, f":{node}_") for a in actors}
+
+    def _density(self, actors: tuple[ActorState, ...]) -> float:
+        """Traffic density in [0, 1]: road vehicles (not parked, not walkers) around the ego."""
+        vehicles = sum(1 for a in actors if a.kind is not ObjectClass.PEDESTRIAN and not a.parked)
+        return min(vehicles / self.config.jam_vehicles, 1.0)
 
     def _ego_state(self) -> EgoState:
         e = self.ego
@@ -369,7 +376,7 @@ class SumoWorld:
         if not upcoming:
             return TrafficLightInfo()
         _tl, _link, distance, state = upcoming[0]
-        if distance > 100.0:
+        if distance > self.config.light_range_m:
             return TrafficLightInfo()
         return TrafficLightInfo(
             _LIGHT.get(state.lower(), TrafficLightState.UNKNOWN), max(distance, 0.0)
