@@ -91,7 +91,8 @@ def test_rules_fire_where_the_paper_shows_them(world, tmp_path: Path) -> None:
 
 def test_sensor_dropout_degrades_the_safe_state(world, tmp_path: Path) -> None:
     _, trace = _episode(world, "sensor_dropout", tmp_path)
-    during = [t for t in trace if t["perception"]["sensors"]["faults"]]
+    blind = {"camera_dropout", "lidar_dropout"}
+    during = [t for t in trace if blind <= set(t["perception"]["sensors"]["faults"])]
     assert during
     assert all(t["decision"]["safe_state"] != "normal" or t["decision"]["stop"] for t in during)
     assert any(

@@ -181,3 +181,11 @@ def test_heavy_rain_slows_with_rule_53() -> None:
     rec = agent.recommend(PerceptionState(ego_speed_kmh=28.0, environment=rain))
     assert 53 in rec.metrics["triggered_rules"]
     assert rec.target_speed_kmh < 30.0 * 0.75
+
+
+def test_a_jump_in_front_distance_is_a_new_object_not_a_closing_rate() -> None:
+    agent = SafetyAgent(engine=NO_RULES)
+    agent.assess(PerceptionState(timestamp_s=0.0, ego_speed_kmh=18.0, front_distance_m=100.0))
+    a = agent.assess(PerceptionState(timestamp_s=0.05, ego_speed_kmh=18.0, front_distance_m=30))
+    assert a.ttc_source == "ego_speed"  # 1,400 m/s "closing" would be an absurd estimate
+    assert a.ttc_s == pytest.approx(6.0)  # 30 m at 5 m/s

@@ -75,10 +75,15 @@ def test_shipped_heavy_rain_values() -> None:
     assert s.category is ScenarioCategory.ADVERSE_WEATHER
 
 
-def test_shipped_sensor_dropout_has_both_fault_windows() -> None:
+def test_shipped_sensor_dropout_has_its_fault_windows() -> None:
     s = load_scenario("sensor_dropout")
-    assert {f.fault for f in s.faults} == {SensorFault.CAMERA_DROPOUT, SensorFault.LIDAR_DROPOUT}
-    assert all(f.active(4.0) and f.active(8.9) and not f.active(9.0) for f in s.faults)
+    assert {f.fault for f in s.faults} == {
+        SensorFault.CAMERA_DROPOUT,
+        SensorFault.LIDAR_DROPOUT,
+        SensorFault.DELAYED_DATA,
+    }
+    dropouts = [f for f in s.faults if f.fault is not SensorFault.DELAYED_DATA]
+    assert all(f.active(4.0) and f.active(8.9) and not f.active(9.0) for f in dropouts)
 
 
 def test_random_is_deterministic_per_seed() -> None:

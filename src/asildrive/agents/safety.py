@@ -4,7 +4,8 @@ Paper, section 3.2. Formulas as pure functions (tested with the paper's numbers)
 
 - TTC = front distance / closing speed, the closing speed being the relative velocity of the
   object detected ahead in the ego lane, else the rate of consecutive front-distance
-  measurements, else the ego speed (static-obstacle estimate). Not closing: TTC = inf.
+  measurements (unless it jumps faster than 30 m/s: a new object entered the sector), else the
+  ego speed (static-obstacle estimate). Not closing: TTC = inf.
 - Tiers: emergency < 1.5 s, warning < 3.0 s, caution < 5.0 s, else low; R_collision 1.0 / 0.7 /
   0.4 / 0.1 (the per-tier risks are a design assumption the paper leaves open).
 - Distance risk: ``R_collision = max(R_collision, 0.9)`` when the front distance is below the
@@ -69,6 +70,7 @@ class SafetyConfig:
     min_closing_mps: float = 0.1  # [m/s] below this nothing is approaching
     max_rate_dt_s: float = 0.5  # [s] consecutive distances older than this are not differenced
     lead_match_m: float = 2.0  # [m] a lead this close to the front distance is what it measures
+    max_closing_mps: float = 30.0  # [m/s] a faster distance rate is a jump to a new object
     # recommendations
     caution_speed_factor: float = 0.8  # of the speed limit
     warning_speed_factor: float = 0.5
@@ -191,7 +193,9 @@ class SafetyAgent:
             t0, d0 = self._previous
             dt = state.timestamp_s - t0
             if 0.0 < dt <= c.max_rate_dt_s:
-                return (d0 - state.front_distance_m) / dt, "distance_rate"
+                rate = (d0 - state.front_distance_m) / dt
+                if abs(rate) <= c.max_closing_mps:  # else a new object entered the sector
+                    return rate, "distance_rate"
         return kmh_to_mps(state.ego_speed_kmh), "ego_speed"
 
     def assess(

@@ -18,6 +18,8 @@ STATIC_FACTS = {
     "speed_over_limit_kmh": "the stack never drives above the 30 km/h limit",
     "data_delayed": "no shipped scenario injects delayed data",
     "junction_control": "needs a junction control the route did not meet",
+    "lane_width_m": "every lane of the town is 3.5 m wide",
+    "visibility_m": "needs a visibility no CARLA preset gives (the thickest fog leaves ~20 m)",
 }
 
 

@@ -156,11 +156,12 @@ def _vulnerable_in_path(state: PerceptionState, within_m: float) -> tuple[str, f
 
 
 def _vulnerable_close(state: PerceptionState, clearance_m: float) -> tuple[str, float] | None:
-    """A pedestrian or cyclist right at the front corners, in any lane: do not move off."""
+    """A pedestrian or cyclist at the front or beside the front corners (any bearing: one at
+    the side can be 1 m from the bumper's centre and touch the body): do not move off."""
     near = [
         (o.kind.value, o.distance_m)
         for o in state.objects
-        if o.kind in _VRU and o.distance_m < clearance_m and abs(o.bearing_deg) <= 120.0
+        if o.kind in _VRU and o.distance_m < clearance_m
     ]
     return min(near, key=lambda n: n[1]) if near else None
 

@@ -13,8 +13,9 @@ Model (numbers in :class:`PrivilegedConfig`):
   distance and with the perception limitation of the weather; its confidence is the detection
   probability, jittered.
 - Free space ahead (front / front-left / front-right) is LiDAR-like: the nearest actor body in
-  each sector of the ego frame, including hidden ones only when they are in line of sight,
-  within the LiDAR range of the weather; nothing there reads as that range.
+  each sector of the ego frame (the sectors bent along the lane's curvature ahead), parked cars
+  always and moving actors when in line of sight, within the LiDAR range of the weather;
+  nothing there reads as that range.
 - Faults: camera dropout or a frozen camera removes object detections, reads the light as
   unknown and halves lane confidence; LiDAR dropout leaves free space to the camera (3x noise);
   delayed data ages the timestamp by ``delay_s``. Each active fault adds to the perception
@@ -170,12 +171,14 @@ class PrivilegedPerception:
         if not any_sensor:
             return reach, reach, reach  # blind: the watchdog and faults take over
         front, left, right = reach, reach, reach
+        bend = 0.5 * obs.lane.curvature_1pm  # the sectors follow the lane's arc ahead
         for actor in obs.actors:
             if actor.id in obs.occluded_ids and not actor.parked:
                 continue
             x, y, half_w = _ego_frame(obs, actor)
             if x <= 0.0:
                 continue
+            y -= bend * x * x
             if abs(y) <= c.corridor_half_width_m + half_w:
                 front = min(front, x)
             elif x <= c.side_sector_range_m and 0 < y - half_w <= c.side_sector_width_m + 1.3:

@@ -42,7 +42,8 @@ HAZARDS = {
     "occluded_junction": {"trigger_m": 45.0},
     "cyclist_ahead": {"gap_m": 35.0, "speed_mps": 4.0},
     "close_lead": {"gap_m": 10.0},
-    "sensor_fault": {},
+    "sensor_fault": {"lead_gap_m": 0.0},
+    "blocked_lane": {"gap_m": 45.0},
 }
 KEYS = (
     "name",
@@ -299,12 +300,11 @@ def random_scenario(seed: int) -> Scenario:
     rng = random.Random(f"scenario-{seed}")
     weather = rng.choice(preset_names())
     storm = None
-    if rng.random() < 0.15:
-        storm = Storm(
-            rng.choice(("MidRainyNoon", "HardRainNoon", "HardRainSunset")),
-            rng.uniform(2.0, 10.0),
-            rng.uniform(8.0, 20.0),
+    if rng.random() < 0.25:  # weather that changes: a storm rolling in, or rain clearing
+        to = rng.choice(
+            ("MidRainyNoon", "HardRainNoon", "HardRainSunset", "ClearNoon", "CloudySunset")
         )
+        storm = Storm(to, rng.uniform(2.0, 10.0), rng.uniform(8.0, 20.0))
     traffic = Traffic(
         vehicles=rng.randint(5, 45),
         pedestrians=rng.randint(5, 60),

@@ -309,8 +309,49 @@ class OccludedJunction(Hazard):
             self.mark(f"cross traffic hidden {junction.distance_m:.1f} m before the junction")
 
 
-class SensorFault(Hazard):
+class BlockedLane(Hazard):
+    """Debris or roadworks barriers in the ego's lane ahead: the ego must stop short of them."""
+
+    kind = "blocked_lane"
+    obstacle_id = "hazard_obstacle"
+
+    def start_edge(self) -> str | None:
+        return self.pick(self.long_edges(self.params["gap_m"] + 20.0))
+
+    def setup(self) -> None:
+        from asildrive.world.sumo.traffic import _point_along
+
+        world = self.world
+        lane = world.network.driving_lane(world.route.current)
+        along = min(8.0, world.network.edge_length(world.route.current) * 0.3)
+        x, y, yaw = _point_along(world.network.lane_shape(lane), along + self.params["gap_m"])
+        self.obstacle = ActorState(
+            self.obstacle_id, ObjectClass.STATIC, x, y, yaw, 0.0, 1.5, 2.4, lane
+        )
+
+    def extra_actors(self) -> list[ActorState]:
+        return [self.obstacle]
+
+    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+        gap = self.ahead_of_ego(actors, self.obstacle_id)
+        if gap is not None and gap < 40.0:
+            self.mark(f"obstacle {gap:.1f} m ahead in the lane")
+
+
+class SensorFault(_Lead):
+    """Sensor faults (the scenario's fault windows) while following a lead ``lead_gap_m`` ahead
+    (no lead when 0): the dangerous case, when the free space ahead matters."""
+
     kind = "sensor_fault"
+    gap_key = "lead_gap_m"
+    lead_id = "hazard_lead"
+
+    def start_edge(self) -> str | None:
+        return super().start_edge() if self.params[self.gap_key] > 0 else None
+
+    def setup(self) -> None:
+        if self.params[self.gap_key] > 0:
+            super().setup()
 
     def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
         active = self.world._faults()
@@ -329,6 +370,7 @@ _HAZARDS: dict[str, type[Hazard]] = {
         PedestrianCrossing,
         OccludedJunction,
         SensorFault,
+        BlockedLane,
     )
 }
 
