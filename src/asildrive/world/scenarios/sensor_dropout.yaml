@@ -8,5 +8,5 @@ hazard: {kind: sensor_fault, lead_gap_m: 25}
 faults:
   - {fault: camera_dropout, start_s: 4, duration_s: 5}
   - {fault: lidar_dropout, start_s: 4, duration_s: 5}
-  - {fault: delayed_data, start_s: 6, duration_s: 6}
+  - {fault: delayed_data, start_s: 2, duration_s: 5}
 category: sensor_degradation

@@ -81,7 +81,11 @@ class _Lead(Hazard):
     lead_id = "hazard_lead"
 
     def start_edge(self) -> str | None:
-        return self.pick(self.long_edges(self.params[self.gap_key] + 30.0))
+        """A long edge, preferably not ending at a light (a red would stop the lead)."""
+        net = self.world.network
+        edges = self.long_edges(self.params[self.gap_key] + 30.0)
+        free = [e for e in edges if not any(x.tls_id for x in net.exits(e))]
+        return self.pick(free or edges)
 
     def setup(self) -> None:
         ls, world = self.world.ls, self.world
@@ -100,6 +104,7 @@ class _Lead(Hazard):
             departSpeed=f"{self._speed():.2f}",
             departLane="best",
         )
+        ls.vehicle.setMaxSpeed(self.lead_id, self._speed())  # it keeps the ego's pace
 
     def _speed(self) -> float:
         return max(self.scenario.ego_speed_kmh / 3.6, 5.0)
@@ -116,20 +121,25 @@ class _Lead(Hazard):
 
 
 class LeadBrake(_Lead):
-    """Lead vehicle brakes hard (>= 6 m/s^2) at ``at_s``."""
+    """Lead vehicle brakes hard (>= 6 m/s^2) at the first tick after ``at_s`` that it drives
+    at least ``MOVING_MPS`` (not while it waits at a light)."""
 
     kind = "lead_brake"
+    MOVING_MPS = 4.0
 
     def tick(self) -> None:
         ls, t = self.world.ls, self.world.time_s
         if self.lead_id not in ls.vehicle.getIDList():
             return
-        if abs(t - self.params["at_s"]) < 1e-6:
+        release = getattr(self, "_release_s", None)
+        if release is None and t >= self.params["at_s"]:
             v = ls.vehicle.getSpeed(self.lead_id)
-            self._release_s = t + max(v / self.params["decel_mps2"], 0.1) + 2.0
-            ls.vehicle.setSpeedMode(self.lead_id, 0)
-            ls.vehicle.slowDown(self.lead_id, 0.0, max(v / self.params["decel_mps2"], 0.1))
-        elif abs(t - getattr(self, "_release_s", -1.0)) < 1e-6:
+            if v >= self.MOVING_MPS:
+                self._release_s = t + v / self.params["decel_mps2"] + 2.0
+                ls.vehicle.setSpeedMode(self.lead_id, 0)
+                ls.vehicle.slowDown(self.lead_id, 0.0, v / self.params["decel_mps2"])
+        elif release is not None and t >= release and not getattr(self, "_released", False):
+            self._released = True
             ls.vehicle.setSpeedMode(self.lead_id, 31)  # back to SUMO's safe driving
             ls.vehicle.setSpeed(self.lead_id, -1.0)
 

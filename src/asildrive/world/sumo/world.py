@@ -114,6 +114,7 @@ class SumoWorld:
         self.hazard.setup()
         ls.simulationStep()
         self._subscribe()
+        self._shuffle_signals()
         self._oracle = oracles.Oracle(self.network)
         self._s_index = 0
         return self._observe(())
@@ -163,6 +164,16 @@ class SumoWorld:
         from asildrive.world.sumo.traffic import _point_along
 
         return _point_along(self.network.lane_shape(lane), along)
+
+    def _shuffle_signals(self) -> None:
+        """Start every light at a seeded point of its cycle (SUMO starts them all at phase 0,
+        so short episodes would never see a yellow)."""
+        ls = self.ls
+        for tl in sorted(ls.trafficlight.getIDList()):
+            phases = ls.trafficlight.getAllProgramLogics(tl)[0].phases
+            k = self.rng.randrange(len(phases))
+            ls.trafficlight.setPhase(tl, k)
+            ls.trafficlight.setPhaseDuration(tl, self.rng.uniform(0.5, phases[k].duration))
 
     def _subscribe(self) -> None:
         ls, tc = self.ls, self.ls.constants
