@@ -213,6 +213,64 @@ def decide(
     explain(decision, command, out)
 
 
+# --------------------------------------------------------------------------------- replay
+
+
+@app.command("replay")
+def replay(
+    run_dir: Annotated[Path, typer.Argument(help="A run folder (trace.jsonl, meta.json).")],
+    out_file: Annotated[Path, typer.Option("--out", help="FILE.gif, FILE.mp4, or FILE.png.")],
+    frame: Annotated[int | None, typer.Option(help="Write this tick as a PNG.")] = None,
+    start_s: Annotated[float | None, typer.Option("--from", help="Start time (s).")] = None,
+    end_s: Annotated[float | None, typer.Option("--to", help="End time (s).")] = None,
+    every: Annotated[int, typer.Option(min=1, help="Every N-th tick.")] = 1,
+    size: Annotated[int, typer.Option(min=200, max=2000, help="Frame size (px).")] = 800,
+) -> None:
+    """Bird's-eye replay of an episode with the decision overlay."""
+    from asildrive.replay.animate import write_animation, write_frame
+    from asildrive.replay.run import load_run
+
+    with user_errors():
+        run = load_run(run_dir)
+        if frame is not None:
+            path = write_frame(run, frame, out_file, size)
+        else:
+            path = write_animation(run, out_file, start_s, end_s, every, size)
+    out.print(f"wrote {path}")
+
+
+@app.command("report")
+def report(
+    run_dir: Annotated[Path, typer.Argument(help="A run or campaign folder.")],
+    out_file: Annotated[Path | None, typer.Option("--out", help="The HTML file.")] = None,
+) -> None:
+    """One self-contained HTML report of an episode, or of a campaign."""
+    from asildrive.report import write_report
+
+    with user_errors():
+        path = write_report(run_dir, out_file)
+    out.print(f"wrote {path}")
+
+
+@bench_app.command("replay")
+def bench_replay(
+    frames: Annotated[int, typer.Option(min=10, help="Frames to time.")] = 200,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Milliseconds per 800x800 replay frame, with encoding timed separately."""
+    from asildrive.bench.replay import bench_replay as run_bench
+
+    with user_errors():
+        figures = run_bench(frames)
+    if as_json:
+        out.print_json(json.dumps(figures))
+        return
+    table = Table("figure", "value", title="replay frames (800 x 800)")
+    for key, value in figures.items():
+        table.add_row(key, f"{value:.2f}")
+    out.print(table)
+
+
 # --------------------------------------------------------------------------------- world
 
 
@@ -251,6 +309,7 @@ def run(
     net: Annotated[Path | None, typer.Option(help="Another SUMO network (.net.xml).")] = None,
     episodes: Annotated[int, typer.Option(min=1, help="Run K seeds in a row.")] = 1,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+    with_report: Annotated[bool, typer.Option("--report", help="Write report.html too.")] = False,
 ) -> None:
     """Drive closed-loop episodes in the embedded SUMO world."""
     from asildrive.evaluation.campaign import run_campaign
@@ -267,11 +326,18 @@ def run(
             net=net,
             progress=not as_json,
         )
+        report_path = None
+        if with_report:
+            from asildrive.report import write_report
+
+            report_path = write_report(out_dir)
     if as_json:
         data = result.summaries[0] if episodes == 1 else result.aggregate
         out.print_json(json.dumps(data))
         return
     result.print_table(out)
+    if report_path is not None:
+        out.print(f"report: {report_path}")
 
 
 @world_app.command("import")

@@ -8,7 +8,8 @@ Trace schema ``asildrive.trace/1`` (``trace.jsonl``, one JSON object per tick):
 (the Decision: every recommendation with confidence and reasoning, fusion weights, veto,
 emergency reasons, triggered and governing rules, safe state, watchdog, timing fields),
 ``command`` (ControlCommand), ``events`` (oracle events this tick), and for replay: ``ego``
-(pose, size, speed), ``actors`` (id, kind, pose, size, speed, parked, perceived) within 80 m,
+(pose, size, speed), ``actors`` (id, kind, pose, size, speed, parked, occluded, perceived:
+whether perception reported it) within 80 m,
 ``lights`` (stop-line position and state), ``path`` (the planned path ahead), ``weather``.
 Non-finite numbers are written as ``null``. Timing fields (``latency_ms``,
 ``deadline_overrun``, ``overruns_total``) are the only ones that differ between two runs of the
@@ -56,11 +57,36 @@ class TraceWriter:
         self._file.close()
 
 
+RUN_SCHEMA = "asildrive.run/1"
+
+
+def write_meta(out_dir: Path, world: Any, scenario: Scenario, seed: int, strategy: str) -> None:
+    """``meta.json``: what a replay needs besides the trace (the map files)."""
+    files = {
+        k: str(getattr(world, k)) if getattr(world, k, None) else None
+        for k in ("net_file", "poly_file", "add_file")
+    }
+    meta = {
+        "schema": RUN_SCHEMA,
+        "scenario": scenario.name,
+        "seed": seed,
+        "strategy": strategy,
+        "weather": scenario.weather,
+        "trace_schema": TRACE_SCHEMA,
+        **files,
+    }
+    (out_dir / "meta.json").write_bytes(orjson.dumps(meta, option=orjson.OPT_INDENT_2))
+
+
 def tick_record(
-    obs: Observation, state: PerceptionState, decision: Decision, command: ControlCommand
+    obs: Observation,
+    state: PerceptionState,
+    decision: Decision,
+    command: ControlCommand,
+    seen: tuple[str, ...] = (),
 ) -> dict[str, Any]:
     """One trace line (see the module docstring)."""
-    perceived = {_track_key(o) for o in state.objects}
+    seen_set = set(seen)
     e = obs.ego
     return {
         "v": TRACE_SCHEMA,
@@ -95,18 +121,14 @@ def tick_record(
                 "speed_mps": a.speed_mps,
                 "parked": a.parked,
                 "occluded": a.id in obs.occluded_ids,
+                "perceived": a.id in seen_set,
             }
             for a in obs.actors
         ],
-        "perceived_count": len(perceived),
         "lights": [{"id": li.id, "x": li.x, "y": li.y, "state": li.state} for li in obs.lights],
         "path": obs.path,
         "weather": obs.weather.name,
     }
-
-
-def _track_key(obj: Any) -> tuple:
-    return (obj.kind.value, round(obj.distance_m))
 
 
 @dataclasses.dataclass
@@ -156,6 +178,8 @@ def run_episode(
     perception = PrivilegedPerception(seed)
     stack = DecisionStack(seed=seed, strategy=strategy)
     writer = TraceWriter(out_dir / "trace.jsonl") if out_dir else None
+    if out_dir:
+        write_meta(out_dir, world, scenario, seed, strategy)
     tally = _Tally()
     obs = world.reset(scenario, seed)
     limit = steps or scenario.steps
@@ -166,7 +190,7 @@ def run_episode(
             decision, command = stack.step(state)
             tally.add(obs, decision)
             if writer:
-                writer.write(tick_record(obs, state, decision, command))
+                writer.write(tick_record(obs, state, decision, command, perception.seen_ids))
             if {e.kind for e in obs.events} & _ENDING or tally.blocked(obs.tick, 0.05):
                 break
             obs = world.step(command, decision)

@@ -82,11 +82,13 @@ class PrivilegedPerception:
         self.rng = random.Random(f"perception-{seed}")
         self._frozen: tuple[DetectedObject, ...] = ()
         self._tracks: dict[str, int] = {}  # actor id -> tick it was (re)acquired
+        self.seen_ids: tuple[str, ...] = ()  # ground-truth ids behind the last detections
 
     def perceive(self, obs: Observation) -> PerceptionState:
         c, w = self.config, obs.weather
         faults = obs.faults
         camera_ok = not any(f in faults for f in CAMERA_FAULTS)
+        self.seen_ids = ()
         objects = self._detect(obs) if camera_ok else ()
         if SensorFault.CAMERA_FROZEN in faults:
             objects = self._frozen
@@ -142,6 +144,7 @@ class PrivilegedPerception:
                 continue
             found.append(self._noisy(actor, rel, p, sigma_gain, obs))
         self._tracks = tracks  # out of view or missed: the track is lost
+        self.seen_ids = tuple(tracks)
         return tuple(found)
 
     def _noisy(

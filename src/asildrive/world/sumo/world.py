@@ -79,6 +79,7 @@ class SumoWorld:
         own = net is None
         self.net_file = town_net() if own else net
         poly = town_polygons() if own else None
+        self.poly_file = poly
         self.add_file = town_additionals() if own else None
         if not self.net_file.exists():
             raise WorldError(f"no such SUMO network: {self.net_file}")
