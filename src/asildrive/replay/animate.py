@@ -22,8 +22,8 @@ def frame_indices(run: Run, start_s: float | None, end_s: float | None, every: i
     hi = t1 if end_s is None else end_s
     if lo > hi or lo > t1 or hi < t0:
         raise ReplayError(f"no ticks between {lo} s and {hi} s (the run covers {t0}..{t1} s)")
-    first = max(int(round((lo - t0) / run.dt)), 0)
-    last = min(int(round((hi - t0) / run.dt)), len(run.ticks) - 1)
+    first = max(round((lo - t0) / run.dt), 0)
+    last = min(round((hi - t0) / run.dt), len(run.ticks) - 1)
     return range(first, last + 1, every)
 
 

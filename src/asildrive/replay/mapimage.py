@@ -46,7 +46,7 @@ def _poly(m: MapImage, shape: list[tuple[float, float]]) -> np.ndarray:
 
 
 def _line(img: np.ndarray, pts: np.ndarray, color: tuple, width_px: float) -> None:
-    cv2.polylines(img, [pts], False, color, max(int(round(width_px)), 1), cv2.LINE_AA, shift=2)
+    cv2.polylines(img, [pts], False, color, max(round(width_px), 1), cv2.LINE_AA, shift=2)
 
 
 def _offset(shape: list[tuple[float, float]], distance: float) -> list[tuple[float, float]]:
@@ -84,8 +84,8 @@ def _draw_lanes(img: np.ndarray, m: MapImage, net: RoadNetwork) -> None:
         if edge.getFunction() == "crossing":
             continue
         for lane in edge.getLanes():
-            road = (
-                lane.allows("passenger") or lane.allows("bicycle") and not lane.allows("pedestrian")
+            road = lane.allows("passenger") or (
+                lane.allows("bicycle") and not lane.allows("pedestrian")
             )
             (drive if road else walk).append(lane)
     for lane in walk:  # sidewalks and walking areas under the road
