@@ -2,7 +2,8 @@
 
 Model (numbers in :class:`PrivilegedConfig`):
 
-- An actor is *seen* when it is within the camera range of the weather, not occluded (line of
+- An actor is *seen* when it is within the camera range of the weather and within 100 deg of the
+  heading (a front camera with side coverage), not occluded (line of
   sight from the ego's front bumper blocked by a building or a parked / standing vehicle), and
   a draw succeeds with the weather's detection probability at its distance
   (``asildrive.world.weather.detection_probability``: falls with distance, rain, fog, night).
@@ -72,6 +73,7 @@ class PrivilegedConfig:
     delay_s: float = 0.2  # delayed-data fault: age of the data
     near_m: float = 40.0  # actors this close count for the occlusion share
     track_hold_ticks: int = 20  # a detected object stays tracked this long while in view
+    camera_fov_half_deg: float = 100.0  # objects beyond this bearing are not reported
 
 
 class PrivilegedPerception:
@@ -130,9 +132,10 @@ class PrivilegedPerception:
         cam = camera_range_m(w)
         sigma_gain = 1.0 + self.config.noise_limitation_gain * perception_limitation(w)
         found, tracks = [], {}
+        fov = self.config.camera_fov_half_deg
         for actor in obs.actors:
             rel = _relative(obs, actor)
-            if rel.distance > cam or actor.id in obs.occluded_ids:
+            if rel.distance > cam or abs(rel.bearing) > fov or actor.id in obs.occluded_ids:
                 continue
             p = detection_probability(w, rel.distance)
             acquired = self._tracks.get(actor.id)

@@ -11,7 +11,7 @@ from asildrive.replay.run import Run
 from asildrive.world.base import WorldError
 
 MAX_FRAMES = 12
-VETO_GAP_TICKS = 20  # a veto after 1 s without one counts as a new veto
+CLUSTER_TICKS = 20  # a veto or safe-state change after 1 s without one: a new frame
 
 
 @dataclasses.dataclass
@@ -22,11 +22,21 @@ class KeyFrame:
 
 
 def _safe_state_changes(ticks: list[dict[str, Any]]) -> list[KeyFrame]:
-    out, last = [], None
+    """One frame per cluster of changes (changes less than 1 s apart: one frame)."""
+    out: list[KeyFrame] = []
+    last, last_i, more = None, -(10**9), 0
     for i, t in enumerate(ticks):
         state = (t.get("decision") or {}).get("safe_state")
         if last is not None and state != last:
-            out.append(KeyFrame(i, [f"safe state {last} -> {state}"], 2))
+            if i - last_i > CLUSTER_TICKS:
+                out.append(KeyFrame(i, [f"safe state {last} -> {state}"], 2))
+                more = 0
+            else:
+                more += 1
+                head = out[-1].captions[0].split(" (")[0]
+                tail = f"{more} more change(s) until tick {t.get('tick')}, ending {state}"
+                out[-1].captions[0] = f"{head} ({tail})"
+            last_i = i
         last = state
     return out
 
@@ -37,7 +47,7 @@ def _veto_onsets(ticks: list[dict[str, Any]]) -> list[KeyFrame]:
         veto = (t.get("decision") or {}).get("veto")
         if not veto:
             continue
-        if i - last > VETO_GAP_TICKS:
+        if i - last > CLUSTER_TICKS:
             who = f"{veto.get('agent')} (ASIL {veto.get('asil')}, conf {veto.get('confidence')})"
             out.append(KeyFrame(i, [f"veto by {who}: {veto.get('reason', '')}"], 1))
         last = i

@@ -157,6 +157,7 @@ def rules_plot(s: Series, ids: Sequence[int]) -> bytes:
     _events(ax, s)
     ax.set_yticks(range(len(ids)), [str(r) for r in ids], fontsize=7)
     ax.set_ylim(len(ids) - 0.5, -0.5)
+    ax.set_axisbelow(True)
     ax.set_ylabel("rule id")
     _time_axis(ax, s)
     return png(fig)
@@ -171,6 +172,9 @@ def score_histogram(scores: Sequence[float]) -> bytes:
         mean = float(np.mean(scores))
         ax.axvline(mean, color="#b00020", ls="--", label=f"mean {mean:.3f}")
         ax.legend(fontsize=8)
+    from matplotlib.ticker import MaxNLocator
+
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlim(0, 1)
     ax.set_xlabel("driving score")
     ax.set_ylabel("episodes")
@@ -197,7 +201,7 @@ def weather_heatmap(table: Mapping[str, Mapping[int, float]], ids: Sequence[int]
                 f"{v:.0f}",
                 ha="center",
                 va="center",
-                fontsize=6,
+                fontsize=7,
                 color="white" if v > 0.6 * top else "#222",
             )
     fig.colorbar(image, ax=ax, label="ticks / episode", fraction=0.03)

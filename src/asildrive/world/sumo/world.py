@@ -60,6 +60,8 @@ class WorldConfig:
     path_preview_m: float = 40.0  # length of the planned path kept in the observation
     light_range_m: float = 150.0  # the governing light is reported from this far
     jam_vehicles: int = 25  # moving vehicles within the sensing radius that make density 1
+    camera_fov_half_deg: float = 100.0  # occlusion is judged inside this half angle (front camera
+    # plus the side coverage of a production rig); perception reports nothing outside it
 
 
 _DIMS = {BIKE_TYPE: (1.6, 0.65)}
@@ -445,18 +447,27 @@ class SumoWorld:
         return oracles.boxes_block(eye, target, self.traffic.parked + movers)
 
     def _occluded(self, actors: tuple[ActorState, ...]) -> frozenset[str]:
-        """Actors whose centre is out of sight: behind a building or a standing vehicle."""
-        if not actors:
-            return frozenset()
+        """Actors in the camera's field of view whose centre is out of sight: behind a building
+        or a standing vehicle (actors outside the field of view are not judged)."""
         eye = self.ego.front
-        targets = np.array([(a.x, a.y) for a in actors], dtype=float)
+        c, s = math.cos(self.ego.yaw), math.sin(self.ego.yaw)
+        limit = math.cos(math.radians(self.config.camera_fov_half_deg))
+        judged = []
+        for a in actors:
+            dx, dy = a.x - eye[0], a.y - eye[1]
+            d = math.hypot(dx, dy)
+            if d > 1e-6 and (c * dx + s * dy) / d >= limit:
+                judged.append(a)
+        if not judged:
+            return frozenset()
+        targets = np.array([(a.x, a.y) for a in judged], dtype=float)
         seen = self.network.buildings.visible(eye, targets)
         blockers = [
             a for a in actors if a.kind is ObjectClass.VEHICLE and (a.parked or a.speed_mps < 0.5)
         ]
         if blockers:
-            seen &= ~oracles.shadowed(eye, targets, actors, blockers)
-        return frozenset(a.id for a, ok in zip(actors, seen, strict=True) if not ok)
+            seen &= ~oracles.shadowed(eye, targets, judged, blockers)
+        return frozenset(a.id for a, ok in zip(judged, seen, strict=True) if not ok)
 
     def _faults(self) -> tuple:
         return tuple(f.fault for f in self.scenario.faults if f.active(self.time_s))

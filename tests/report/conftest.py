@@ -1,0 +1,64 @@
+"""Small recorded runs for the report tests: one SUMO per test process, built once."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import orjson
+import pytest
+
+from asildrive.episode import run_episode
+from asildrive.evaluation.campaign import aggregate_summaries
+from asildrive.world.scenario import load_scenario
+
+# (name, scenario, seed, steps): a safe-state change, and many vetoes
+RUNS = (("red", "red_light_heavy_rain", 1, 120), ("veto", "random", 1, 150))
+CAMPAIGN = (("random", 1, 80), ("random", 2, 80), ("heavy_rain", 2, 80))
+
+
+@pytest.fixture(scope="session")
+def world():
+    from asildrive.world.sumo.world import SumoWorld
+
+    return SumoWorld()
+
+
+@pytest.fixture(scope="session")
+def recorded(world, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """Pristine run folders by name; copy one (``run_copy``) before writing into it."""
+    root = tmp_path_factory.mktemp("runs")
+    for name, scenario, seed, steps in RUNS:
+        run_episode(world, load_scenario(scenario, seed), seed, out_dir=root / name, steps=steps)
+    return {name: root / name for name, *_ in RUNS}
+
+
+@pytest.fixture(scope="session")
+def recorded_campaign(world, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A campaign folder laid out like ``asildrive run --episodes K``."""
+    root = tmp_path_factory.mktemp("campaign")
+    summaries = []
+    for k, (scenario, seed, steps) in enumerate(CAMPAIGN):
+        folder = root / f"ep{k:03d}_seed{seed}"
+        sc = load_scenario(scenario, seed)
+        summaries.append(run_episode(world, sc, seed, out_dir=folder, steps=steps).summary)
+    doc = {"aggregate": aggregate_summaries(summaries), "episodes": summaries}
+    (root / "campaign.json").write_bytes(orjson.dumps(doc, option=orjson.OPT_INDENT_2))
+    return root
+
+
+def copy_of(folder: Path, tmp_path: Path) -> Path:
+    target = tmp_path / folder.name
+    shutil.copytree(folder, target)
+    return target
+
+
+@pytest.fixture
+def run_copy(recorded: dict[str, Path], tmp_path: Path):
+    """``run_copy(name)``: a private copy of a recorded run folder."""
+    return lambda name: copy_of(recorded[name], tmp_path)
+
+
+@pytest.fixture
+def campaign_copy(recorded_campaign: Path, tmp_path: Path) -> Path:
+    return copy_of(recorded_campaign, tmp_path)
