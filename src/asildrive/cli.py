@@ -221,6 +221,12 @@ def replay(
     run_dir: Annotated[Path, typer.Argument(help="A run folder (trace.jsonl, meta.json).")],
     out_file: Annotated[Path, typer.Option("--out", help="FILE.gif, FILE.mp4, or FILE.png.")],
     frame: Annotated[int | None, typer.Option(help="Write this tick as a PNG.")] = None,
+    rule: Annotated[
+        list[int] | None,
+        typer.Option(
+            help="Write the first tick where these rules fire together (repeatable) as a PNG."
+        ),
+    ] = None,
     start_s: Annotated[float | None, typer.Option("--from", help="Start time (s).")] = None,
     end_s: Annotated[float | None, typer.Option("--to", help="End time (s).")] = None,
     every: Annotated[int, typer.Option(min=1, help="Every N-th tick.")] = 1,
@@ -228,12 +234,14 @@ def replay(
 ) -> None:
     """Bird's-eye replay of an episode with the decision overlay."""
     from asildrive.replay.animate import write_animation, write_frame
-    from asildrive.replay.run import load_run
+    from asildrive.replay.run import first_tick_of_rules, load_run
 
     with user_errors():
         run = load_run(run_dir)
+        if rule and frame is None:
+            frame = run.ticks[first_tick_of_rules(run, rule)]["tick"]
         if frame is not None:
-            path = write_frame(run, frame, out_file, size)
+            path = write_frame(run, frame, out_file, size, tuple(rule or ()))
         else:
             path = write_animation(run, out_file, start_s, end_s, every, size)
     out.print(f"wrote {path}")

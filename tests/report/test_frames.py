@@ -56,6 +56,13 @@ def test_events_are_kept_first_and_the_total_is_capped() -> None:
 
 def test_same_tick_captions_merge() -> None:
     ev = [{"kind": "red_light", "detail": "ran it", "other": ""}]
-    frames = key_frames(_ticks(30, state={7: "degraded"}, events={7: ev}))
+    frames = key_frames(_ticks(30, state=dict.fromkeys(range(7, 30), "degraded"), events={7: ev}))
     assert frames[0].index == 7
     assert frames[0].captions == ["red_light: ran it", "safe state normal -> degraded"]
+
+
+def test_a_new_state_inside_a_flicker_gets_its_own_frame() -> None:
+    state = {10: "degraded", 12: "degraded", 14: "safe_stop", 16: "degraded"}
+    frames = key_frames(_ticks(100, state=state))
+    assert [f.index for f in frames] == [10, 14]
+    assert frames[1].captions[0].startswith("safe state normal -> safe_stop (3 more change(s)")

@@ -27,8 +27,10 @@ def frame_indices(run: Run, start_s: float | None, end_s: float | None, every: i
     return range(first, last + 1, every)
 
 
-def write_frame(run: Run, tick: int, out: Path, size: int = 800) -> Path:
-    frame = FrameRenderer(run, size).render(run.index_of_tick(tick))
+def write_frame(
+    run: Run, tick: int, out: Path, size: int = 800, highlight: tuple[int, ...] = ()
+) -> Path:
+    frame = FrameRenderer(run, size, highlight).render(run.index_of_tick(tick))
     out.parent.mkdir(parents=True, exist_ok=True)
     if not cv2.imwrite(str(out), frame):
         raise ReplayError(f"cannot write {out} (use a .png file name)")

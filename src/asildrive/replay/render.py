@@ -41,13 +41,14 @@ SAFE = {
 }
 FONT = cv2.FONT_HERSHEY_SIMPLEX
 STRIP_S = 10.0  # seconds of history in the bottom strip
+HALF_LENGTH_M = {"vehicle": 2.4, "cyclist": 0.8, "pedestrian": 0.25, "static": 0.75}
 
 
 class FrameRenderer:
     """Frames of one run; the map layer is drawn once and shared by all frames."""
 
-    def __init__(self, run: Run, size: int = 800) -> None:
-        self.run, self.size = run, size
+    def __init__(self, run: Run, size: int = 800, highlight: tuple[int, ...] = ()) -> None:
+        self.run, self.size, self.highlight = run, size, tuple(highlight)
         self.map: MapImage = map_for_meta(run.meta)
         self.scale = self.map.scale * size / 800.0
 
@@ -112,14 +113,13 @@ class FrameRenderer:
         e = t["ego"]
         fx = e["x"] + e["length_m"] / 2.0 * math.cos(e["yaw"])
         fy = e["y"] + e["length_m"] / 2.0 * math.sin(e["yaw"])
-        pts = [
-            (
-                fx + o["distance_m"] * math.cos(e["yaw"] + math.radians(o["bearing_deg"])),
-                fy + o["distance_m"] * math.sin(e["yaw"] + math.radians(o["bearing_deg"])),
-            )
-            for o in t["perception"]["objects"]
-            if o["distance_m"] is not None
-        ]
+        pts = []
+        for o in t["perception"]["objects"]:
+            if o["distance_m"] is None or o["bearing_deg"] is None:
+                continue
+            r = o["distance_m"] + HALF_LENGTH_M.get(o["kind"], 0.5)  # range is to the near side
+            a = e["yaw"] + math.radians(o["bearing_deg"])
+            pts.append((fx + r * math.cos(a), fy + r * math.sin(a)))
         if not pts:
             return
         for x, y in self._px(np.asarray(pts), corner) // 4:
@@ -150,7 +150,7 @@ class FrameRenderer:
         self._box(frame, corner, t["ego"], EGO, (255, 255, 255))
 
     def _panel(self, frame: np.ndarray, t: dict) -> None:
-        lines = panel_lines(t)
+        lines = panel_lines(t, self.highlight)
         f = self.size / 800.0
         width, height = int(430 * f), int((18 * len(lines) + 12) * f)
         sub = frame[0:height, 0:width]
@@ -212,8 +212,8 @@ def _rule_texts() -> dict[int, str]:
     return {r.id: r.rationale for r in RuleEngine.default().rules}
 
 
-def panel_lines(t: dict) -> list[tuple[str, tuple[int, int, int]]]:
-    """The overlay text of one tick (also used by tests and the report)."""
+def panel_lines(t: dict, highlight: tuple[int, ...] = ()) -> list[tuple[str, tuple[int, int, int]]]:
+    """The overlay text of one tick: the governing rule first, then ``highlight``ed ones."""
     p, d = t["perception"], t["decision"]
     s = _safety(t)
     ttc = s.get("ttc_s")
@@ -234,7 +234,9 @@ def panel_lines(t: dict) -> list[tuple[str, tuple[int, int, int]]]:
     for reason in d.get("emergency", [])[:2]:
         lines.append((f"emergency: {reason}", SAFE["safe_stop"]))
     texts = _rule_texts()
-    rules = sorted(d["triggered_rules"], key=lambda r: r != d["governing_rule"])
+    rules = sorted(
+        d["triggered_rules"], key=lambda r: (r != d["governing_rule"], r not in highlight)
+    )
     for rid in rules[:5]:
         mark = "*" if rid == d["governing_rule"] else " "
         lines.append((f"{mark}rule {rid}: {texts.get(rid, '')}", (200, 230, 255)))

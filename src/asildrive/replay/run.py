@@ -67,3 +67,15 @@ def load_run(folder: Path) -> Run:
     meta = _json(folder / "meta.json") if (folder / "meta.json").exists() else {}
     summary = _json(folder / "summary.json") if (folder / "summary.json").exists() else {}
     return Run(folder, meta, summary, ticks)
+
+
+def first_tick_of_rules(run: Run, rule_ids: list[int]) -> int:
+    """Index of the first tick where all ``rule_ids`` fire, preferring one that one of them
+    governs (the Safety agent acts on it)."""
+    wanted = set(rule_ids)
+    firing = [i for i, t in enumerate(run.ticks) if wanted <= set(t["decision"]["triggered_rules"])]
+    if not firing:
+        listed = ", ".join(map(str, rule_ids))
+        raise ReplayError(f"rule(s) {listed} never fired together in {run.folder}")
+    governed = [i for i in firing if run.ticks[i]["decision"]["governing_rule"] in wanted]
+    return (governed or firing)[0]

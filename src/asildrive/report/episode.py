@@ -45,10 +45,19 @@ def _counts(d: dict[str, Any] | None) -> str:
     return ", ".join(f"{k} {v}" for k, v in (d or {}).items()) or "-"
 
 
+def _hazard(hz: dict[str, Any]) -> str:
+    present = {True: "yes", False: "no"}.get(hz.get("present"), "-")
+    parts = [
+        hz.get("kind", "none"),
+        f"present {present}",
+        f"first tick {fmt(hz.get('first_tick'))}",
+    ]
+    return "; ".join(parts + ([hz["detail"]] if hz.get("detail") else []))
+
+
 def summary_rows(run: Run) -> list[tuple[str, Any]]:
     s = run.summary
     col = s.get("collisions") or {}
-    hz = s.get("hazard") or {}
     lat = s.get("tick_latency_ms") or {}
     decided = Counter((t.get("decision") or {}).get("decided_by", "?") for t in run.ticks)
     return [
@@ -67,11 +76,7 @@ def summary_rows(run: Run) -> list[tuple[str, Any]]:
         ("driving score", fmt(s.get("driving_score"))),
         ("route completion", fmt(s.get("route_completion"))),
         ("infraction penalty", fmt(s.get("infraction_penalty"))),
-        (
-            "hazard",
-            f"{hz.get('kind', 'none')}; present {hz.get('present', '-')}; "
-            f"first tick {hz.get('first_tick', '-')}; {hz.get('detail', '')}".rstrip("; "),
-        ),
+        ("hazard", _hazard(s.get("hazard") or {})),
         ("mean lane error [m]", fmt(s.get("mean_lane_error_m"))),
         ("safe states [ticks]", _counts(s.get("safe_states"))),
         ("decided by [ticks]", _counts(dict(decided.most_common()))),

@@ -22,14 +22,17 @@ class KeyFrame:
 
 
 def _safe_state_changes(ticks: list[dict[str, Any]]) -> list[KeyFrame]:
-    """One frame per cluster of changes (changes less than 1 s apart: one frame)."""
+    """A frame per change, but changes under 1 s apart merge unless they reach a new state."""
     out: list[KeyFrame] = []
-    last, last_i, more = None, -(10**9), 0
+    last, last_i, more, seen = None, -(10**9), 0, set()
     for i, t in enumerate(ticks):
         state = (t.get("decision") or {}).get("safe_state")
         if last is not None and state != last:
             if i - last_i > CLUSTER_TICKS:
+                seen = {last}
+            if state not in seen:
                 out.append(KeyFrame(i, [f"safe state {last} -> {state}"], 2))
+                seen.add(state)
                 more = 0
             else:
                 more += 1

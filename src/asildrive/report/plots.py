@@ -46,6 +46,19 @@ def _events(ax: Any, s: Series) -> None:
         ax.axvline(s.t[i], color="#b00020", ls="--", lw=1.0, label="event" if n == 0 else None)
 
 
+def _legend(ax: Any, *args: Any) -> None:
+    """The legend above the axes, out of the data's way."""
+    ax.legend(
+        *args,
+        loc="lower right",
+        bbox_to_anchor=(1.0, 1.0),
+        ncols=5,
+        fontsize=8,
+        frameon=False,
+        borderaxespad=0.2,
+    )
+
+
 def _time_axis(ax: Any, s: Series) -> None:
     ax.set_xlabel("time [s]")
     if len(s.t):
@@ -72,7 +85,7 @@ def speed_plot(s: Series) -> bytes:
     ax.set_ylabel("speed [km/h]")
     ax.set_ylim(bottom=0)
     _time_axis(ax, s)
-    ax.legend(loc="upper right", fontsize=8, ncols=4)
+    _legend(ax)
     return png(fig)
 
 
@@ -100,7 +113,7 @@ def risk_plot(s: Series) -> bytes:
     right.set_ylabel("risk [0..1]")
     lines = ax.get_legend_handles_labels()
     more = right.get_legend_handles_labels()
-    ax.legend(lines[0] + more[0], lines[1] + more[1], loc="upper right", fontsize=8, ncols=3)
+    _legend(ax, lines[0] + more[0], lines[1] + more[1])
     return png(fig)
 
 
@@ -115,7 +128,7 @@ def weights_plot(s: Series) -> bytes:
     ax.set_ylim(0, 1)
     ax.set_ylabel("weight share")
     _time_axis(ax, s)
-    ax.legend(loc="upper right", fontsize=8, ncols=4)
+    _legend(ax)
     return png(fig)
 
 
