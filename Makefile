@@ -21,7 +21,7 @@ test: $(STAMP) lint
 demo: $(STAMP)
 	$(BIN)/asildrive rules check
 	$(BIN)/asildrive decide --example red_light_heavy_rain
-	$(BIN)/asildrive run --scenario random --seed 0 --episodes 5 --out runs/demo
+	$(BIN)/asildrive run --scenario random --seed 0 --episodes 5 --out runs/demo --report
 
 bench: $(STAMP)
 	$(BIN)/asildrive bench decision --states 10000
