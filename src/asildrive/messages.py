@@ -36,7 +36,7 @@ class Asil(enum.Enum):
     @property
     def rank(self) -> int:
         """A=1 ... D=4: higher is more safety-critical."""
-        return "ABCD".index(self.value) + 1
+        return _RANKS[self]
 
 
 @enum.unique
@@ -58,7 +58,7 @@ class SafeState(enum.Enum):
 
     @property
     def rank(self) -> int:
-        return list(SafeState).index(self)
+        return _RANKS[self]
 
 
 @enum.unique
@@ -73,7 +73,14 @@ class DrivingMode(enum.Enum):
     @property
     def rank(self) -> int:
         """Order of restrictiveness, NORMAL lowest."""
-        return list(DrivingMode).index(self)
+        return _RANKS[self]
+
+
+_RANKS: dict[enum.Enum, int] = {
+    **{a: i + 1 for i, a in enumerate(Asil)},
+    **{s: i for i, s in enumerate(SafeState)},
+    **{m: i for i, m in enumerate(DrivingMode)},
+}  # ranks are read on every tick: a dict, not a scan of the Enum
 
 
 @enum.unique

@@ -367,6 +367,20 @@ _ARITH = {
 }
 
 
+def _compare(node: Node, index: dict[str, int]) -> Getter:
+    f, g = (compile_node(c, index) for c in node.children)
+    op = _ARITH[node.op]
+
+    def compare(facts: Sequence[Any]) -> Any:
+        a = f(facts)
+        if a is None:
+            return None
+        b = g(facts)
+        return None if b is None else op(a, b)
+
+    return compare
+
+
 def _binary(node: Node, index: dict[str, int]) -> Getter:
     f, g = (compile_node(c, index) for c in node.children)
     op = _ARITH[node.op]
@@ -459,5 +473,6 @@ _BUILDERS: dict[str, Callable[[Node, dict[str, int]], Getter]] = {
     "not": _not,
     "and": _and,
     "or": _or,
-    **{op: _binary for op in _ARITH},
+    **{op: _binary for op in "+-*/"},
+    **{op: _compare for op in _COMPARE},
 }

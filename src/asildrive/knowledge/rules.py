@@ -58,7 +58,10 @@ class Severity(enum.Enum):
 
     @property
     def rank(self) -> int:
-        return list(Severity).index(self)
+        return _SEVERITY_RANK[self]
+
+
+_SEVERITY_RANK = {s: i for i, s in enumerate(Severity)}
 
 
 @dataclasses.dataclass(frozen=True, slots=True)

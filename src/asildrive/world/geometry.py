@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Sequence
 
@@ -132,6 +133,10 @@ class Obstacles:
     origin: tuple[float, float]
     grid: np.ndarray  # (H, W) bool, True inside a building
 
+    @functools.cached_property
+    def _flat(self) -> np.ndarray:
+        return self.grid.ravel()
+
     @classmethod
     def of(cls, polygons: Sequence[Sequence[Point]]) -> Obstacles:
         polys = tuple(tuple((float(x), float(y)) for x, y in p) for p in polygons)
@@ -155,18 +160,14 @@ class Obstacles:
         n = len(targets)
         if not self.polygons or n == 0:
             return np.ones(n, dtype=bool)
-        d = targets - np.asarray(eye)
-        length = np.hypot(d[:, 0], d[:, 1])
-        steps = int(np.max(length) / SIGHT_STEP_M) + 2
-        t = np.linspace(0.0, 1.0, steps)[None, :, None]
-        pts = np.asarray(eye)[None, None, :] + t * d[:, None, :]  # (N, steps, 2)
-        ix = ((pts[..., 0] - self.origin[0]) / GRID_M).astype(int)
-        iy = ((pts[..., 1] - self.origin[1]) / GRID_M).astype(int)
         h, w = self.grid.shape
-        inside = (ix >= 0) & (ix < w) & (iy >= 0) & (iy < h)
-        hit = np.zeros(ix.shape, dtype=bool)
-        hit[inside] = self.grid[iy[inside], ix[inside]]
-        return ~hit.any(axis=1)
+        start = (np.asarray(eye, dtype=float) - self.origin) / GRID_M  # in cells
+        d = (targets - self.origin) / GRID_M - start
+        steps = int(np.sqrt(np.max(np.einsum("ij,ij->i", d, d))) * GRID_M / SIGHT_STEP_M) + 2
+        t = np.linspace(0.0, 1.0, steps)
+        ix = np.clip((start[0] + np.outer(d[:, 0], t)).astype(np.intp), 0, w - 1)
+        iy = np.clip((start[1] + np.outer(d[:, 1], t)).astype(np.intp), 0, h - 1)
+        return ~self._flat[iy * w + ix].any(axis=1)  # the raster's border cells are empty
 
     def occupied(self, points: np.ndarray) -> np.ndarray:
         """Bool per point (N, 2): inside a building."""

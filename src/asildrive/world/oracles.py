@@ -73,6 +73,8 @@ def shadowed(
 ) -> np.ndarray:
     """Bool per target: a blocker's body (a disc of half its width) lies on the sight line,
     nearer than the target and not the target itself (vectorised over targets x blockers)."""
+    if not len(blockers) or not len(targets):
+        return np.zeros(len(targets), dtype=bool)
     e = np.asarray(eye, dtype=float)
     d = targets - e  # (N, 2)
     c = np.array([(b.x, b.y) for b in blockers], dtype=float) - e  # (M, 2)

@@ -119,6 +119,8 @@ class SumoWorld:
         self._subscribe()
         self._shuffle_signals()
         self._oracle = oracles.Oracle(self.network)
+        self._ego_lost = False
+        self._sight: dict[tuple[str, str], np.ndarray] = {}  # per episode: parked cars differ
         self._s_index = 0
         return self._observe(())
 
@@ -214,6 +216,7 @@ class SumoWorld:
         self._sync_ego()
         self.hazard.tick()
         ls.simulationStep()
+        self._ego_in_sumo()
         self.tick += 1
         self.time_s = self.tick * session.STEP_S
         self.traffic.replenish(
@@ -223,6 +226,8 @@ class SumoWorld:
 
     def _sync_ego(self) -> None:
         ls = self.ls
+        if not self._ego_in_sumo():
+            return
         s_index, _ = self.route.path.project(*self.ego.center, hint=self._s_index)
         self._s_index = s_index
         if self.route.update(float(self.route.path.s[s_index])):
@@ -241,6 +246,13 @@ class SumoWorld:
             ls.vehicle.setPreviousSpeed(EGO_ID, self.ego.speed_mps)
         except ls.TraCIException:
             pass  # far off its route: our model keeps the truth, the oracles end the episode
+
+    def _ego_in_sumo(self) -> bool:
+        """Whether SUMO still has the ego (it drops a vehicle that it cannot place any more,
+        e.g. far off the road); our model keeps driving and the oracles judge it."""
+        if not self._ego_lost and EGO_ID not in self.ls.vehicle.getIDList():
+            self._ego_lost = True
+        return not self._ego_lost
 
     # --- observation -----------------------------------------------------------------------
 
@@ -318,7 +330,7 @@ class SumoWorld:
 
     def _actors(self) -> tuple[ActorState, ...]:
         ls, tc = self.ls, self.ls.constants
-        results = ls.vehicle.getContextSubscriptionResults(EGO_ID)
+        results = {} if self._ego_lost else ls.vehicle.getContextSubscriptionResults(EGO_ID)
         actors = []
         for aid, values in results.items():
             if aid == EGO_ID:
@@ -386,6 +398,8 @@ class SumoWorld:
         return self._crossings_cache[1]
 
     def _light(self) -> TrafficLightInfo:
+        if self._ego_lost:
+            return TrafficLightInfo()
         upcoming = self.ls.vehicle.getNextTLS(EGO_ID)  # one getter, for the ego only
         if not upcoming:
             return TrafficLightInfo()
@@ -416,17 +430,41 @@ class SumoWorld:
         return tuple(out)
 
     def _cross_traffic_observable(self, junction: IntersectionInfo) -> bool:
-        """False when buildings or parked cars hide a cross road of the junction ahead."""
+        """False when buildings or parked cars hide a cross road of the junction ahead.
+
+        Buildings and parked cars do not move during an episode, so the answer depends only on
+        where the ego is on its approach: it is computed once per approach (every metre of the
+        last 60 m of the lane, the ego's front on the lane centre) and looked up."""
         if not (junction.approaching or junction.at_intersection):
             return True
-        probes = self._probes(self.network.junction_of(self.route.current), self.route.current)
+        node = self.network.junction_of(self.route.current)
+        profile = self._sight_profile(node, self.route.current)
+        return bool(profile[min(round(junction.distance_m), len(profile) - 1)])
+
+    def _sight_profile(self, node: str, approach: str) -> np.ndarray:
+        key = (node, approach)
+        if key not in self._sight:
+            self._sight[key] = self._compute_sight(node, approach)
+        return self._sight[key]
+
+    def _compute_sight(self, node: str, approach: str) -> np.ndarray:
+        from asildrive.world.sumo.traffic import _point_along
+
+        probes = self._probes(node, approach)
+        steps = int(self.config.approach_distance_m) + 11
         if not len(probes):
-            return True
-        eye = self.ego.front
-        if not self.network.buildings.visible(eye, probes).all():
-            return False
+            return np.ones(steps, dtype=bool)
+        shape = self.network.lane_shape(self.network.driving_lane(approach))
+        length = self.network.edge_length(approach)
         parked = self.traffic.parked
-        return not parked or not oracles.shadowed(eye, probes, (), parked).any()
+        seen = []
+        for d in range(steps):
+            eye = _point_along(shape, max(length - d, 0.0))[:2]
+            ok = bool(self.network.buildings.visible(eye, probes).all())
+            if ok and parked:
+                ok = not oracles.shadowed(eye, probes, (), parked).any()
+            seen.append(ok)
+        return np.array(seen, dtype=bool)
 
     @functools.cache  # noqa: B019 - one world object lives for the process
     def _probes(self, node: str, approach: str) -> np.ndarray:
