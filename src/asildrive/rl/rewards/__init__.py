@@ -1,0 +1,1 @@
+"""Reward terms (code) and reward versions (data: ``versions/v0.yaml`` ... ``v3.yaml``)."""

@@ -1,0 +1,150 @@
+"""Reward versions as data: load, validate, evaluate.
+
+A version that changes only weights or parameters needs no code: copy a YAML file, edit it, and
+point ``--reward`` at it (by name for the shipped ``v0`` ... ``v3``, or by path).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+from collections.abc import Mapping
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from asildrive.rl.rewards.terms import GROUPS, TERMS, StepContext
+from asildrive.world.base import WorldError
+
+KEYS = ("version", "parent", "description", "groups", "terms", "provenance")
+
+
+class RewardVersionError(WorldError):
+    """A reward version that cannot be used: one line naming the file and the choices."""
+
+
+@dataclasses.dataclass(frozen=True)
+class TermSpec:
+    name: str
+    group: str
+    weight: float
+    params: Mapping[str, float]
+
+
+@dataclasses.dataclass(frozen=True)
+class RewardVersion:
+    name: str
+    parent: str | None
+    description: str
+    groups: Mapping[str, float]
+    terms: tuple[TermSpec, ...]
+    provenance: Mapping[str, Any]
+    source: str
+
+    def breakdown(self, ctx: StepContext) -> dict[str, float]:
+        """Each term's weighted contribution (group weight x term weight x value)."""
+        return {
+            t.name: self.groups[t.group] * t.weight * TERMS[t.name][1](ctx, **t.params)
+            for t in self.terms
+        }
+
+    def reward(self, ctx: StepContext) -> float:
+        return sum(self.breakdown(ctx).values())
+
+    def group_totals(self, ctx: StepContext) -> dict[str, float]:
+        totals = dict.fromkeys(GROUPS, 0.0)
+        for t, value in zip(self.terms, self.breakdown(ctx).values(), strict=True):
+            totals[t.group] += value
+        return totals
+
+
+def versions_dir() -> Path:
+    return Path(str(resources.files("asildrive.rl.rewards") / "versions"))
+
+
+def version_names() -> list[str]:
+    return sorted(p.stem for p in versions_dir().glob("*.yaml"))
+
+
+def load_version(name_or_path: str) -> RewardVersion:
+    """A shipped version by name (``v0`` ... ``v3``) or a YAML file."""
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        path = versions_dir() / f"{name_or_path}.yaml"
+        if not path.exists():
+            raise RewardVersionError(
+                f"unknown reward version {name_or_path!r} (choose from: "
+                f"{', '.join(version_names())}, or a .yaml file)"
+            )
+    if not path.exists():
+        raise RewardVersionError(f"no such reward version file: {path}")
+    return parse_version(path)
+
+
+def parse_version(path: Path) -> RewardVersion:
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RewardVersionError(f"cannot read {path}: {exc}") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = f":{mark.line + 1}" if mark is not None else ""
+        raise RewardVersionError(f"{path}{line}: malformed YAML") from None
+    try:
+        return _version(data, str(path))
+    except RewardVersionError as exc:
+        raise RewardVersionError(f"{path}: {exc}") from None
+
+
+def _version(d: Any, source: str) -> RewardVersion:
+    if not isinstance(d, Mapping):
+        raise RewardVersionError(f"a reward version is a mapping with keys: {', '.join(KEYS)}")
+    unknown = [k for k in d if k not in KEYS]
+    if unknown:
+        raise RewardVersionError(f"unknown key {unknown[0]!r} (valid: {', '.join(KEYS)})")
+    groups = _groups(d.get("groups"))
+    terms = tuple(_term(t) for t in d.get("terms") or ())
+    if not terms:
+        raise RewardVersionError("a reward version needs at least one term")
+    return RewardVersion(
+        str(d.get("version", Path(source).stem)),
+        d.get("parent"),
+        str(d.get("description", "")),
+        groups,
+        terms,
+        dict(d.get("provenance") or {}),
+        source,
+    )
+
+
+def _groups(raw: Any) -> dict[str, float]:
+    if not isinstance(raw, Mapping) or set(raw) != set(GROUPS):
+        raise RewardVersionError(f"groups must give a weight to each of: {', '.join(GROUPS)}")
+    return {g: _number(raw[g], f"groups.{g}") for g in GROUPS}
+
+
+def _number(value: Any, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise RewardVersionError(f"{what} must be a number, got {value!r}")
+    return float(value)
+
+
+def _term(raw: Any) -> TermSpec:
+    if not isinstance(raw, Mapping) or raw.get("term") not in TERMS:
+        name = raw.get("term") if isinstance(raw, Mapping) else raw
+        raise RewardVersionError(
+            f"unknown reward term {name!r} (choose from: {', '.join(sorted(TERMS))})"
+        )
+    name = raw["term"]
+    group, func = TERMS[name]
+    allowed = [p for p in inspect.signature(func).parameters if p != "c"]
+    params = dict(raw.get("params") or {})
+    for key, value in params.items():
+        if key not in allowed:
+            raise RewardVersionError(
+                f"term {name!r} has no parameter {key!r} (takes: {', '.join(allowed) or '-'})"
+            )
+        params[key] = _number(value, f"{name}.{key}")
+    return TermSpec(name, group, _number(raw.get("weight", 1.0), f"{name}.weight"), params)
