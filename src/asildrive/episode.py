@@ -165,6 +165,83 @@ _ENDING = {
 }
 
 
+class Episode:
+    """The tick loop as an object, so a caller can change the command between decide and act
+    (the RL environments inject the policy's action there); ``run_episode`` drives it plainly.
+
+    Per tick: ``decide()`` (perception state -> Decision, ControlCommand), then
+    ``act(command, decision)`` (trace line, oracles, world step, next perception state)."""
+
+    def __init__(
+        self,
+        world: Simulator,
+        scenario: Scenario,
+        seed: int,
+        *,
+        strategy: str = "base",
+        out_dir: Path | None = None,
+        steps: int | None = None,
+    ) -> None:
+        self.world, self.scenario, self.seed = world, scenario, seed
+        self.strategy, self.out_dir = strategy, out_dir
+        self.limit = steps or scenario.steps
+        self.stack = DecisionStack(seed=seed, strategy=strategy)
+
+    def reset(self) -> PerceptionState:
+        self.perception = PrivilegedPerception(self.seed)
+        self.stack.reset()
+        self.tally = _Tally()
+        self.ticks = 0
+        self.done = False
+        self.writer = TraceWriter(self.out_dir / "trace.jsonl") if self.out_dir else None
+        if self.out_dir:
+            write_meta(self.out_dir, self.world, self.scenario, self.seed, self.strategy)
+        self.obs = self.world.reset(self.scenario, self.seed)
+        self.state = self.perception.perceive(self.obs)
+        return self.state
+
+    def decide(self) -> tuple[Decision, ControlCommand]:
+        return self.stack.step(self.state)
+
+    def act(self, command: ControlCommand, decision: Decision) -> bool:
+        """Record this tick and advance the world; True when the episode is over."""
+        obs = self.obs
+        self.ticks += 1
+        self.tally.add(obs, decision)
+        if self.writer:
+            self.writer.write(
+                tick_record(obs, self.state, decision, command, self.perception.seen_ids)
+            )
+        ended = bool({e.kind for e in obs.events} & _ENDING) or self.tally.blocked(obs.tick, 0.05)
+        if ended or self.ticks >= self.limit:
+            self.done = True
+            return True
+        self.obs = self.world.step(command, decision)
+        self.state = self.perception.perceive(self.obs)
+        return False
+
+    def finish(self) -> EpisodeResult:
+        """Close the trace and write ``summary.json``."""
+        if self.writer:
+            self.writer.close()
+            self.writer = None
+        summary = summarize(
+            self.scenario,
+            self.seed,
+            self.obs,
+            self.tally,
+            self.ticks,
+            self.world,
+            self.strategy,
+            self.limit,
+        )
+        if self.out_dir:
+            (self.out_dir / "summary.json").write_bytes(
+                orjson.dumps(summary, option=orjson.OPT_INDENT_2)
+            )
+        return EpisodeResult(summary, self.ticks)
+
+
 def run_episode(
     world: Simulator,
     scenario: Scenario,
@@ -175,32 +252,16 @@ def run_episode(
     steps: int | None = None,
 ) -> EpisodeResult:
     """Drive one episode; writes ``trace.jsonl`` and ``summary.json`` under ``out_dir``."""
-    perception = PrivilegedPerception(seed)
-    stack = DecisionStack(seed=seed, strategy=strategy)
-    writer = TraceWriter(out_dir / "trace.jsonl") if out_dir else None
-    if out_dir:
-        write_meta(out_dir, world, scenario, seed, strategy)
-    tally = _Tally()
-    obs = world.reset(scenario, seed)
-    limit = steps or scenario.steps
-    ticks = 0
+    episode = Episode(world, scenario, seed, strategy=strategy, out_dir=out_dir, steps=steps)
+    episode.reset()
     try:
-        for ticks in range(1, limit + 1):  # noqa: B007 - ticks is read after the loop
-            state = perception.perceive(obs)
-            decision, command = stack.step(state)
-            tally.add(obs, decision)
-            if writer:
-                writer.write(tick_record(obs, state, decision, command, perception.seen_ids))
-            if {e.kind for e in obs.events} & _ENDING or tally.blocked(obs.tick, 0.05):
-                break
-            obs = world.step(command, decision)
+        done = False
+        while not done:
+            decision, command = episode.decide()
+            done = episode.act(command, decision)
     finally:
-        if writer:
-            writer.close()
-    summary = summarize(scenario, seed, obs, tally, ticks, world, strategy, limit)
-    if out_dir:
-        (out_dir / "summary.json").write_bytes(orjson.dumps(summary, option=orjson.OPT_INDENT_2))
-    return EpisodeResult(summary, ticks)
+        result = episode.finish()
+    return result
 
 
 def summarize(

@@ -1,0 +1,267 @@
+"""Gymnasium environments over the embedded world and the runtime stack (issue 5, first part).
+
+Both are the episode loop of :mod:`asildrive.episode` with the policy's action injected between
+the decision and the world step, so training and run time share one tick path. The Safety agent
+keeps its override authority: whatever the policy asks, a stop decision brakes (the safety clamp
+runs last on every command).
+
+Protocol (documented, the same for every experiment): randomised worlds (``random`` scenario:
+weather, light, traffic, pedestrians, spawn from the episode's seed), at most 600 ticks (30 s at
+20 Hz), the episode ends on a collision or leaving the road (``world.oracles.THRESHOLDS``).
+
+- ``asildrive/CurveSteering-v0``: observation ``[offset/2, 10*curvature, speed/50, front/50,
+  heading_error, wp_angle_6m, wp_angle_12m, previous steer]``, action steer in [-1, 1]; speed from
+  the stack's PID; reward from a reward version (``v0`` ... ``v3`` or a YAML file).
+- ``asildrive/SpeedControl-v0``: observation ``[speed/50, target/50, front/50, front_left/30,
+  front_right/30]``, action one longitudinal value in [-1, 1] (> 0 throttle, < 0 brake); steer
+  from the stack's PID; reward :func:`speed_reward`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+
+from asildrive.control.clamp import safety_clamp
+from asildrive.episode import Episode
+from asildrive.messages import ControlCommand, Decision
+from asildrive.rl.rewards.terms import StepContext
+from asildrive.rl.rewards.version import load_version
+from asildrive.world.base import EventKind, Observation
+from asildrive.world.oracles import THRESHOLDS
+from asildrive.world.scenario import random_scenario
+
+OBS_LIMIT = 10.0  # observations are clipped to [-10, 10]
+SIGN_WINDOW = 20  # ticks over which the steer sign-change rate is measured (1 s)
+_COLLISIONS = {
+    EventKind.COLLISION_VEHICLE,
+    EventKind.COLLISION_PEDESTRIAN,
+    EventKind.COLLISION_CYCLIST,
+    EventKind.COLLISION_STATIC,
+}
+
+
+def waypoint_angle(obs: Observation, ahead_m: float) -> float:
+    """Angle (rad, > 0 left) from the ego's heading to its planned path ``ahead_m`` ahead."""
+    if not obs.path:
+        return 0.0
+    e = obs.ego
+    travelled, last = 0.0, obs.path[0]
+    target = obs.path[-1]
+    for point in obs.path[1:]:
+        travelled += math.hypot(point[0] - last[0], point[1] - last[1])
+        last = point
+        if travelled >= ahead_m:
+            target = point
+            break
+    angle = math.atan2(target[1] - e.y, target[0] - e.x) - e.yaw
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class _StackEnv(gym.Env):
+    """Common part: episodes, seeds, termination, the injected command."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
+
+    def __init__(self, steps: int = THRESHOLDS.max_ticks, world: Any = None) -> None:
+        from asildrive.world.sumo.world import SumoWorld
+
+        self.world = world or SumoWorld()
+        self.steps = steps
+        self._seed = 0
+        self.episode: Episode | None = None
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        if seed is not None:
+            self._seed = seed
+        else:
+            self._seed += 1
+        scenario = random_scenario(self._seed)
+        self.episode = Episode(self.world, scenario, self._seed, steps=self.steps)
+        self.episode.reset()
+        self._on_reset()
+        return self._observation(), {"seed": self._seed, "weather": scenario.weather}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        assert self.episode is not None, "call reset() first"
+        decision, command = self.episode.decide()
+        command = safety_clamp(
+            self._inject(command, decision, float(np.asarray(action)[0])), decision
+        )
+        before = self.episode.obs
+        done = self.episode.act(command, decision)
+        events = {e.kind for e in before.events}
+        crashed = bool(events & _COLLISIONS)
+        off_road = EventKind.OFF_ROAD in events
+        terminated = crashed or off_road
+        truncated = done and not terminated
+        reward = self._reward(before, command, decision, crashed, off_road)
+        return (
+            self._observation(),
+            reward,
+            terminated,
+            truncated,
+            {"decided_by": decision.decided_by},
+        )
+
+    def close(self) -> None:
+        if self.episode is not None and self.episode.writer:
+            self.episode.finish()
+
+    # subclasses
+    def _on_reset(self) -> None: ...
+
+    def _observation(self) -> np.ndarray:
+        raise NotImplementedError
+
+    def _inject(self, command: ControlCommand, decision: Decision, value: float) -> ControlCommand:
+        raise NotImplementedError
+
+    def _reward(
+        self,
+        obs: Observation,
+        command: ControlCommand,
+        decision: Decision,
+        crashed: bool,
+        off_road: bool,
+    ) -> float:
+        raise NotImplementedError
+
+
+def _clip(values: list[float]) -> np.ndarray:
+    arr = np.nan_to_num(np.asarray(values, dtype=np.float32), nan=0.0)
+    return np.clip(arr, -OBS_LIMIT, OBS_LIMIT)
+
+
+class CurveSteeringEnv(_StackEnv):
+    def __init__(
+        self, reward: str = "v0", steps: int = THRESHOLDS.max_ticks, world: Any = None
+    ) -> None:
+        super().__init__(steps, world)
+        self.reward_version = load_version(reward)
+        self.observation_space = gym.spaces.Box(-OBS_LIMIT, OBS_LIMIT, (8,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def _on_reset(self) -> None:
+        self._steers: deque[float] = deque([0.0, 0.0], maxlen=2)
+        self._changes: deque[bool] = deque(maxlen=SIGN_WINDOW)
+
+    def _observation(self) -> np.ndarray:
+        s, obs = self.episode.state, self.episode.obs
+        return _clip(
+            [
+                s.lane.center_offset_m / 2.0,
+                s.lane.curvature_1pm * 10.0,
+                s.ego_speed_kmh / 50.0,
+                s.front_distance_m / 50.0,
+                s.lane.heading_error_rad,
+                waypoint_angle(obs, 6.0),
+                waypoint_angle(obs, 12.0),
+                self._steers[-1],
+            ]
+        )
+
+    def _inject(self, command: ControlCommand, decision: Decision, value: float) -> ControlCommand:
+        steer = float(np.clip(np.nan_to_num(value), -1.0, 1.0))
+        return ControlCommand(command.throttle, command.brake, steer, "rl_curve", command.notes)
+
+    def _reward(
+        self,
+        obs: Observation,
+        command: ControlCommand,
+        decision: Decision,
+        crashed: bool,
+        off_road: bool,
+    ) -> float:
+        prev, prev2 = self._steers[-1], self._steers[-2]
+        self._changes.append(command.steer * prev < 0.0)
+        rate = sum(self._changes) / max(len(self._changes), 1)
+        ctx = StepContext(
+            lane_error_m=abs(obs.lane.center_offset_m),
+            heading_error_rad=abs(obs.lane.heading_error_rad),
+            steer=command.steer,
+            steer_prev=prev,
+            steer_prev2=prev2,
+            sign_change_rate=rate,
+            is_curve=obs.lane.is_curve,
+            curvature_1pm=obs.lane.curvature_1pm,
+            wp_angle_6_rad=waypoint_angle(obs, 6.0),
+            wp_angle_12_rad=waypoint_angle(obs, 12.0),
+            progress_m=self.episode.obs.ego.distance_m - obs.ego.distance_m,
+            collided=crashed,
+            off_road=off_road,
+        )
+        self._steers.append(command.steer)
+        return float(self.reward_version.reward(ctx))
+
+
+def speed_reward(
+    speed_kmh: float, target_kmh: float, time_gap_s: float, jerk: float, crashed: bool
+) -> float:
+    """Speed-control reward (our design, documented): track the decided target speed
+    (``-|v - v*| / 30``), keep at least a 1.5 s time gap (``-(1.5 - gap)`` below it), stay
+    comfortable (``-0.5 |delta command|``), never collide (``-10``)."""
+    tracking = -abs(speed_kmh - target_kmh) / 30.0
+    gap = -max(1.5 - time_gap_s, 0.0)
+    return tracking + gap - 0.5 * abs(jerk) - (10.0 if crashed else 0.0)
+
+
+class SpeedControlEnv(_StackEnv):
+    def __init__(self, steps: int = THRESHOLDS.max_ticks, world: Any = None) -> None:
+        super().__init__(steps, world)
+        self.observation_space = gym.spaces.Box(-OBS_LIMIT, OBS_LIMIT, (5,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def _on_reset(self) -> None:
+        self._last = 0.0
+        self._target = self.episode.state.road.speed_limit_kmh
+
+    def _observation(self) -> np.ndarray:
+        s = self.episode.state
+        return _clip(
+            [
+                s.ego_speed_kmh / 50.0,
+                self._target / 50.0,
+                s.front_distance_m / 50.0,
+                s.front_left_distance_m / 30.0,
+                s.front_right_distance_m / 30.0,
+            ]
+        )
+
+    def _inject(self, command: ControlCommand, decision: Decision, value: float) -> ControlCommand:
+        u = float(np.clip(np.nan_to_num(value), -1.0, 1.0))
+        self._target = 0.0 if decision.stop else decision.target_speed_kmh
+        self._jerk, self._last = u - self._last, u
+        return ControlCommand(max(u, 0.0), max(-u, 0.0), command.steer, "rl_speed", command.notes)
+
+    def _reward(
+        self,
+        obs: Observation,
+        command: ControlCommand,
+        decision: Decision,
+        crashed: bool,
+        off_road: bool,
+    ) -> float:
+        e = obs.ego
+        gap = min(self.episode.state.front_distance_m / max(e.speed_mps, 0.1), 10.0)
+        return speed_reward(e.speed_mps * 3.6, self._target, gap, self._jerk, crashed or off_road)
+
+
+def register() -> None:
+    """Register the environments with gymnasium (idempotent)."""
+    for env_id, entry in (
+        ("asildrive/CurveSteering-v0", "asildrive.rl.envs:CurveSteeringEnv"),
+        ("asildrive/SpeedControl-v0", "asildrive.rl.envs:SpeedControlEnv"),
+    ):
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point=entry)
+
+
+register()

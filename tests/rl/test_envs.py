@@ -1,0 +1,76 @@
+"""The RL environments: gymnasium's checker, seeds, the safety override, the reward wiring."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from asildrive.rl import envs
+from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv, speed_reward
+
+
+@pytest.fixture(scope="module")
+def world():
+    from asildrive.world.sumo.world import SumoWorld
+
+    return SumoWorld()
+
+
+def test_curve_env_passes_the_checker(world) -> None:
+    env = CurveSteeringEnv(reward="v3", steps=40, world=world)
+    check_env(env, skip_render_check=True)
+    assert env.observation_space.shape == (8,)
+
+
+def test_speed_env_passes_the_checker(world) -> None:
+    env = SpeedControlEnv(steps=40, world=world)
+    check_env(env, skip_render_check=True)
+    assert env.observation_space.shape == (5,)
+
+
+def test_registered_ids() -> None:
+    envs.register()
+    assert "asildrive/CurveSteering-v0" in gym.registry
+    assert "asildrive/SpeedControl-v0" in gym.registry
+
+
+def test_same_seed_same_episode(world) -> None:
+    env = CurveSteeringEnv(reward="v0", steps=60, world=world)
+
+    def rollout() -> list[float]:
+        env.reset(seed=11)
+        rewards = []
+        for k in range(60):
+            _, r, term, trunc, _ = env.step(np.array([0.05 * math.sin(k / 5)], np.float32))
+            rewards.append(r)
+            if term or trunc:
+                break
+        return rewards
+
+    assert rollout() == rollout()
+
+
+def test_the_safety_stop_overrides_the_speed_policy(world) -> None:
+    env = SpeedControlEnv(steps=200, world=world)
+    env.reset(seed=3)
+    for _ in range(200):
+        decision, command = env.episode.decide()
+        injected = env._inject(command, decision, 1.0)  # full throttle requested
+        from asildrive.control.clamp import safety_clamp
+
+        final = safety_clamp(injected, decision)
+        if decision.stop:
+            assert final.throttle == 0.0 and final.brake > 0.0
+            break
+        if env.episode.act(final, decision):
+            break
+
+
+def test_speed_reward_by_hand() -> None:
+    assert speed_reward(25.0, 28.0, 2.0, 0.0, False) == pytest.approx(-0.1)
+    assert speed_reward(28.0, 28.0, 1.0, 0.2, False) == pytest.approx(-0.5 - 0.1)
+    assert speed_reward(28.0, 28.0, 3.0, 0.0, True) == pytest.approx(-10.0)
