@@ -10,8 +10,9 @@ weather, light, traffic, pedestrians, spawn from the episode's seed), at most 60
 20 Hz), the episode ends on a collision or leaving the road (``world.oracles.THRESHOLDS``).
 
 - ``asildrive/CurveSteering-v0``: observation ``[offset/2, 10*curvature, speed/50, front/50,
-  heading_error, wp_angle_6m, wp_angle_12m, previous steer]``, action steer in [-1, 1]; speed from
-  the stack's PID; reward from a reward version (``v0`` ... ``v3`` or a YAML file).
+  heading_error, wp_angle_6m, wp_angle_12m, previous steer]`` (``rl.features``), action steer in
+  [-1, 1]; speed from the stack's PID; reward from a reward version (``v0`` ... ``v3`` or a
+  YAML file).
 - ``asildrive/SpeedControl-v0``: observation ``[speed/50, target/50, front/50, front_left/30,
   front_right/30]``, action one longitudinal value in [-1, 1] (> 0 throttle, < 0 brake); steer
   from the stack's PID; reward :func:`speed_reward`.
@@ -19,7 +20,6 @@ weather, light, traffic, pedestrians, spawn from the episode's seed), at most 60
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from typing import Any, ClassVar
 
@@ -29,13 +29,13 @@ import numpy as np
 from asildrive.control.clamp import safety_clamp
 from asildrive.episode import Episode
 from asildrive.messages import ControlCommand, Decision
+from asildrive.rl.features import OBS_LIMIT, curve_features, speed_features, waypoint_angle
 from asildrive.rl.rewards.terms import StepContext
 from asildrive.rl.rewards.version import load_version
 from asildrive.world.base import EventKind, Observation
 from asildrive.world.oracles import THRESHOLDS
 from asildrive.world.scenario import random_scenario
 
-OBS_LIMIT = 10.0  # observations are clipped to [-10, 10]
 SIGN_WINDOW = 20  # ticks over which the steer sign-change rate is measured (1 s)
 _COLLISIONS = {
     EventKind.COLLISION_VEHICLE,
@@ -43,23 +43,6 @@ _COLLISIONS = {
     EventKind.COLLISION_CYCLIST,
     EventKind.COLLISION_STATIC,
 }
-
-
-def waypoint_angle(obs: Observation, ahead_m: float) -> float:
-    """Angle (rad, > 0 left) from the ego's heading to its planned path ``ahead_m`` ahead."""
-    if not obs.path:
-        return 0.0
-    e = obs.ego
-    travelled, last = 0.0, obs.path[0]
-    target = obs.path[-1]
-    for point in obs.path[1:]:
-        travelled += math.hypot(point[0] - last[0], point[1] - last[1])
-        last = point
-        if travelled >= ahead_m:
-            target = point
-            break
-    angle = math.atan2(target[1] - e.y, target[0] - e.x) - e.yaw
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class _StackEnv(gym.Env):
@@ -96,6 +79,7 @@ class _StackEnv(gym.Env):
             self._inject(command, decision, float(np.asarray(action)[0])), decision
         )
         before = self.episode.obs
+        self._state_before = self.episode.state
         done = self.episode.act(command, decision)
         events = {e.kind for e in before.events}
         crashed = bool(events & _COLLISIONS)
@@ -135,11 +119,6 @@ class _StackEnv(gym.Env):
         raise NotImplementedError
 
 
-def _clip(values: list[float]) -> np.ndarray:
-    arr = np.nan_to_num(np.asarray(values, dtype=np.float32), nan=0.0)
-    return np.clip(arr, -OBS_LIMIT, OBS_LIMIT)
-
-
 class CurveSteeringEnv(_StackEnv):
     def __init__(
         self, reward: str = "v0", steps: int = THRESHOLDS.max_ticks, world: Any = None
@@ -154,19 +133,7 @@ class CurveSteeringEnv(_StackEnv):
         self._changes: deque[bool] = deque(maxlen=SIGN_WINDOW)
 
     def _observation(self) -> np.ndarray:
-        s, obs = self.episode.state, self.episode.obs
-        return _clip(
-            [
-                s.lane.center_offset_m / 2.0,
-                s.lane.curvature_1pm * 10.0,
-                s.ego_speed_kmh / 50.0,
-                s.front_distance_m / 50.0,
-                s.lane.heading_error_rad,
-                waypoint_angle(obs, 6.0),
-                waypoint_angle(obs, 12.0),
-                self._steers[-1],
-            ]
-        )
+        return curve_features(self.episode.state, self._steers[-1])
 
     def _inject(self, command: ControlCommand, decision: Decision, value: float) -> ControlCommand:
         steer = float(np.clip(np.nan_to_num(value), -1.0, 1.0))
@@ -181,6 +148,7 @@ class CurveSteeringEnv(_StackEnv):
         off_road: bool,
     ) -> float:
         prev, prev2 = self._steers[-1], self._steers[-2]
+        state = self._state_before
         self._changes.append(command.steer * prev < 0.0)
         rate = sum(self._changes) / max(len(self._changes), 1)
         ctx = StepContext(
@@ -192,8 +160,8 @@ class CurveSteeringEnv(_StackEnv):
             sign_change_rate=rate,
             is_curve=obs.lane.is_curve,
             curvature_1pm=obs.lane.curvature_1pm,
-            wp_angle_6_rad=waypoint_angle(obs, 6.0),
-            wp_angle_12_rad=waypoint_angle(obs, 12.0),
+            wp_angle_6_rad=waypoint_angle(state, 6.0),
+            wp_angle_12_rad=waypoint_angle(state, 12.0),
             progress_m=self.episode.obs.ego.distance_m - obs.ego.distance_m,
             collided=crashed,
             off_road=off_road,
@@ -224,16 +192,7 @@ class SpeedControlEnv(_StackEnv):
         self._target = self.episode.state.road.speed_limit_kmh
 
     def _observation(self) -> np.ndarray:
-        s = self.episode.state
-        return _clip(
-            [
-                s.ego_speed_kmh / 50.0,
-                self._target / 50.0,
-                s.front_distance_m / 50.0,
-                s.front_left_distance_m / 30.0,
-                s.front_right_distance_m / 30.0,
-            ]
-        )
+        return speed_features(self.episode.state, self._target)
 
     def _inject(self, command: ControlCommand, decision: Decision, value: float) -> ControlCommand:
         u = float(np.clip(np.nan_to_num(value), -1.0, 1.0))

@@ -1,0 +1,66 @@
+"""A trained PPO actor as plain numpy: cheap, thread-free inference inside the 50 ms tick.
+
+``policy.npz`` holds the deterministic actor of an SB3 ``MlpPolicy``: the hidden layers of its
+policy network (tanh) and the action head; the action is the mean, clipped to [-1, 1]. A missing
+or corrupt file gives ``None`` and a one-line reason, and the strategy falls back to PID.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class NumpyPolicy:
+    weights: tuple[np.ndarray, ...]
+    biases: tuple[np.ndarray, ...]
+
+    def act(self, observation: np.ndarray) -> float:
+        x = np.asarray(observation, dtype=np.float64)
+        for w, b in zip(self.weights[:-1], self.biases[:-1], strict=True):
+            x = np.tanh(w @ x + b)
+        y = self.weights[-1] @ x + self.biases[-1]
+        value = float(y[0])
+        return max(-1.0, min(1.0, value)) if value == value else 0.0
+
+    def save(self, path: Path) -> None:
+        arrays = {f"w{i}": w for i, w in enumerate(self.weights)}
+        arrays |= {f"b{i}": b for i, b in enumerate(self.biases)}
+        np.savez(path, **arrays)
+
+
+def load_policy(path: Path) -> tuple[NumpyPolicy | None, str]:
+    """(policy, "") or (None, why it could not be loaded)."""
+    path = Path(path)
+    if not path.exists():
+        return None, f"no policy checkpoint at {path}"
+    try:
+        with np.load(path) as data:
+            n = len([k for k in data.files if k.startswith("w")])
+            weights = tuple(np.asarray(data[f"w{i}"], dtype=np.float64) for i in range(n))
+            biases = tuple(np.asarray(data[f"b{i}"], dtype=np.float64) for i in range(n))
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile, EOFError) as exc:
+        return None, f"corrupt policy checkpoint {path}: {type(exc).__name__}"
+    if (
+        not weights
+        or any(w.ndim != 2 for w in weights)
+        or not all(np.isfinite(w).all() for w in weights)
+    ):
+        return None, f"corrupt policy checkpoint {path}: bad weights"
+    return NumpyPolicy(weights, biases), ""
+
+
+def from_sb3(model: object) -> NumpyPolicy:
+    """The deterministic actor of a trained SB3 PPO MlpPolicy."""
+    policy = model.policy  # type: ignore[attr-defined]
+    layers = [m for m in policy.mlp_extractor.policy_net if hasattr(m, "weight")]
+    weights = [m.weight.detach().cpu().numpy() for m in layers]
+    biases = [m.bias.detach().cpu().numpy() for m in layers]
+    head = policy.action_net
+    weights.append(head.weight.detach().cpu().numpy())
+    biases.append(head.bias.detach().cpu().numpy())
+    return NumpyPolicy(tuple(weights), tuple(biases))
