@@ -120,7 +120,7 @@ def test_decide_json_from_a_file(tmp_path: Path) -> None:
         (("decide",), "give a STATE_FILE or --example NAME"),
         (
             ("decide", "--example", "heavy_rain", "--strategy", "warp"),
-            "unknown strategy 'warp' (choose from: base)",
+            "unknown strategy 'warp' (choose from: base, curve, speed, hybrid)",
         ),
     ],
 )
@@ -212,7 +212,10 @@ def test_run_campaign_and_rule_coverage(tmp_path: Path) -> None:
     [
         (("run", "--scenario", "nope"), "unknown scenario 'nope' (choose from: random"),
         (("run", "--weather", "Foggy"), "unknown --weather preset 'Foggy' (choose from: Clear"),
-        (("run", "--strategy", "warp"), "unknown strategy 'warp' (choose from: base)"),
+        (
+            ("run", "--strategy", "warp"),
+            "unknown strategy 'warp' (choose from: base, curve, speed, hybrid)",
+        ),
         (("run", "--net", "/nonexistent/x.net.xml"), "no such SUMO network"),
         (("rules", "coverage", "/nonexistent/run"), "no such run folder"),
         (

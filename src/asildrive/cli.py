@@ -213,6 +213,37 @@ def decide(
     explain(decision, command, out)
 
 
+# --------------------------------------------------------------------------------- train
+
+
+@app.command("train")
+def train(
+    controller: Annotated[str, typer.Option(help="curve or speed.")],
+    out_dir: Annotated[Path, typer.Option("--out", help="The train folder (resumable).")],
+    reward: Annotated[str, typer.Option(help="Reward version v0..v3 or a YAML file (curve).")] = (
+        "v0"
+    ),
+    episodes: Annotated[int, typer.Option(min=1, help="Training episodes.")] = 1000,
+    seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
+    steps: Annotated[int, typer.Option(min=10, max=600, help="Ticks per episode.")] = 600,
+) -> None:
+    """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
+    from asildrive.rl.rewards.version import load_version
+    from asildrive.rl.train import CONTROLLERS, TrainError
+    from asildrive.rl.train import train as run_training
+
+    with user_errors():
+        if controller not in CONTROLLERS:
+            raise TrainError(
+                f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
+            )
+        load_version(reward)  # validate before any import of torch
+        figures = run_training(
+            controller, reward, episodes, out_dir, seed=seed, steps_per_episode=steps
+        )
+    out.print_json(json.dumps(figures))
+
+
 # --------------------------------------------------------------------------------- replay
 
 
@@ -318,6 +349,10 @@ def run(
     episodes: Annotated[int, typer.Option(min=1, help="Run K seeds in a row.")] = 1,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
     with_report: Annotated[bool, typer.Option("--report", help="Write report.html too.")] = False,
+    policies: Annotated[
+        Path | None,
+        typer.Option(help="Folder with curve/ and speed/ train outputs (RL strategies)."),
+    ] = None,
 ) -> None:
     """Drive closed-loop episodes in the embedded SUMO world."""
     from asildrive.evaluation.campaign import run_campaign
@@ -333,6 +368,7 @@ def run(
             steps=steps,
             net=net,
             progress=not as_json,
+            policies=policies,
         )
         report_path = None
         if with_report:

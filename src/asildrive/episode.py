@@ -181,11 +181,15 @@ class Episode:
         strategy: str = "base",
         out_dir: Path | None = None,
         steps: int | None = None,
+        policies: Path | None = None,
     ) -> None:
+        from asildrive.control.strategy import make_strategy
+
         self.world, self.scenario, self.seed = world, scenario, seed
         self.strategy, self.out_dir = strategy, out_dir
         self.limit = steps or scenario.steps
-        self.stack = DecisionStack(seed=seed, strategy=strategy)
+        options = {} if strategy == "base" else {"policies": policies}
+        self.stack = DecisionStack(strategy=make_strategy(strategy, **options), seed=seed)
 
     def reset(self) -> PerceptionState:
         self.perception = PrivilegedPerception(self.seed)
@@ -250,9 +254,12 @@ def run_episode(
     strategy: str = "base",
     out_dir: Path | None = None,
     steps: int | None = None,
+    policies: Path | None = None,
 ) -> EpisodeResult:
     """Drive one episode; writes ``trace.jsonl`` and ``summary.json`` under ``out_dir``."""
-    episode = Episode(world, scenario, seed, strategy=strategy, out_dir=out_dir, steps=steps)
+    episode = Episode(
+        world, scenario, seed, strategy=strategy, out_dir=out_dir, steps=steps, policies=policies
+    )
     episode.reset()
     try:
         done = False

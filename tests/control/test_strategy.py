@@ -54,7 +54,7 @@ def perception(speed: float = 20.0, offset: float = 0.0, curvature: float = 0.0,
 
 
 def test_registry_and_factory():
-    assert set(STRATEGIES) == {"base"}
+    assert set(STRATEGIES) == {"base", "curve", "speed", "hybrid"}
     strategy = make_strategy("base")
     assert isinstance(strategy, BaseStrategy)
     assert isinstance(strategy, ControlStrategy)
@@ -66,7 +66,7 @@ def test_unknown_strategy_lists_the_choices():
     with pytest.raises(UnknownStrategyError) as info:
         make_strategy("foo")
     assert isinstance(info.value, ValueError)
-    assert str(info.value) == "unknown strategy 'foo' (choose from: base)"
+    assert str(info.value) == "unknown strategy 'foo' (choose from: base, curve, speed, hybrid)"
     assert "\n" not in str(info.value)
 
 

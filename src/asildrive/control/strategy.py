@@ -1,7 +1,7 @@
 """Control strategies (the rows of the paper's Table 2) behind one interface, and their registry.
 
-Only the PID "base" strategy exists now; the PPO strategies (curve, speed, hybrid) register
-here later. Whatever the strategy, its command goes through :func:`safety_clamp` last.
+"base" is PID only; the PPO strategies (curve, speed, hybrid) live in ``rl_strategies``.
+Whatever the strategy, its command goes through :func:`safety_clamp` last.
 """
 
 from __future__ import annotations
@@ -64,9 +64,21 @@ class UnknownStrategyError(ValueError):
         super().__init__(f"unknown strategy {name!r} (choose from: {', '.join(STRATEGIES)})")
 
 
-def make_strategy(name: str) -> ControlStrategy:
-    """A fresh strategy by its registry name (e.g. ``"base"``)."""
+def make_strategy(name: str, **options: object) -> ControlStrategy:
+    """A fresh strategy by its registry name (``base``, ``curve``, ``speed``, ``hybrid``);
+    the RL ones take ``policies=`` (the folder of ``asildrive train`` outputs)."""
     factory = STRATEGIES.get(name)
     if factory is None:
         raise UnknownStrategyError(name)
-    return factory()
+    return factory(**options) if name != "base" else factory()
+
+
+def _register_rl() -> None:
+    from asildrive.control import rl_strategies as rl
+
+    STRATEGIES.update(
+        {"curve": rl.curve_strategy, "speed": rl.speed_strategy, "hybrid": rl.hybrid_strategy}
+    )
+
+
+_register_rl()

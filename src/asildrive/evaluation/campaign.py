@@ -67,6 +67,7 @@ def run_campaign(
     steps: int | None = None,
     net: Path | None = None,
     progress: bool = True,
+    policies: Path | None = None,
 ) -> CampaignResult:
     """Validate every input first (no SUMO started on a mistake), then drive the episodes."""
     make_strategy(strategy)
@@ -85,7 +86,11 @@ def run_campaign(
             s = seed + k
             sc = load_scenario(scenario, s).with_overrides(weather=weather, steps=steps)
             folder = out_dir if episodes == 1 else out_dir / f"ep{k:03d}_seed{s}"
-            summaries.append(run_episode(world, sc, s, strategy=strategy, out_dir=folder).summary)
+            summaries.append(
+                run_episode(
+                    world, sc, s, strategy=strategy, out_dir=folder, policies=policies
+                ).summary
+            )
             bar.advance(task)
     aggregate = aggregate_summaries(summaries)
     if episodes > 1:

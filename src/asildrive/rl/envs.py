@@ -26,10 +26,12 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
+from asildrive.control.blend import BlendConfig, CurveBlend
 from asildrive.control.clamp import safety_clamp
 from asildrive.episode import Episode
 from asildrive.messages import ControlCommand, Decision
 from asildrive.rl.features import OBS_LIMIT, curve_features, speed_features, waypoint_angle
+from asildrive.rl.metrics import EpisodeMetrics
 from asildrive.rl.rewards.terms import StepContext
 from asildrive.rl.rewards.version import load_version
 from asildrive.world.base import EventKind, Observation
@@ -81,19 +83,34 @@ class _StackEnv(gym.Env):
         before = self.episode.obs
         self._state_before = self.episode.state
         done = self.episode.act(command, decision)
-        events = {e.kind for e in before.events}
+        after = before if done else self.episode.obs  # the tick the command led to
+        events = {e.kind for e in after.events}
         crashed = bool(events & _COLLISIONS)
         off_road = EventKind.OFF_ROAD in events
         terminated = crashed or off_road
         truncated = done and not terminated
         reward = self._reward(before, command, decision, crashed, off_road)
-        return (
-            self._observation(),
-            reward,
-            terminated,
-            truncated,
-            {"decided_by": decision.decided_by},
-        )
+        info: dict[str, Any] = {"decided_by": decision.decided_by}
+        if terminated or truncated:
+            info["episode_metrics"] = self._episode_metrics(self._outcome(crashed, off_road))
+        return self._observation(), reward, terminated, truncated, info
+
+    def _outcome(self, crashed: bool, off_road: bool) -> str:
+        if crashed:
+            return "collision"
+        if off_road:
+            return "off_road"
+        progress = self.episode.obs.ego.distance_m
+        if self.episode.ticks >= self.steps:
+            return "completed"
+        return "good_progress" if progress >= THRESHOLDS.good_progress_m else "timeout"
+
+    def _episode_metrics(self, outcome: str) -> dict[str, Any]:
+        return {
+            "outcome": outcome,
+            "steps": self.episode.ticks,
+            "progress_m": self.episode.obs.ego.distance_m,
+        }
 
     def close(self) -> None:
         if self.episode is not None and self.episode.writer:
@@ -120,10 +137,18 @@ class _StackEnv(gym.Env):
 
 
 class CurveSteeringEnv(_StackEnv):
+    """``straight_share`` is the RL share of the steer outside curves (0: PID there, as the
+    Curve strategy; the same hysteresis blend hands over at curve entry and exit)."""
+
     def __init__(
-        self, reward: str = "v0", steps: int = THRESHOLDS.max_ticks, world: Any = None
+        self,
+        reward: str = "v0",
+        steps: int = THRESHOLDS.max_ticks,
+        world: Any = None,
+        straight_share: float = 0.0,
     ) -> None:
         super().__init__(steps, world)
+        self.straight_share = straight_share
         self.reward_version = load_version(reward)
         self.observation_space = gym.spaces.Box(-OBS_LIMIT, OBS_LIMIT, (8,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
@@ -131,12 +156,19 @@ class CurveSteeringEnv(_StackEnv):
     def _on_reset(self) -> None:
         self._steers: deque[float] = deque([0.0, 0.0], maxlen=2)
         self._changes: deque[bool] = deque(maxlen=SIGN_WINDOW)
+        self._metrics = EpisodeMetrics()
+        self._blend = CurveBlend(BlendConfig(straight_share=self.straight_share))
+
+    def _episode_metrics(self, outcome: str) -> dict[str, Any]:
+        return self._metrics.summary(outcome)
 
     def _observation(self) -> np.ndarray:
         return curve_features(self.episode.state, self._steers[-1])
 
     def _inject(self, command: ControlCommand, decision: Decision, value: float) -> ControlCommand:
-        steer = float(np.clip(np.nan_to_num(value), -1.0, 1.0))
+        rl = float(np.clip(np.nan_to_num(value), -1.0, 1.0))
+        self._blend.update(bool(self.episode.state.lane.is_curve))
+        steer = self._blend.mix(command.steer, rl)  # the run-time Curve strategy's handover
         return ControlCommand(command.throttle, command.brake, steer, "rl_curve", command.notes)
 
     def _reward(
@@ -167,6 +199,7 @@ class CurveSteeringEnv(_StackEnv):
             off_road=off_road,
         )
         self._steers.append(command.steer)
+        self._metrics.add(command.steer, ctx.lane_error_m, ctx.is_curve, ctx.progress_m)
         return float(self.reward_version.reward(ctx))
 
 

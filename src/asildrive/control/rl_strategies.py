@@ -1,0 +1,80 @@
+"""The paper's RL strategies (Table 2): Curve (RL steering in curves), Speed (RL longitudinal)
+and Hybrid (both, with a PID + RL mix on straights), over numpy policies of ``asildrive train``.
+
+A missing or corrupt checkpoint never stops a drive: the strategy falls back to PID for that
+controller and says so in every command's ``notes`` (so the trace records it).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from asildrive.control.blend import BlendConfig, CurveBlend
+from asildrive.control.policy import NumpyPolicy, load_policy
+from asildrive.control.strategy import BaseStrategy
+from asildrive.messages import ControlCommand, Decision, PerceptionState
+from asildrive.rl.features import curve_features, speed_features
+
+DEFAULT_POLICIES = Path("policies")  # <dir>/curve/policy.npz and <dir>/speed/policy.npz
+
+
+def _load(folder: Path, controller: str) -> tuple[NumpyPolicy | None, tuple[str, ...]]:
+    policy, why = load_policy(folder / controller / "policy.npz")
+    return policy, (() if policy else (f"fallback to PID {controller}: {why}",))
+
+
+class RLStrategy(BaseStrategy):
+    """PID underneath; RL steering (blended in curves) and/or RL speed on top."""
+
+    __slots__ = ("_last_steer", "blend", "curve_policy", "speed_policy", "warnings")
+
+    def __init__(
+        self,
+        name: str,
+        *,
+        curve: bool,
+        speed: bool,
+        policies: Path | None = None,
+        blend: BlendConfig | None = None,
+    ) -> None:
+        super().__init__()
+        self.name = name
+        folder = policies or DEFAULT_POLICIES
+        self.curve_policy, w1 = _load(folder, "curve") if curve else (None, ())
+        self.speed_policy, w2 = _load(folder, "speed") if speed else (None, ())
+        self.warnings = w1 + w2
+        self.blend = CurveBlend(blend)
+        self._last_steer = 0.0
+
+    def control(self, decision: Decision, state: PerceptionState, dt: float) -> ControlCommand:
+        pid = super().control(decision, state, dt)
+        steer, throttle, brake = pid.steer, pid.throttle, pid.brake
+        alpha = self.blend.update(bool(state.lane.is_curve))
+        if self.curve_policy is not None:
+            rl = self.curve_policy.act(curve_features(state, self._last_steer))
+            steer = self.blend.mix(pid.steer, rl) if alpha > 0.0 else pid.steer
+        if self.speed_policy is not None:
+            target = 0.0 if decision.stop else decision.target_speed_kmh
+            u = self.speed_policy.act(speed_features(state, target))
+            throttle, brake = max(u, 0.0), max(-u, 0.0)
+        self._last_steer = steer
+        return ControlCommand(throttle, brake, steer, self.name, self.warnings)
+
+    def reset(self) -> None:
+        super().reset()
+        self.blend.reset()
+        self._last_steer = 0.0
+
+
+def curve_strategy(policies: Path | None = None) -> RLStrategy:
+    return RLStrategy("curve", curve=True, speed=False, policies=policies)
+
+
+def speed_strategy(policies: Path | None = None) -> RLStrategy:
+    return RLStrategy("speed", curve=False, speed=True, policies=policies)
+
+
+def hybrid_strategy(policies: Path | None = None) -> RLStrategy:
+    return RLStrategy(
+        "hybrid", curve=True, speed=True, policies=policies, blend=BlendConfig(straight_share=0.3)
+    )

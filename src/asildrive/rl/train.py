@@ -1,0 +1,213 @@
+"""PPO training of the curve and speed controllers (stable-baselines3), resumable.
+
+Both controllers are independent actor-critic networks with the same architecture and the same
+hyper-parameters (``PPOConfig``), as the paper trains them. A ``train`` folder holds
+``model.zip`` (SB3, for resuming), ``policy.npz`` (the deterministic actor for the tick),
+``episodes.csv`` (one row per training episode: the paper's prompt metrics; ``#`` header lines
+record the command, the commit and the seed) and ``train.json``. torch and SB3 are imported
+only here, lazily.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import subprocess
+import time
+from pathlib import Path
+from typing import Any
+
+from asildrive.world.base import WorldError
+
+CONTROLLERS = ("curve", "speed")
+CSV_FIELDS = (
+    "episode",
+    "seed",
+    "outcome",
+    "steps",
+    "steering_oscillations",
+    "steering_smoothness",
+    "curve_steering_oscillations",
+    "curve_steps",
+    "curve_oscillation_rate",
+    "avg_lane_error",
+    "progress_m",
+    "return",
+)
+
+
+class TrainError(WorldError):
+    """A training request that cannot run: one line, exit code 2."""
+
+
+@dataclasses.dataclass(frozen=True)
+class PPOConfig:
+    net_arch: tuple[int, ...] = (64, 64)
+    learning_rate: float = 3e-4
+    n_steps: int = 1024
+    batch_size: int = 64
+    n_epochs: int = 10
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.0
+
+
+def _commit() -> str:
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=False,
+        )
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def _make_env(controller: str, reward: str, seed: int, steps: int) -> Any:
+    from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv
+
+    env = (
+        CurveSteeringEnv(reward=reward, steps=steps)
+        if controller == "curve"
+        else (SpeedControlEnv(steps=steps))
+    )
+    env._seed = seed - 1  # the first reset draws world ``seed``
+    return env
+
+
+def _done_rows(path: Path) -> int:
+    if not path.exists():
+        return 0
+    return sum(1 for line in path.read_text().splitlines() if line and line[0].isdigit())
+
+
+def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) -> Any:
+    """An SB3 callback writing one CSV row per finished episode, stopping at ``max_episodes``."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    fresh = not path.exists()
+    handle = path.open("a", newline="")
+    if fresh:
+        handle.write(f"# command: {command}\n# commit: {_commit()}\n# seed: {seed}\n")
+    writer = csv.DictWriter(handle, fieldnames=CSV_FIELDS)
+    if fresh:
+        writer.writeheader()
+
+    class EpisodeLogger(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.episodes, self.returns = start, 0.0
+
+        def _on_step(self) -> bool:
+            self.returns += float(self.locals["rewards"][0])
+            info = self.locals["infos"][0]
+            if "episode_metrics" in info:
+                m = info["episode_metrics"]
+                writer.writerow(
+                    {
+                        "episode": self.episodes,
+                        "seed": seed + self.episodes,
+                        "return": round(self.returns, 4),
+                        **{k: m.get(k, "") for k in CSV_FIELDS[2:-1]},
+                    }
+                )
+                handle.flush()
+                self.episodes += 1
+                self.returns = 0.0
+            return self.episodes < max_episodes
+
+        def _on_training_end(self) -> None:
+            handle.close()
+
+    return EpisodeLogger()
+
+
+def train(
+    controller: str,
+    reward: str,
+    episodes: int,
+    out_dir: Path,
+    *,
+    seed: int = 0,
+    steps_per_episode: int = 600,
+    config: PPOConfig | None = None,
+) -> dict[str, Any]:
+    """Train (or resume) a controller for ``episodes`` episodes; returns the figures."""
+    if controller not in CONTROLLERS:
+        raise TrainError(
+            f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
+        )
+    from asildrive.rl.rewards.version import load_version
+
+    version = load_version(reward) if controller == "curve" else None
+    import torch
+    from stable_baselines3 import PPO
+
+    torch.set_num_threads(1)
+    cfg = config or PPOConfig()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    csv_path = out_dir / "episodes.csv"
+    done = _done_rows(csv_path)
+    env = _make_env(controller, reward, seed + done, steps_per_episode)
+    command = f"asildrive train --controller {controller} --reward {reward} --episodes {episodes}"
+    callback = _logger(csv_path, command, seed, episodes, done)
+    if (out_dir / "model.zip").exists() and done:
+        model = PPO.load(out_dir / "model.zip", env=env, device="cpu")
+    else:
+        model = PPO(
+            "MlpPolicy",
+            env,
+            learning_rate=cfg.learning_rate,
+            n_steps=cfg.n_steps,
+            batch_size=cfg.batch_size,
+            n_epochs=cfg.n_epochs,
+            gamma=cfg.gamma,
+            gae_lambda=cfg.gae_lambda,
+            clip_range=cfg.clip_range,
+            ent_coef=cfg.ent_coef,
+            policy_kwargs={"net_arch": list(cfg.net_arch)},
+            seed=seed,
+            device="cpu",
+        )
+    start = time.perf_counter()
+    if done < episodes:
+        budget = (episodes - done) * steps_per_episode + cfg.n_steps
+        model.learn(total_timesteps=budget, callback=callback, reset_num_timesteps=done == 0)
+    seconds = time.perf_counter() - start
+    return _save(model, out_dir, controller, reward, version, episodes, seconds, cfg, seed)
+
+
+def _save(
+    model: Any,
+    out_dir: Path,
+    controller: str,
+    reward: str,
+    version: Any,
+    episodes: int,
+    seconds: float,
+    cfg: PPOConfig,
+    seed: int,
+) -> dict[str, Any]:
+    from asildrive.control.policy import from_sb3
+
+    model.save(out_dir / "model.zip")
+    from_sb3(model).save(out_dir / "policy.npz")
+    steps = int(model.num_timesteps)
+    figures = {
+        "controller": controller,
+        "reward": reward if version else None,
+        "episodes": _done_rows(out_dir / "episodes.csv"),
+        "requested": episodes,
+        "timesteps": steps,
+        "seconds": round(seconds, 2),
+        "steps_per_s": round(steps / seconds, 1) if seconds > 0 else None,
+        "seed": seed,
+        "ppo": dataclasses.asdict(cfg),
+    }
+    (out_dir / "train.json").write_text(json.dumps(figures, indent=2))
+    return figures

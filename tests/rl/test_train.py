@@ -1,0 +1,58 @@
+"""Smoke training per controller (a few thousand steps): saves, reloads, drives, resumes."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from asildrive.episode import run_episode
+from asildrive.rl.train import PPOConfig, TrainError, train
+from asildrive.world.scenario import load_scenario
+
+TINY = PPOConfig(net_arch=(16, 16), n_steps=256, batch_size=64, n_epochs=2)
+
+
+@pytest.mark.parametrize("controller", ["curve", "speed"])
+def test_smoke_training_saves_reloads_and_drives(tmp_path: Path, controller: str) -> None:
+    out = tmp_path / "policies" / controller
+    figures = train(controller, "v3", episodes=6, out_dir=out, steps_per_episode=120, config=TINY)
+    assert figures["episodes"] >= 6 and figures["timesteps"] >= 256
+    assert (out / "model.zip").exists() and (out / "policy.npz").exists()
+    lines = (out / "episodes.csv").read_text().splitlines()
+    assert lines[0].startswith("# command: asildrive train --controller")
+    assert lines[3].startswith("episode,seed,outcome")
+    assert json.loads((out / "train.json").read_text())["controller"] == controller
+    from asildrive.world.sumo.world import SumoWorld
+
+    strategy = "curve" if controller == "curve" else "speed"
+    summary = run_episode(
+        SumoWorld(),
+        load_scenario("heavy_rain", 1),
+        1,
+        strategy=strategy,
+        steps=80,
+        policies=tmp_path / "policies",
+        out_dir=tmp_path / "drive",
+    ).summary
+    assert summary["steps"] > 0
+    first = json.loads((tmp_path / "drive" / "trace.jsonl").read_text().splitlines()[0])
+    assert first["command"]["source"] == strategy
+    assert not any("fallback" in n for n in first["command"]["notes"])
+
+
+def test_training_resumes_a_folder(tmp_path: Path) -> None:
+    train("speed", "v0", episodes=3, out_dir=tmp_path, steps_per_episode=60, config=TINY)
+    rows = len(
+        [ln for ln in (tmp_path / "episodes.csv").read_text().splitlines() if ln[:1].isdigit()]
+    )
+    again = train(
+        "speed", "v0", episodes=rows + 2, out_dir=tmp_path, steps_per_episode=60, config=TINY
+    )
+    assert again["episodes"] >= rows + 2
+
+
+def test_unknown_controller_lists_the_choices(tmp_path: Path) -> None:
+    with pytest.raises(TrainError, match="choose from: curve, speed"):
+        train("brakes", "v0", episodes=1, out_dir=tmp_path)
