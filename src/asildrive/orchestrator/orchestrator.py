@@ -95,8 +95,7 @@ class Orchestrator:
         )
         emergencies = emergency_checks(clean, assessment, self.config.arbiter)
         decision = self._cascade(clean, assessment, recs, emergencies, status)
-        decision = dataclasses.replace(decision, input_problems=tuple(problems))
-        return self._timed(decision, start)
+        return self._timed(decision, start, tuple(problems))
 
     def _checked(self, state: PerceptionState) -> tuple[PerceptionState, list[str]]:
         clean, problems = sanitize(state, self._last_good)
@@ -168,13 +167,14 @@ class Orchestrator:
             watchdog=status,
         )
 
-    def _timed(self, decision: Decision, start: float) -> Decision:
+    def _timed(self, decision: Decision, start: float, problems: tuple[str, ...]) -> Decision:
         latency = self.clock() - start
         overrun = latency > self.config.deadline_s
         self.overruns_total += overrun
         self._overrun_pending = overrun
         return dataclasses.replace(
             decision,
+            input_problems=problems,
             latency_ms=latency * 1e3,
             deadline_overrun=overrun,
             overruns_total=self.overruns_total,

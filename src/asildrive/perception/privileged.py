@@ -216,9 +216,16 @@ class _Relative:
     closing: float  # [m/s], > 0 approaching
 
 
+_front_cache: list = [None, (0.0, 0.0)]  # the last observation's front bumper: read per actor
+
+
 def _front(obs: Observation) -> tuple[float, float]:
+    if _front_cache[0] is obs:
+        return _front_cache[1]
     e = obs.ego
-    return (e.x + e.length_m / 2.0 * math.cos(e.yaw), e.y + e.length_m / 2.0 * math.sin(e.yaw))
+    front = (e.x + e.length_m / 2.0 * math.cos(e.yaw), e.y + e.length_m / 2.0 * math.sin(e.yaw))
+    _front_cache[0], _front_cache[1] = obs, front
+    return front
 
 
 def _distance(obs: Observation, actor: ActorState) -> float:

@@ -164,7 +164,7 @@ class Obstacles:
         start = (np.asarray(eye, dtype=float) - self.origin) / GRID_M  # in cells
         d = (targets - self.origin) / GRID_M - start
         steps = int(np.sqrt(np.max(np.einsum("ij,ij->i", d, d))) * GRID_M / SIGHT_STEP_M) + 2
-        t = np.linspace(0.0, 1.0, steps)
+        t = _fractions(steps)
         ix = np.clip((start[0] + np.outer(d[:, 0], t)).astype(np.intp), 0, w - 1)
         iy = np.clip((start[1] + np.outer(d[:, 1], t)).astype(np.intp), 0, h - 1)
         return ~self._flat[iy * w + ix].any(axis=1)  # the raster's border cells are empty
@@ -184,6 +184,11 @@ class Obstacles:
     def blocks(self, p: Point, q: Point) -> bool:
         """Whether a building blocks the line of sight from p to q."""
         return not bool(self.visible(p, np.asarray([q], dtype=float))[0])
+
+
+@functools.cache
+def _fractions(steps: int) -> np.ndarray:
+    return np.linspace(0.0, 1.0, steps)
 
 
 def _inside(gx: np.ndarray, gy: np.ndarray, poly: np.ndarray) -> np.ndarray:
