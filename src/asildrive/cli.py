@@ -244,6 +244,43 @@ def train(
     out.print_json(json.dumps(figures))
 
 
+experiment_app = typer.Typer(no_args_is_help=True, help="The paper's experiments.")
+app.add_typer(experiment_app, name="experiment")
+
+
+@experiment_app.command("curve-rewards")
+def experiment_curve_rewards(
+    out_dir: Annotated[Path, typer.Option("--out", help="Results folder.")] = Path(
+        "results/curve_rewards"
+    ),
+    episodes: Annotated[int, typer.Option(min=1, help="Episodes per version.")] = 1000,
+    versions: Annotated[str, typer.Option(help="Comma-separated versions.")] = "v0,v1,v2,v3",
+    seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
+    jobs: Annotated[int, typer.Option(min=1, max=8, help="Versions trained at once.")] = 2,
+    steps: Annotated[int, typer.Option(min=10, max=600, help="Ticks per episode.")] = 600,
+    plot_only: Annotated[bool, typer.Option("--plot-only", help="Figures from the CSVs.")] = (
+        False
+    ),
+) -> None:
+    """Train the curve controller with V0-V3, then the paper's two figures and a table."""
+    from asildrive.rl.experiment import plot_curve_rewards, run_curve_rewards
+    from asildrive.rl.rewards.version import load_version
+
+    with user_errors():
+        names = tuple(v.strip() for v in versions.split(",") if v.strip())
+        for name in names:
+            load_version(name)
+        if plot_only:
+            if not out_dir.is_dir():
+                raise UserError(f"no such results folder: {out_dir}")
+            result = plot_curve_rewards(out_dir, names)
+        else:
+            run_curve_rewards(out_dir, episodes, versions=names, seed=seed, jobs=jobs, steps=steps)
+            result = plot_curve_rewards(out_dir, names)
+    out.print(result["table"], markup=False)
+    out.print(f"figures and table in {out_dir}")
+
+
 # --------------------------------------------------------------------------------- replay
 
 

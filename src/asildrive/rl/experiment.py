@@ -1,0 +1,190 @@
+"""The paper's curve-reward experiment (section 5): train V0-V3, then its two figures and a table.
+
+``run_curve_rewards`` trains every version into ``OUT/<version>/`` (resumable, one process per
+version, ``jobs`` at a time), then ``plot_curve_rewards`` reads only the per-episode CSVs, so
+``--plot-only`` regenerates the figures and the table from committed results.
+
+Figure 1 (learning dynamics): trailing-50-episode medians of the lane error, the steering-change
+magnitude, the curve-oscillation rate and the curve exposure (steps in curves), per version.
+Figure 2 (end of training, the last 200 episodes): boxes at the median and IQR, whiskers at the
+10th-90th percentiles, episode points, and the exposure-weighted curve-oscillation rate as a
+diamond. The table sets our figures beside the paper's.
+"""
+
+from __future__ import annotations
+
+import csv
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+VERSIONS = ("v0", "v1", "v2", "v3")
+TRAILING = 50
+FINAL = 200
+
+# the paper's reported numbers (section 5): trailing-50 medians at episode 1,000 and final-200
+PAPER_AT_1000 = {
+    "v0": {"curve_steps": 21.5},
+    "v1": {"curve_steps": 101.5, "curve_oscillation_rate": 0.4969},
+    "v2": {
+        "curve_steps": 187.5,
+        "avg_lane_error": 0.0849,
+        "steering_smoothness": 0.3708,
+        "curve_oscillation_rate": 0.4799,
+    },
+    "v3": {"curve_steps": 193.5, "avg_lane_error": 0.0514, "curve_oscillation_rate": 0.4589},
+}
+PAPER_FINAL = {
+    "v0": {"avg_lane_error": 0.0780, "weighted_oscillation": 0.4318, "curve_steps": 113.0},
+    "v1": {"avg_lane_error": 0.0733, "weighted_oscillation": 0.4918, "curve_steps": 99.0},
+    "v2": {"avg_lane_error": 0.0770, "weighted_oscillation": 0.4761, "curve_steps": 135.5},
+    "v3": {
+        "avg_lane_error": 0.0627,
+        "weighted_oscillation": 0.4527,
+        "curve_steps": 160.0,
+        "steering_smoothness": 0.3119,
+    },
+}
+METRICS = ("avg_lane_error", "steering_smoothness", "curve_oscillation_rate", "curve_steps")
+LABELS = {
+    "avg_lane_error": "lane error [m]",
+    "steering_smoothness": "steering change",
+    "curve_oscillation_rate": "curve oscillation rate",
+    "curve_steps": "curve steps",
+}
+
+
+def _train_one(args: tuple[str, int, Path, int, int]) -> dict[str, Any]:
+    version, episodes, out, seed, steps = args
+    from asildrive.rl.train import train
+
+    return train("curve", version, episodes, out / version, seed=seed, steps_per_episode=steps)
+
+
+def run_curve_rewards(
+    out: Path,
+    episodes: int = 1000,
+    *,
+    versions: tuple[str, ...] = VERSIONS,
+    seed: int = 0,
+    jobs: int = 2,
+    steps: int = 600,
+) -> list[dict[str, Any]]:
+    """Train each version (a process each; libsumo allows one simulation per process)."""
+    out.mkdir(parents=True, exist_ok=True)
+    work = [(v, episodes, out, seed, steps) for v in versions]
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=max(jobs, 1), mp_context=context) as pool:
+        figures = list(pool.map(_train_one, work))
+    plot_curve_rewards(out, versions)
+    return figures
+
+
+def read_episodes(path: Path) -> dict[str, np.ndarray]:
+    rows = [
+        r
+        for r in csv.DictReader(
+            line for line in path.read_text().splitlines() if not line.startswith("#")
+        )
+    ]
+    return {m: np.array([float(r[m]) for r in rows]) for m in METRICS}
+
+
+def trailing_median(values: np.ndarray, window: int = TRAILING) -> np.ndarray:
+    return np.array([np.median(values[max(0, i - window + 1) : i + 1]) for i in range(len(values))])
+
+
+def weighted_oscillation(data: dict[str, np.ndarray]) -> float:
+    """Exposure-weighted curve-oscillation rate: total curve sign changes / total curve steps."""
+    steps = data["curve_steps"]
+    total = float(np.sum(steps))
+    return float(np.sum(data["curve_oscillation_rate"] * steps) / total) if total else 0.0
+
+
+def plot_curve_rewards(out: Path, versions: tuple[str, ...] = VERSIONS) -> dict[str, Any]:
+    """Figures and table from ``OUT/<version>/episodes.csv`` only (``--plot-only``)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    data = {
+        v: read_episodes(out / v / "episodes.csv")
+        for v in versions
+        if (out / v / "episodes.csv").exists()
+    }
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7))
+    for ax, metric in zip(axes.flat, METRICS, strict=True):
+        for v, d in data.items():
+            ax.plot(trailing_median(d[metric]), label=v.upper())
+        ax.set_title(f"trailing-{TRAILING} median {LABELS[metric]}")
+        ax.set_xlabel("episode")
+    axes.flat[0].legend()
+    fig.tight_layout()
+    fig.savefig(out / "learning_dynamics.png", dpi=110)
+    plt.close(fig)
+    _box_figure(plt, data, out / "final_200.png")
+    table = _table(data)
+    (out / "table.md").write_text(table)
+    return {"versions": list(data), "table": table}
+
+
+def _box_figure(plt: Any, data: dict[str, dict[str, np.ndarray]], path: Path) -> None:
+    fig, axes = plt.subplots(1, 4, figsize=(14, 4))
+    for ax, metric in zip(axes, METRICS, strict=True):
+        finals = [d[metric][-FINAL:] for d in data.values()]
+        ax.boxplot(finals, whis=(10, 90), showfliers=False)
+        for k, values in enumerate(finals, start=1):
+            ax.scatter(
+                np.full(len(values), k) + np.linspace(-0.15, 0.15, len(values)),
+                values,
+                s=4,
+                alpha=0.4,
+            )
+        if metric == "curve_oscillation_rate":
+            rates = [
+                weighted_oscillation({m: d[m][-FINAL:] for m in METRICS}) for d in data.values()
+            ]
+            ax.scatter(
+                range(1, len(rates) + 1),
+                rates,
+                marker="D",
+                color="black",
+                zorder=3,
+                label="exposure-weighted",
+            )
+            ax.legend(fontsize=7)
+        ax.set_xticks(range(1, len(data) + 1), [v.upper() for v in data])
+        ax.set_title(LABELS[metric])
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _fmt(value: float | None) -> str:
+    return "-" if value is None else f"{value:.4g}"
+
+
+def _table(data: dict[str, dict[str, np.ndarray]]) -> str:
+    lines = [
+        "| version | episodes | final-200 median lane error (ours / paper) | final-200 "
+        "median steering change | exposure-weighted oscillation | median curve steps |",
+        "|---|---|---|---|---|---|",
+    ]
+    for v, d in data.items():
+        final = {m: d[m][-FINAL:] for m in METRICS}
+        paper = PAPER_FINAL.get(v, {})
+        lines.append(
+            f"| {v.upper()} | {len(d['curve_steps'])} "
+            f"| {_fmt(float(np.median(final['avg_lane_error'])))} / "
+            f"{_fmt(paper.get('avg_lane_error'))} "
+            f"| {_fmt(float(np.median(final['steering_smoothness'])))} / "
+            f"{_fmt(paper.get('steering_smoothness'))} "
+            f"| {_fmt(weighted_oscillation(final))} / {_fmt(paper.get('weighted_oscillation'))} "
+            f"| {_fmt(float(np.median(final['curve_steps'])))} / "
+            f"{_fmt(paper.get('curve_steps'))} |"
+        )
+    return "\n".join(lines) + "\n"
