@@ -328,6 +328,25 @@ def report(
     out.print(f"wrote {path}")
 
 
+@bench_app.command("env")
+def bench_env(
+    steps: Annotated[int, typer.Option(min=50, help="Environment steps to time.")] = 1000,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """RL environments: reset time (reload vs respawn) and environment steps per second."""
+    from asildrive.bench.env import bench_env as run_bench
+
+    with user_errors():
+        figures = run_bench(steps)
+    if as_json:
+        out.print_json(json.dumps(figures))
+        return
+    table = Table("figure", "value", title="RL environments")
+    for key, value in figures.items():
+        table.add_row(key, f"{value:.1f}")
+    out.print(table)
+
+
 @bench_app.command("replay")
 def bench_replay(
     frames: Annotated[int, typer.Option(min=10, help="Frames to time.")] = 200,

@@ -182,9 +182,11 @@ class Episode:
         out_dir: Path | None = None,
         steps: int | None = None,
         policies: Path | None = None,
+        respawn: bool = False,
     ) -> None:
         from asildrive.control.strategy import make_strategy
 
+        self.respawn = respawn and hasattr(world, "respawn")
         self.world, self.scenario, self.seed = world, scenario, seed
         self.strategy, self.out_dir = strategy, out_dir
         self.limit = steps or scenario.steps
@@ -200,7 +202,8 @@ class Episode:
         self.writer = TraceWriter(self.out_dir / "trace.jsonl") if self.out_dir else None
         if self.out_dir:
             write_meta(self.out_dir, self.world, self.scenario, self.seed, self.strategy)
-        self.obs = self.world.reset(self.scenario, self.seed)
+        start = self.world.respawn if self.respawn else self.world.reset
+        self.obs = start(self.scenario, self.seed)
         self.state = self.perception.perceive(self.obs)
         return self.state
 

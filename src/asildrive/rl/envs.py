@@ -6,8 +6,11 @@ keeps its override authority: whatever the policy asks, a stop decision brakes (
 runs last on every command).
 
 Protocol (documented, the same for every experiment): randomised worlds (``random`` scenario:
-weather, light, traffic, pedestrians, spawn from the episode's seed), at most 600 ticks (30 s at
-20 Hz), the episode ends on a collision or leaving the road (``world.oracles.THRESHOLDS``).
+weather, light and spawn from the episode's seed; the first reset of a process also draws the
+traffic, pedestrians and cyclists, which then keep moving between episodes: a reset respawns the
+ego in the running simulation, SUMO is not restarted; ``reset(seed=N)`` reloads the world so
+an explicit seed reproduces its episode), at most 600 ticks (30 s at 20 Hz), the
+episode ends on a collision or leaving the road (``world.oracles.THRESHOLDS``).
 
 - ``asildrive/CurveSteering-v0``: observation ``[offset/2, 10*curvature, speed/50, front/50,
   heading_error, wp_angle_6m, wp_angle_12m, previous steer]`` (``rl.features``), action steer in
@@ -69,7 +72,10 @@ class _StackEnv(gym.Env):
         else:
             self._seed += 1
         scenario = random_scenario(self._seed)
-        self.episode = Episode(self.world, scenario, self._seed, steps=self.steps)
+        # an explicit seed reloads the world (reproducible); the training loop's plain reset()
+        # respawns the ego in the running simulation (fast, SUMO keeps going)
+        respawn = seed is None and self.episode is not None
+        self.episode = Episode(self.world, scenario, self._seed, steps=self.steps, respawn=respawn)
         self.episode.reset()
         self._on_reset()
         return self._observation(), {"seed": self._seed, "weather": scenario.weather}

@@ -74,6 +74,10 @@ def load(net: Path, seed: int, additional: Path | None = None):
     return ls
 
 
+def is_started() -> bool:
+    return _started
+
+
 def close() -> None:
     global _started
     if _started:

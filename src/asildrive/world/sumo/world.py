@@ -120,9 +120,62 @@ class SumoWorld:
         self._shuffle_signals()
         self._oracle = oracles.Oracle(self.network)
         self._ego_lost = False
+        self._respawns = 0
         self._sight: dict[tuple[str, str], np.ndarray] = {}  # per episode: parked cars differ
         self._s_index = 0
         return self._observe(())
+
+    def respawn(self, scenario: Scenario, seed: int) -> Observation:
+        """A new episode in the running simulation: the ego is removed and added again at a
+        spawn drawn from ``seed`` with the scenario's weather, while SUMO's traffic goes on
+        (the RL reset: no reload of SUMO). The first call of a process does a full reset."""
+        if self.ls is None or not session.is_started():
+            return self.reset(scenario, seed)
+        ls, tc = self.ls, self.ls.constants
+        if EGO_ID in ls.vehicle.getIDList():
+            for domain in (tc.CMD_GET_VEHICLE_VARIABLE, tc.CMD_GET_PERSON_VARIABLE):
+                ls.vehicle.unsubscribeContext(EGO_ID, domain, self.config.sensing_radius_m)
+            ls.vehicle.remove(EGO_ID)
+        ls.simulationStep()
+        self.rng = random.Random(seed)
+        self.scenario = scenario
+        self.tick, self.time_s = 0, 0.0
+        self.weather = self._weather_schedule(scenario)
+        self.hazard = make_hazard(scenario, self)
+        for attempt in range(10):  # the spawn may be taken by traffic: draw another
+            start = (
+                scenario.start_edge if scenario.start_edge and not attempt else (self._free_start())
+            )
+            self.route = EgoRoute(self.network, start, fixed_route=scenario.route)
+            self._respawns += 1
+            self._add_ego(
+                start, scenario.ego_speed_kmh / 3.6, route_id=f"ego_route_{self._respawns}"
+            )
+            ls.simulationStep()
+            if EGO_ID in ls.vehicle.getIDList():
+                break
+            ls.vehicle.remove(EGO_ID)  # still waiting for insertion
+        self.traffic.avoid_edge = start
+        self._subscribe()
+        self._oracle = oracles.Oracle(self.network)
+        self._ego_lost = False
+        self._s_index = 0
+        return self._observe(())
+
+    def _free_start(self) -> str:
+        """A random start edge whose first 20 m hold no vehicle (the ego is inserted there)."""
+        candidates = sorted(
+            e
+            for e in self.network.road_edges
+            if self.network.edge_length(e) >= 30.0 and self.network.exits(e)
+        )
+        occupied = {
+            self.ls.vehicle.getRoadID(v)
+            for v in self.ls.vehicle.getIDList()
+            if self.ls.vehicle.getLanePosition(v) < 25.0
+        }
+        free = [e for e in candidates if e not in occupied]
+        return self.rng.choice(free or candidates)
 
     def _weather_schedule(self, scenario: Scenario) -> WeatherSchedule:
         name = scenario.weather
@@ -144,16 +197,16 @@ class SumoWorld:
         ]
         return self.rng.choice(candidates or list(self.network.road_edges))
 
-    def _add_ego(self, edge: str, speed_mps: float) -> None:
+    def _add_ego(self, edge: str, speed_mps: float, route_id: str = "ego_route") -> None:
         ls = self.ls
-        ls.route.add("ego_route", self.route.sumo_route())
+        ls.route.add(route_id, self.route.sumo_route())
         lane = self.network.driving_lane(edge)
         pos = min(8.0, self.network.edge_length(edge) * 0.3)
         # inserted standing (so a close lead passes SUMO's insertion checks); our model has the
         # scenario's speed and SUMO is told it from the first tick on
         ls.vehicle.add(
             EGO_ID,
-            "ego_route",
+            route_id,
             typeID=EGO_TYPE,
             departPos=f"{pos:.1f}",
             departSpeed="0",
