@@ -281,6 +281,29 @@ def experiment_curve_rewards(
     out.print(f"figures and table in {out_dir}")
 
 
+@experiment_app.command("strategies")
+def experiment_strategies(
+    out_dir: Annotated[Path, typer.Option("--out", help="Results folder.")] = Path(
+        "results/strategies"
+    ),
+    policies: Annotated[
+        Path | None, typer.Option(help="Folder with curve/ and speed/ train outputs.")
+    ] = None,
+    episodes: Annotated[int, typer.Option(min=1, help="Seeds per strategy.")] = 50,
+    seed: Annotated[int, typer.Option(help="First seed.")] = 1000,
+    steps: Annotated[int, typer.Option(min=10, max=600, help="Ticks per episode.")] = 600,
+) -> None:
+    """Base, Curve, Speed, Hybrid and the stack without rules, on the same seeds by weather."""
+    from asildrive.evaluation.strategies import run_strategies
+
+    with user_errors():
+        if policies is not None and not policies.is_dir():
+            raise UserError(f"no such policies folder: {policies}")
+        result = run_strategies(out_dir, policies, episodes, seed, steps)
+    out.print(result["table"], markup=False)
+    out.print(f"table in {out_dir}")
+
+
 # --------------------------------------------------------------------------------- replay
 
 
