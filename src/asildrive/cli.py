@@ -226,6 +226,9 @@ def train(
     episodes: Annotated[int, typer.Option(min=1, help="Training episodes.")] = 1000,
     seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
     steps: Annotated[int, typer.Option(min=10, max=600, help="Ticks per episode.")] = 600,
+    envs: Annotated[
+        int, typer.Option(min=1, max=16, help="Parallel environments (processes).")
+    ] = 1,
 ) -> None:
     """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
     from asildrive.rl.rewards.version import load_version
@@ -239,7 +242,7 @@ def train(
             )
         load_version(reward)  # validate before any import of torch
         figures = run_training(
-            controller, reward, episodes, out_dir, seed=seed, steps_per_episode=steps
+            controller, reward, episodes, out_dir, seed=seed, steps_per_episode=steps, envs=envs
         )
     out.print_json(json.dumps(figures))
 

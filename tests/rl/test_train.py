@@ -56,3 +56,16 @@ def test_training_resumes_a_folder(tmp_path: Path) -> None:
 def test_unknown_controller_lists_the_choices(tmp_path: Path) -> None:
     with pytest.raises(TrainError, match="choose from: curve, speed"):
         train("brakes", "v0", episodes=1, out_dir=tmp_path)
+
+
+def test_vectorised_training_in_processes(tmp_path: Path) -> None:
+    figures = train(
+        "speed", "v0", episodes=4, out_dir=tmp_path, steps_per_episode=40, config=TINY, envs=2
+    )
+    assert figures["episodes"] >= 4
+    seeds = [
+        ln.split(",")[1]
+        for ln in (tmp_path / "episodes.csv").read_text().splitlines()
+        if ln[:1].isdigit()
+    ]
+    assert any(int(s) >= 1_000_000 for s in seeds)  # the second process draws its own worlds

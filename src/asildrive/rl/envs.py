@@ -61,6 +61,7 @@ class _StackEnv(gym.Env):
         self.world = world or SumoWorld()
         self.steps = steps
         self._seed = 0
+        self.seed_offset = 0  # a vectorised run gives each process its own range of worlds
         self.episode: Episode | None = None
 
     def reset(
@@ -68,7 +69,7 @@ class _StackEnv(gym.Env):
     ) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
         if seed is not None:
-            self._seed = seed
+            self._seed = seed + self.seed_offset
         else:
             self._seed += 1
         scenario = random_scenario(self._seed)
@@ -96,7 +97,7 @@ class _StackEnv(gym.Env):
         terminated = crashed or off_road
         truncated = done and not terminated
         reward = self._reward(before, command, decision, crashed, off_road)
-        info: dict[str, Any] = {"decided_by": decision.decided_by}
+        info: dict[str, Any] = {"decided_by": decision.decided_by, "seed": self._seed}
         if terminated or truncated:
             info["episode_metrics"] = self._episode_metrics(self._outcome(crashed, off_road))
         return self._observation(), reward, terminated, truncated, info

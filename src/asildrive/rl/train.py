@@ -101,30 +101,56 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
     class EpisodeLogger(BaseCallback):
         def __init__(self) -> None:
             super().__init__()
-            self.episodes, self.returns = start, 0.0
+            self.episodes, self.returns = start, {}
 
         def _on_step(self) -> bool:
-            self.returns += float(self.locals["rewards"][0])
-            info = self.locals["infos"][0]
-            if "episode_metrics" in info:
-                m = info["episode_metrics"]
-                writer.writerow(
-                    {
-                        "episode": self.episodes,
-                        "seed": seed + self.episodes,
-                        "return": round(self.returns, 4),
-                        **{k: m.get(k, "") for k in CSV_FIELDS[2:-1]},
-                    }
-                )
-                handle.flush()
-                self.episodes += 1
-                self.returns = 0.0
+            pairs = zip(self.locals["rewards"], self.locals["infos"], strict=True)
+            for i, (reward, info) in enumerate(pairs):
+                self.returns[i] = self.returns.get(i, 0.0) + float(reward)
+                if "episode_metrics" in info:
+                    m = info["episode_metrics"]
+                    row = {k: m.get(k, "") for k in CSV_FIELDS[2:-1]}
+                    writer.writerow(
+                        {
+                            "episode": self.episodes,
+                            "seed": info.get("seed", ""),
+                            "return": round(self.returns.pop(i), 4),
+                            **row,
+                        }
+                    )
+                    handle.flush()
+                    self.episodes += 1
             return self.episodes < max_episodes
 
         def _on_training_end(self) -> None:
             handle.close()
 
     return EpisodeLogger()
+
+
+ENV_SEED_STRIDE = 1_000_000  # env k of a vectorised run draws worlds seed + k * stride + n
+
+
+def _vector_env(controller: str, reward: str, seed: int, steps: int, envs: int) -> Any:
+    """``envs`` environments, each in its own process (libsumo: one simulation per process)."""
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    factories = [
+        _factory(controller, reward, seed, steps, k * ENV_SEED_STRIDE) for k in range(envs)
+    ]
+    return SubprocVecEnv(factories, start_method="spawn")
+
+
+def _factory(controller: str, reward: str, seed: int, steps: int, offset: int) -> Any:
+    def make() -> Any:
+        import torch
+
+        torch.set_num_threads(1)
+        env = _make_env(controller, reward, seed, steps)
+        env.seed_offset = offset
+        return env
+
+    return make
 
 
 def train(
@@ -136,6 +162,7 @@ def train(
     seed: int = 0,
     steps_per_episode: int = 600,
     config: PPOConfig | None = None,
+    envs: int = 1,
 ) -> dict[str, Any]:
     """Train (or resume) a controller for ``episodes`` episodes; returns the figures."""
     if controller not in CONTROLLERS:
@@ -153,7 +180,11 @@ def train(
     out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = out_dir / "episodes.csv"
     done = _done_rows(csv_path)
-    env = _make_env(controller, reward, seed + done, steps_per_episode)
+    env = (
+        _make_env(controller, reward, seed + done, steps_per_episode)
+        if envs == 1
+        else _vector_env(controller, reward, seed + done, steps_per_episode, envs)
+    )
     command = f"asildrive train --controller {controller} --reward {reward} --episodes {episodes}"
     callback = _logger(csv_path, command, seed, episodes, done)
     if (out_dir / "model.zip").exists() and done:
