@@ -42,13 +42,21 @@ class UserError(Exception):
 @contextlib.contextmanager
 def user_errors() -> Iterator[None]:
     """Turn known input mistakes into one line on stderr and exit code 2."""
+    from asildrive.control.rl_strategies import PolicyPathError
     from asildrive.control.strategy import UnknownStrategyError
     from asildrive.serialization import DataError
     from asildrive.world.base import WorldError
 
     try:
         yield
-    except (UserError, DataError, UnknownStrategyError, WorldError, FileNotFoundError) as exc:
+    except (
+        UserError,
+        DataError,
+        UnknownStrategyError,
+        WorldError,
+        FileNotFoundError,
+        PolicyPathError,
+    ) as exc:
         err.print(f"error: {exc}", markup=False, soft_wrap=True)
         raise typer.Exit(2) from None
 
@@ -431,12 +439,13 @@ def run(
     episodes: Annotated[int, typer.Option(min=1, help="Run K seeds in a row.")] = 1,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
     with_report: Annotated[bool, typer.Option("--report", help="Write report.html too.")] = False,
-    policies: Annotated[
-        Path | None,
-        typer.Option(help="Folder with curve/ and speed/ train outputs (RL strategies)."),
+    policy: Annotated[
+        list[Path] | None,
+        typer.Option(help="A train folder or policy.npz (repeatable; default: results/policies)."),
     ] = None,
 ) -> None:
     """Drive closed-loop episodes in the embedded SUMO world."""
+    from asildrive.control.rl_strategies import resolve_policies
     from asildrive.evaluation.campaign import run_campaign
 
     with user_errors():
@@ -450,7 +459,7 @@ def run(
             steps=steps,
             net=net,
             progress=not as_json,
-            policies=policies,
+            policies=resolve_policies(policy) if policy else None,
         )
         report_path = None
         if with_report:

@@ -90,3 +90,17 @@ def test_missing_or_corrupt_checkpoint_falls_back_to_pid(tmp_path: Path, content
     command = strategy.control(DECISION, PerceptionState(ego_speed_kmh=10.0), 0.05)
     assert command.is_valid()
     assert any(n.startswith("fallback to PID speed:") for n in command.notes)
+
+
+def test_resolve_policies_from_folders_and_files(tmp_path: Path) -> None:
+    from asildrive.control.rl_strategies import PolicyPathError, resolve_policies
+
+    _policy(tmp_path, "curve", bias=0.1)
+    _policy(tmp_path, "speed", bias=0.1)
+    both = resolve_policies([tmp_path])
+    assert both == {"curve": tmp_path / "curve" / "policy.npz",
+                    "speed": tmp_path / "speed" / "policy.npz"}
+    assert resolve_policies([tmp_path / "speed" / "policy.npz"]) == {
+        "speed": tmp_path / "speed" / "policy.npz"}
+    with pytest.raises(PolicyPathError, match="not a policy checkpoint or train folder"):
+        resolve_policies([tmp_path / "nowhere"])

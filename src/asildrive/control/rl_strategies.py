@@ -7,6 +7,8 @@ controller and says so in every command's ``notes`` (so the trace records it).
 
 from __future__ import annotations
 
+import json
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from asildrive.control.blend import BlendConfig, CurveBlend
@@ -15,11 +17,53 @@ from asildrive.control.strategy import BaseStrategy
 from asildrive.messages import ControlCommand, Decision, PerceptionState
 from asildrive.rl.features import curve_features, speed_features
 
-DEFAULT_POLICIES = Path("policies")  # <dir>/curve/policy.npz and <dir>/speed/policy.npz
+# the policies of the committed experiment: <dir>/curve/policy.npz and <dir>/speed/policy.npz
+DEFAULT_POLICIES = Path("results/policies")
+CONTROLLERS = ("curve", "speed")
 
 
-def _load(folder: Path, controller: str) -> tuple[NumpyPolicy | None, tuple[str, ...]]:
-    policy, why = load_policy(folder / controller / "policy.npz")
+class PolicyPathError(ValueError):
+    """A --policy path that is neither a train folder nor a checkpoint: one line."""
+
+
+def _controller_of(folder: Path) -> str | None:
+    info = folder / "train.json"
+    if info.exists():
+        try:
+            name = json.loads(info.read_text()).get("controller")
+        except (OSError, ValueError):
+            name = None
+        if name in CONTROLLERS:
+            return name
+    return folder.name if folder.name in CONTROLLERS else None
+
+
+def resolve_policies(paths: Sequence[Path]) -> dict[str, Path]:
+    """Controller -> checkpoint from train folders, checkpoints or a folder of train folders."""
+    found: dict[str, Path] = {}
+    for path in map(Path, paths):
+        folder = path.parent if path.is_file() else path
+        controller = _controller_of(folder)
+        if controller is not None:
+            found[controller] = path if path.is_file() else folder / "policy.npz"
+            continue
+        subs = {c: path / c / "policy.npz" for c in CONTROLLERS if (path / c).is_dir()}
+        if not subs:
+            raise PolicyPathError(
+                f"not a policy checkpoint or train folder: {path} (give a "
+                "folder of 'asildrive train' or its policy.npz)"
+            )
+        found.update(subs)
+    return found
+
+
+def _load(
+    policies: Mapping[str, Path], controller: str
+) -> tuple[NumpyPolicy | None, tuple[str, ...]]:
+    path = policies.get(controller)
+    if path is None:
+        return None, (f"fallback to PID {controller}: no {controller} policy given",)
+    policy, why = load_policy(path)
     return policy, (() if policy else (f"fallback to PID {controller}: {why}",))
 
 
@@ -34,14 +78,16 @@ class RLStrategy(BaseStrategy):
         *,
         curve: bool,
         speed: bool,
-        policies: Path | None = None,
+        policies: Mapping[str, Path] | Path | None = None,
         blend: BlendConfig | None = None,
     ) -> None:
         super().__init__()
         self.name = name
-        folder = policies or DEFAULT_POLICIES
-        self.curve_policy, w1 = _load(folder, "curve") if curve else (None, ())
-        self.speed_policy, w2 = _load(folder, "speed") if speed else (None, ())
+        if policies is None or isinstance(policies, (str, Path)):
+            folder = Path(policies or DEFAULT_POLICIES)
+            policies = {c: folder / c / "policy.npz" for c in CONTROLLERS}
+        self.curve_policy, w1 = _load(policies, "curve") if curve else (None, ())
+        self.speed_policy, w2 = _load(policies, "speed") if speed else (None, ())
         self.warnings = w1 + w2
         self.blend = CurveBlend(blend)
         self._last_steer = 0.0
@@ -66,15 +112,15 @@ class RLStrategy(BaseStrategy):
         self._last_steer = 0.0
 
 
-def curve_strategy(policies: Path | None = None) -> RLStrategy:
+def curve_strategy(policies: Mapping[str, Path] | Path | None = None) -> RLStrategy:
     return RLStrategy("curve", curve=True, speed=False, policies=policies)
 
 
-def speed_strategy(policies: Path | None = None) -> RLStrategy:
+def speed_strategy(policies: Mapping[str, Path] | Path | None = None) -> RLStrategy:
     return RLStrategy("speed", curve=False, speed=True, policies=policies)
 
 
-def hybrid_strategy(policies: Path | None = None) -> RLStrategy:
+def hybrid_strategy(policies: Mapping[str, Path] | Path | None = None) -> RLStrategy:
     return RLStrategy(
         "hybrid", curve=True, speed=True, policies=policies, blend=BlendConfig(straight_share=0.3)
     )

@@ -14,6 +14,7 @@ import csv
 import dataclasses
 import json
 import subprocess
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -98,10 +99,17 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
     if fresh:
         writer.writeheader()
 
+    from rich.progress import Progress
+
     class EpisodeLogger(BaseCallback):
         def __init__(self) -> None:
             super().__init__()
             self.episodes, self.returns = start, {}
+            self.bar = Progress(transient=True, disable=not sys.stderr.isatty())
+            self.task = self.bar.add_task("training episodes", total=max_episodes, completed=start)
+
+        def _on_training_start(self) -> None:
+            self.bar.start()
 
         def _on_step(self) -> bool:
             pairs = zip(self.locals["rewards"], self.locals["infos"], strict=True)
@@ -120,9 +128,11 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
                     )
                     handle.flush()
                     self.episodes += 1
+                    self.bar.update(self.task, completed=self.episodes)
             return self.episodes < max_episodes
 
         def _on_training_end(self) -> None:
+            self.bar.stop()
             handle.close()
 
     return EpisodeLogger()
