@@ -98,9 +98,12 @@ def test_resolve_policies_from_folders_and_files(tmp_path: Path) -> None:
     _policy(tmp_path, "curve", bias=0.1)
     _policy(tmp_path, "speed", bias=0.1)
     both = resolve_policies([tmp_path])
-    assert both == {"curve": tmp_path / "curve" / "policy.npz",
-                    "speed": tmp_path / "speed" / "policy.npz"}
+    assert both == {
+        "curve": tmp_path / "curve" / "policy.npz",
+        "speed": tmp_path / "speed" / "policy.npz",
+    }
     assert resolve_policies([tmp_path / "speed" / "policy.npz"]) == {
-        "speed": tmp_path / "speed" / "policy.npz"}
+        "speed": tmp_path / "speed" / "policy.npz"
+    }
     with pytest.raises(PolicyPathError, match="not a policy checkpoint or train folder"):
         resolve_policies([tmp_path / "nowhere"])
