@@ -6,6 +6,7 @@ import os
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from asildrive.episode import run_episode
 from asildrive.world.scenario import Scenario, Traffic
@@ -28,9 +29,17 @@ def bench_sim(ticks: int = 2000, seed: int = 0) -> dict[str, float]:
     """One core: world + privileged perception + stack + PID + trace, then SUMO alone."""
     from asildrive.world.sumo.world import SumoWorld
 
-    if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
-    world = SumoWorld()
+    cores = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
+    if cores:
+        os.sched_setaffinity(0, {min(cores)})  # one core, as the goal is stated
+    try:
+        return _measure(SumoWorld(), ticks, seed)
+    finally:
+        if cores:
+            os.sched_setaffinity(0, cores)
+
+
+def _measure(world: Any, ticks: int, seed: int) -> dict[str, float]:
     scenario = bench_scenario(ticks)
     with tempfile.TemporaryDirectory() as tmp:
         run_episode(world, scenario, seed, out_dir=Path(tmp), steps=50)  # warm caches
@@ -38,12 +47,12 @@ def bench_sim(ticks: int = 2000, seed: int = 0) -> dict[str, float]:
         result = run_episode(world, scenario, seed, out_dir=Path(tmp), steps=ticks)
         closed = result.ticks / (time.perf_counter() - t0)
     world.reset(scenario, seed)
+    actors = len(world._actors())
     ls = world.ls
     t0 = time.perf_counter()
     for _ in range(ticks):
         ls.simulationStep()
     bare = ticks / (time.perf_counter() - t0)
-    actors = len(world._actors())
     return {
         "ticks_per_s": closed,
         "sumo_steps_per_s": bare,

@@ -1,0 +1,31 @@
+"""The benchmark commands run and report their keys (figures are measured, never asserted)."""
+
+from __future__ import annotations
+
+import json
+import os
+
+from typer.testing import CliRunner
+
+from asildrive.cli import app
+
+
+def _json(*args: str) -> dict:
+    result = CliRunner().invoke(app, list(args))
+    assert result.exit_code == 0, result.output
+    return json.loads(result.output)
+
+
+def test_bench_sim_keys_and_core_affinity_restored() -> None:
+    before = os.sched_getaffinity(0)
+    figures = _json("bench", "sim", "--ticks", "50", "--json")
+    assert {"ticks_per_s", "sumo_steps_per_s", "ratio"} <= figures.keys()
+    assert figures["actors_in_range"] > 0
+    assert os.sched_getaffinity(0) == before
+
+
+def test_bench_replay_and_env_keys() -> None:
+    replay = _json("bench", "replay", "--frames", "10", "--json")
+    assert {"frame_p50_ms", "frame_p99_ms", "gif_encode_ms_per_frame"} <= replay.keys()
+    env = _json("bench", "env", "--steps", "50", "--json")
+    assert {"curve_steps_per_s", "curve_respawn_reset_ms", "speed_reload_reset_ms"} <= env.keys()
