@@ -315,6 +315,25 @@ def experiment_strategies(
     out.print(f"table in {out_dir}")
 
 
+refine_app = typer.Typer(no_args_is_help=True, help="The offline LLM loop (never at run time).")
+app.add_typer(refine_app, name="refine")
+
+
+@refine_app.command("summarize")
+def refine_summarize(
+    train_dir: Annotated[Path, typer.Argument(help="An 'asildrive train' output folder.")],
+    out_file: Annotated[Path | None, typer.Option("--out", help="The summary JSON.")] = None,
+    last: Annotated[int, typer.Option(min=1, help="Summarise the last N episodes.")] = 200,
+) -> None:
+    """The paper's summary of logged training episodes, as JSON."""
+    from asildrive.refinement.summary import write_summary
+
+    with user_errors():
+        path = write_summary(train_dir, out_file, last)
+    out.print(path.read_text(), markup=False)
+    out.print(f"wrote {path}")
+
+
 # --------------------------------------------------------------------------------- replay
 
 

@@ -1,0 +1,1 @@
+"""The offline LLM loop (never imported by the runtime): summaries, critique, review, rules."""
