@@ -156,15 +156,6 @@ class _Tally:
         return (tick - self.last_progress_tick) * dt >= oracles.THRESHOLDS.blocked_after_s
 
 
-_ENDING = {
-    EventKind.COLLISION_VEHICLE,
-    EventKind.COLLISION_PEDESTRIAN,
-    EventKind.COLLISION_CYCLIST,
-    EventKind.COLLISION_STATIC,
-    EventKind.OFF_ROAD,
-}
-
-
 class Episode:
     """The tick loop as an object, so a caller can change the command between decide and act
     (the RL environments inject the policy's action there); ``run_episode`` drives it plainly.
@@ -219,7 +210,9 @@ class Episode:
             self.writer.write(
                 tick_record(obs, self.state, decision, command, self.perception.seen_ids)
             )
-        ended = bool({e.kind for e in obs.events} & _ENDING) or self.tally.blocked(obs.tick, 0.05)
+        ended = bool({e.kind for e in obs.events} & oracles.ENDING) or self.tally.blocked(
+            obs.tick, 0.05
+        )
         if ended or self.ticks >= self.limit:
             self.done = True
             return True

@@ -38,16 +38,10 @@ from asildrive.rl.metrics import EpisodeMetrics
 from asildrive.rl.rewards.terms import StepContext
 from asildrive.rl.rewards.version import load_version
 from asildrive.world.base import EventKind, Observation
-from asildrive.world.oracles import THRESHOLDS
+from asildrive.world.oracles import COLLISIONS, THRESHOLDS
 from asildrive.world.scenario import random_scenario
 
 SIGN_WINDOW = 20  # ticks over which the steer sign-change rate is measured (1 s)
-_COLLISIONS = {
-    EventKind.COLLISION_VEHICLE,
-    EventKind.COLLISION_PEDESTRIAN,
-    EventKind.COLLISION_CYCLIST,
-    EventKind.COLLISION_STATIC,
-}
 
 
 class _StackEnv(gym.Env):
@@ -92,7 +86,7 @@ class _StackEnv(gym.Env):
         done = self.episode.act(command, decision)
         after = before if done else self.episode.obs  # the tick the command led to
         events = {e.kind for e in after.events}
-        crashed = bool(events & _COLLISIONS)
+        crashed = bool(events & COLLISIONS)
         off_road = EventKind.OFF_ROAD in events
         terminated = crashed or off_road
         truncated = done and not terminated

@@ -16,6 +16,7 @@ import math
 from asildrive.control.vehicle import MAX_STEER_ANGLE_RAD, WHEELBASE_M
 from asildrive.messages import ControlCommand
 from asildrive.numeric import GRAVITY_MPS2, clamp, finite_or
+from asildrive.world.geometry import wrap_angle
 
 
 @dataclasses.dataclass(frozen=True, slots=True)
@@ -59,7 +60,7 @@ class EgoVehicle:
         v1 = clamp(v0 + self.accel_mps2 * dt, 0.0, p.max_speed_mps)
         v = 0.5 * (v0 + v1)
         curvature = self._curvature(v, mu)
-        self.yaw = _wrap(self.yaw + v * curvature * dt)
+        self.yaw = wrap_angle(self.yaw + v * curvature * dt)
         self.x += v * math.cos(self.yaw) * dt
         self.y += v * math.sin(self.yaw) * dt
         self.speed_mps = v1
@@ -112,7 +113,3 @@ class EgoVehicle:
         params = params or EgoParams()
         offset = params.length_m - params.rear_overhang_m
         return cls(x - offset * math.cos(yaw), y - offset * math.sin(yaw), yaw, speed_mps, params)
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import itertools
 import math
 from collections.abc import Sequence
 
@@ -63,6 +64,29 @@ def _smooth(values: np.ndarray, width: int) -> np.ndarray:
     kernel = np.ones(width) / width
     padded = np.pad(values, width // 2, mode="edge")
     return np.convolve(padded, kernel, mode="valid")[: len(values)]
+
+
+def wrap_angle(angle: float) -> float:
+    """``angle`` in [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def point_along(shape: Sequence[Point], along: float) -> tuple[float, float, float]:
+    """(x, y, heading) ``along`` metres along a polyline (its end beyond its length)."""
+    for (x1, y1), (x2, y2) in itertools.pairwise(shape):
+        seg = math.hypot(x2 - x1, y2 - y1)
+        if along <= seg or (x2, y2) == tuple(shape[-1]):
+            t = min(along / seg, 1.0) if seg > 0 else 0.0
+            return x1 + t * (x2 - x1), y1 + t * (y2 - y1), math.atan2(y2 - y1, x2 - x1)
+        along -= seg
+    x, y = shape[-1]
+    return x, y, 0.0
+
+
+def point_from_end(shape: Sequence[Point], back_m: float) -> tuple[float, float, float]:
+    """(x, y, heading) ``back_m`` metres before the end of a polyline."""
+    total = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in itertools.pairwise(shape))
+    return point_along(shape, max(total - back_m, 0.0))
 
 
 def box_corners(x: float, y: float, yaw: float, length: float, width: float) -> list[Point]:

@@ -51,6 +51,8 @@ COLLISION_KINDS = {
     ObjectClass.CYCLIST: EventKind.COLLISION_CYCLIST,
     ObjectClass.STATIC: EventKind.COLLISION_STATIC,
 }
+COLLISIONS = frozenset(COLLISION_KINDS.values())
+ENDING = COLLISIONS | {EventKind.OFF_ROAD}  # the events that end an episode
 
 
 def boxes_block(eye: Point, target: Point, actors: Iterable[ActorState]) -> bool:
@@ -209,7 +211,7 @@ def outcome(
 ) -> Outcome:
     """The episode's outcome, in order of precedence."""
     kinds = {e.kind for e in events}
-    if kinds & set(COLLISION_KINDS.values()):
+    if kinds & COLLISIONS:
         return Outcome.COLLISION
     if EventKind.OFF_ROAD in kinds:
         return Outcome.OFF_ROAD

@@ -11,7 +11,8 @@ import math
 from typing import Any
 
 from asildrive.messages import ObjectClass, Turn
-from asildrive.world.base import ActorState
+from asildrive.world.base import ActorState, Observation
+from asildrive.world.geometry import point_along
 from asildrive.world.scenario import Scenario
 from asildrive.world.sumo.egoroute import EgoRoute
 from asildrive.world.sumo.traffic import BIKE_TYPE, CAR_TYPE
@@ -37,7 +38,8 @@ class Hazard:
 
     def tick(self) -> None: ...
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None: ...
+    def observe(self, obs: Observation) -> None:
+        """Record the hazard from the tick's observation (first tick it is present)."""
 
     def extra_actors(self) -> list[ActorState]:
         return []
@@ -143,8 +145,8 @@ class LeadBrake(_Lead):
             ls.vehicle.setSpeedMode(self.lead_id, 31)  # back to SUMO's safe driving
             ls.vehicle.setSpeed(self.lead_id, -1.0)
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
-        lead = next((a for a in actors if a.id == self.lead_id), None)
+    def observe(self, obs: Observation) -> None:
+        lead = next((a for a in obs.actors if a.id == self.lead_id), None)
         if lead is None:
             return
         previous = getattr(self, "_v_prev", None)
@@ -160,8 +162,8 @@ class CloseLead(_Lead):
 
     kind = "close_lead"
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
-        gap = self.ahead_of_ego(actors, self.lead_id)
+    def observe(self, obs: Observation) -> None:
+        gap = self.ahead_of_ego(obs.actors, self.lead_id)
         if gap is not None and gap < 20.0:
             self.mark(f"lead {gap:.1f} m ahead")
 
@@ -174,8 +176,8 @@ class CyclistAhead(_Lead):
     def _speed(self) -> float:
         return self.params["speed_mps"]
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
-        gap = self.ahead_of_ego(actors, self.lead_id)
+    def observe(self, obs: Observation) -> None:
+        gap = self.ahead_of_ego(obs.actors, self.lead_id)
         if gap is not None and gap < 40.0:
             self.mark(f"cyclist {gap:.1f} m ahead")
 
@@ -209,10 +211,10 @@ class RedLight(Hazard):
                 self._forced = True
                 return
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
+    def observe(self, obs: Observation) -> None:
         from asildrive.messages import TrafficLightState
 
-        light = self.world._light()
+        light = obs.traffic_light
         if light.state is TrafficLightState.RED and light.distance_m <= 40.0:
             self.mark(f"red light {light.distance_m:.1f} m ahead")
 
@@ -275,8 +277,8 @@ class PedestrianCrossing(Hazard):
             )
         ]
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
-        ped = next((a for a in actors if a.id == self.pid), None)
+    def observe(self, obs: Observation) -> None:
+        ped = next((a for a in obs.actors if a.id == self.pid), None)
         if ped is not None:
             d = math.hypot(ped.x - self.world.ego.center[0], ped.y - self.world.ego.center[1])
             if d <= 30.0:
@@ -301,11 +303,9 @@ class OccludedJunction(Hazard):
 
     def _occluded_from(self, edge: str) -> bool:
         net, world = self.world.network, self.world
-        from asildrive.world.sumo.traffic import _point_along
-
         shape = net.lane_shape(net.driving_lane(edge))
         length = net.edge_length(edge)
-        eye = _point_along(shape, max(length - 25.0, 0.0))[:2]
+        eye = point_along(shape, max(length - 25.0, 0.0))[:2]
         node = net.junction_of(edge)
         for other in net.incoming_edges(node):
             probe = world._probe(other) if other != edge else None
@@ -313,9 +313,9 @@ class OccludedJunction(Hazard):
                 return True
         return False
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
-        junction = self.world._junction(s)
-        if junction.approaching and not self.world._cross_traffic_observable(junction):
+    def observe(self, obs: Observation) -> None:
+        junction = obs.intersection
+        if junction.approaching and not obs.cross_traffic_observable:
             self.mark(f"cross traffic hidden {junction.distance_m:.1f} m before the junction")
 
 
@@ -329,12 +329,10 @@ class BlockedLane(Hazard):
         return self.pick(self.long_edges(self.params["gap_m"] + 20.0))
 
     def setup(self) -> None:
-        from asildrive.world.sumo.traffic import _point_along
-
         world = self.world
         lane = world.network.driving_lane(world.route.current)
         along = min(8.0, world.network.edge_length(world.route.current) * 0.3)
-        x, y, yaw = _point_along(world.network.lane_shape(lane), along + self.params["gap_m"])
+        x, y, yaw = point_along(world.network.lane_shape(lane), along + self.params["gap_m"])
         self.obstacle = ActorState(
             self.obstacle_id, ObjectClass.STATIC, x, y, yaw, 0.0, 1.5, 2.4, lane
         )
@@ -342,8 +340,8 @@ class BlockedLane(Hazard):
     def extra_actors(self) -> list[ActorState]:
         return [self.obstacle]
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
-        gap = self.ahead_of_ego(actors, self.obstacle_id)
+    def observe(self, obs: Observation) -> None:
+        gap = self.ahead_of_ego(obs.actors, self.obstacle_id)
         if gap is not None and gap < 40.0:
             self.mark(f"obstacle {gap:.1f} m ahead in the lane")
 
@@ -363,10 +361,9 @@ class SensorFault(_Lead):
         if self.params[self.gap_key] > 0:
             super().setup()
 
-    def observe(self, actors: tuple[ActorState, ...], s: float) -> None:
-        active = self.world._faults()
-        if active:
-            self.mark(", ".join(f.value for f in active))
+    def observe(self, obs: Observation) -> None:
+        if obs.faults:
+            self.mark(", ".join(f.value for f in obs.faults))
 
 
 _HAZARDS: dict[str, type[Hazard]] = {

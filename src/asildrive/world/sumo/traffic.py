@@ -7,13 +7,13 @@ Vehicles that arrive are replaced, so the density holds over an episode.
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
 import random
 from typing import Any
 
 from asildrive.messages import ObjectClass
 from asildrive.world.base import ActorState
+from asildrive.world.geometry import point_along
 from asildrive.world.sumo.network import RoadNetwork
 
 CAR_TYPE = "npc_car"
@@ -119,7 +119,7 @@ class Traffic:
                 along = spot.start_m + (k + 0.5) * (PARKED_LENGTH_M + 1.0)
                 if along > spot.end_m:
                     break
-                x, y, yaw = _point_along(shape, along)
+                x, y, yaw = point_along(shape, along)
                 off = width / 2.0 + PARKED_WIDTH_M / 2.0 + 0.2  # beside the lane, on the right
                 cars.append(
                     ActorState(
@@ -136,14 +136,3 @@ class Traffic:
                     )
                 )
         return tuple(cars)
-
-
-def _point_along(shape: list[tuple[float, float]], along: float) -> tuple[float, float, float]:
-    for (x1, y1), (x2, y2) in itertools.pairwise(shape):
-        seg = math.hypot(x2 - x1, y2 - y1)
-        if along <= seg or (x2, y2) == shape[-1]:
-            t = min(along / seg, 1.0) if seg > 0 else 0.0
-            return x1 + t * (x2 - x1), y1 + t * (y2 - y1), math.atan2(y2 - y1, x2 - x1)
-        along -= seg
-    x, y = shape[-1]
-    return x, y, 0.0

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import itertools
 import math
 import random
 from pathlib import Path
@@ -37,7 +36,7 @@ from asildrive.messages import (
 from asildrive.world import oracles
 from asildrive.world.base import ActorState, EgoState, Event, Observation, SignalState, WorldError
 from asildrive.world.ego import EgoVehicle
-from asildrive.world.geometry import Point
+from asildrive.world.geometry import Point, point_along, point_from_end, wrap_angle
 from asildrive.world.scenario import Scenario
 from asildrive.world.sumo import session
 from asildrive.world.sumo.egoroute import EgoRoute
@@ -219,9 +218,7 @@ class SumoWorld:
         self.ego = EgoVehicle.at_front(x, y, yaw, speed_mps)
 
     def _lane_pose(self, lane: str, along: float) -> tuple[float, float, float]:
-        from asildrive.world.sumo.traffic import _point_along
-
-        return _point_along(self.network.lane_shape(lane), along)
+        return point_along(self.network.lane_shape(lane), along)
 
     def _shuffle_signals(self) -> None:
         """Start every light at a seeded point of its cycle (SUMO starts them all at phase 0,
@@ -323,8 +320,7 @@ class SumoWorld:
         events = self._oracle.update(
             self.tick, ego, actors, lane, light, junction, self.route, s, self.network
         )
-        self.hazard.observe(actors, s)
-        return Observation(
+        obs = Observation(
             tick=self.tick,
             time_s=self.time_s,
             ego=ego,
@@ -349,6 +345,8 @@ class SumoWorld:
             next_turn=self.route.exit.turn if self.route.exit else Turn.LANE_FOLLOW,
             relations=self._relations(actors),
         )
+        self.hazard.observe(obs)
+        return obs
 
     def _relations(self, actors: tuple[ActorState, ...]) -> dict[str, LaneRelation]:
         """Ground-truth lane relation of every actor to the ego's path."""
@@ -398,7 +396,7 @@ class SumoWorld:
 
     def _lane_geometry(self, i: int, offset: float, s: float) -> LaneGeometry:
         path = self.route.path
-        heading_error = _wrap(self.ego.yaw - float(path.heading[i]))
+        heading_error = wrap_angle(self.ego.yaw - float(path.heading[i]))
         j = int(min(i + self.config.curvature_lookahead_m, len(path.s) - 1))
         curvature = float(path.curvature[i : j + 1].mean())
         piece = self.route.piece_at(s)
@@ -501,8 +499,6 @@ class SumoWorld:
         return self._sight[key]
 
     def _compute_sight(self, node: str, approach: str) -> np.ndarray:
-        from asildrive.world.sumo.traffic import _point_along
-
         probes = self._probes(node, approach)
         steps = int(self.config.approach_distance_m) + 11
         if not len(probes):
@@ -512,7 +508,7 @@ class SumoWorld:
         parked = self.traffic.parked
         seen = []
         for d in range(steps):
-            eye = _point_along(shape, max(length - d, 0.0))[:2]
+            eye = point_along(shape, max(length - d, 0.0))[:2]
             ok = bool(self.network.buildings.visible(eye, probes).all())
             if ok and parked:
                 ok = not oracles.shadowed(eye, probes, (), parked).any()
@@ -529,13 +525,8 @@ class SumoWorld:
         length = self.network.edge_length(edge)
         if length < 5.0:
             return None
-        x, y, _ = _point_from_end(shape, min(self.config.cross_traffic_probe_m, length - 1.0))
+        x, y, _ = point_from_end(shape, min(self.config.cross_traffic_probe_m, length - 1.0))
         return x, y
-
-    def _blocked(self, eye: Point, target: Point, movers: tuple[ActorState, ...]) -> bool:
-        if self.network.buildings.blocks(eye, target):
-            return True
-        return oracles.boxes_block(eye, target, self.traffic.parked + movers)
 
     def _occluded(self, actors: tuple[ActorState, ...]) -> frozenset[str]:
         """Actors in the camera's field of view whose centre is out of sight: behind a building
@@ -610,17 +601,6 @@ def _stop_lines(ls: Any, tl: str) -> list[tuple[int, Point]]:
     return lines
 
 
-def _point_from_end(shape: list[Point], back_m: float) -> tuple[float, float, float]:
-    from asildrive.world.sumo.traffic import _point_along
-
-    total = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in itertools.pairwise(shape))
-    return _point_along(shape, max(total - back_m, 0.0))
-
-
 def _midpoint(shape: tuple[Point, ...]) -> Point:
     (x1, y1), (x2, y2) = shape[0], shape[-1]
     return (x1 + x2) / 2.0, (y1 + y2) / 2.0
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
