@@ -18,6 +18,7 @@ import math
 from collections import deque
 from collections.abc import Iterable
 
+from asildrive.agents.base import speed_limit_kmh
 from asildrive.agents.planning import curve_speed_kmh
 from asildrive.messages import AgentName, Asil, DrivingMode, PerceptionState, Recommendation
 from asildrive.numeric import clamp, finite_or
@@ -106,12 +107,6 @@ class SlidingVariance:
         return max(0.0, self._sum_sq / n - mean * mean)
 
 
-def _speed_limit_kmh(raw_kmh: float, config: BehaviorConfig) -> float:
-    return clamp(
-        finite_or(raw_kmh, config.fallback_speed_limit_kmh), 0.0, config.max_speed_limit_kmh
-    )
-
-
 def comfort_target_kmh(
     limit_kmh: float, poor: bool, curvature_1pm: float, config: BehaviorConfig
 ) -> float:
@@ -149,7 +144,7 @@ class BehaviorAgent:
         variance = self._window.variance
         quality = driving_quality(variance, cfg.variance_scale_m2)
         poor = not known or quality < cfg.poor_quality_threshold
-        limit = _speed_limit_kmh(state.road.speed_limit_kmh, cfg)
+        limit = speed_limit_kmh(state.road.speed_limit_kmh, cfg)
         target = comfort_target_kmh(limit, poor, state.lane.curvature_1pm, cfg)
         verdict = "centre offset unknown" if not known else ("poor" if poor else "good")
         reasoning = (

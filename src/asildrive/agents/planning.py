@@ -28,6 +28,7 @@ import random
 from collections import deque
 from collections.abc import Callable, Sequence
 
+from asildrive.agents.base import speed_limit_kmh
 from asildrive.agents.following import time_gap_speed_kmh
 from asildrive.messages import (
     AgentName,
@@ -171,13 +172,6 @@ def nearest_leader_gap_m(objects: Sequence[DetectedObject], config: PlanningConf
     """Gap (m) to the nearest followed object ahead in the ego lane; unknown distance is 0 m."""
     gaps = [max(0.0, finite_or(o.distance_m, 0.0)) for o in objects if _is_followed(o, config)]
     return min(gaps) if gaps else None
-
-
-def speed_limit_kmh(raw_kmh: float, config: PlanningConfig) -> float:
-    """The reported limit (km/h), the fallback when unknown, within [0, max_speed_limit_kmh]."""
-    return clamp(
-        finite_or(raw_kmh, config.fallback_speed_limit_kmh), 0.0, config.max_speed_limit_kmh
-    )
 
 
 def speed_caps(

@@ -23,6 +23,7 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import NamedTuple
 
+from asildrive.agents.base import speed_limit_kmh
 from asildrive.messages import (
     AgentName,
     Asil,
@@ -117,13 +118,6 @@ def _below(value: float, limit: float) -> bool:
 def _speeding(ego_kmh: float, limit_kmh: float, tolerance_kmh: float) -> bool:
     """Ego above limit + tolerance; an unknown speed or limit counts as speeding."""
     return not math.isfinite(limit_kmh) or _exceeds(ego_kmh, limit_kmh + tolerance_kmh)
-
-
-def speed_limit_kmh(raw_kmh: float, config: SituationConfig) -> float:
-    """The reported limit (km/h), the fallback when unknown, within [0, max_speed_limit_kmh]."""
-    return clamp(
-        finite_or(raw_kmh, config.fallback_speed_limit_kmh), 0.0, config.max_speed_limit_kmh
-    )
 
 
 def odd_violations(state: PerceptionState, config: OddConfig) -> tuple[str, ...]:
