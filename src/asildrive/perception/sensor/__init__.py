@@ -1,0 +1,1 @@
+"""Sensor-mode perception: camera lanes and markings, detector, light colour, LiDAR, fusion."""

@@ -1,0 +1,1 @@
+"""Sensors of the embedded world: a forward camera and a LiDAR rendered from the SUMO scene."""
