@@ -31,6 +31,8 @@ import dataclasses
 import math
 import random
 
+import numpy as np
+
 from asildrive.messages import (
     DetectedObject,
     LaneRelation,
@@ -44,6 +46,7 @@ from asildrive.messages import (
     WeatherTrend,
 )
 from asildrive.numeric import clamp
+from asildrive.world.actors import columns, front_bumper
 from asildrive.world.base import ActorState, Observation
 from asildrive.world.weather import (
     camera_range_m,
@@ -129,15 +132,18 @@ class PrivilegedPerception:
 
     def _detect(self, obs: Observation) -> tuple[DetectedObject, ...]:
         w = obs.weather
-        cam = camera_range_m(w)
+        rel = _relative(obs)
+        candidates = np.flatnonzero(
+            (rel.distance <= camera_range_m(w))
+            & (np.abs(rel.bearing) <= self.config.camera_fov_half_deg)
+            & ~rel.occluded
+        )
         sigma_gain = 1.0 + self.config.noise_limitation_gain * perception_limitation(w)
         found, tracks = [], {}
-        fov = self.config.camera_fov_half_deg
-        for actor in obs.actors:
-            rel = _relative(obs, actor)
-            if rel.distance > cam or abs(rel.bearing) > fov or actor.id in obs.occluded_ids:
-                continue
-            p = detection_probability(w, rel.distance)
+        for i in candidates.tolist():
+            actor = obs.actors[i]
+            distance = float(rel.distance[i])
+            p = detection_probability(w, distance)
             acquired = self._tracks.get(actor.id)
             if acquired is not None and obs.tick - acquired <= self.config.track_hold_ticks:
                 tracks[actor.id] = acquired  # still tracked
@@ -145,23 +151,30 @@ class PrivilegedPerception:
                 tracks[actor.id] = obs.tick  # (re-)acquired by the detector
             else:
                 continue
-            found.append(self._noisy(actor, rel, p, sigma_gain, obs))
+            found.append(self._noisy(actor, rel, i, p, sigma_gain, obs))
         self._tracks = tracks  # out of view or missed: the track is lost
         self.seen_ids = tuple(tracks)
         return tuple(found)
 
     def _noisy(
-        self, actor: ActorState, rel: _Relative, p: float, gain: float, obs: Observation
+        self,
+        actor: ActorState,
+        rel: _Relative,
+        i: int,
+        p: float,
+        gain: float,
+        obs: Observation,
     ) -> DetectedObject:
         c, g = self.config, self.rng.gauss
-        sigma = (c.distance_noise_frac * rel.distance + c.distance_noise_floor_m) * gain
+        distance, bearing, closing = (float(v[i]) for v in (rel.distance, rel.bearing, rel.closing))
+        sigma = (c.distance_noise_frac * distance + c.distance_noise_floor_m) * gain
         lane = obs.relations.get(actor.id, LaneRelation.UNKNOWN)
         return DetectedObject(
             kind=ObjectClass.STATIC if actor.parked else actor.kind,
             confidence=clamp(p + g(0.0, c.confidence_jitter), 0.05, 1.0),
-            distance_m=max(rel.distance + g(0.0, sigma), 0.0),
-            closing_speed_mps=rel.closing + g(0.0, c.speed_noise_mps * gain),
-            bearing_deg=clamp(rel.bearing + g(0.0, c.bearing_noise_deg * gain), -180.0, 180.0),
+            distance_m=max(distance + g(0.0, sigma), 0.0),
+            closing_speed_mps=closing + g(0.0, c.speed_noise_mps * gain),
+            bearing_deg=clamp(bearing + g(0.0, c.bearing_noise_deg * gain), -180.0, 180.0),
             lane=lane,
             on_crosswalk=lane is LaneRelation.CROSSING and actor.kind is ObjectClass.PEDESTRIAN,
             speed_mps=max(actor.speed_mps + g(0.0, c.speed_noise_mps), 0.0),
@@ -172,25 +185,10 @@ class PrivilegedPerception:
     def _free_space(
         self, obs: Observation, any_sensor: bool, noise: float
     ) -> tuple[float, float, float]:
-        c = self.config
         reach = lidar_range_m(obs.weather)
         if not any_sensor:
             return reach, reach, reach  # blind: the watchdog and faults take over
-        front, left, right = reach, reach, reach
-        bend = 0.5 * obs.lane.curvature_1pm  # the sectors follow the lane's arc ahead
-        for actor in obs.actors:
-            if actor.id in obs.occluded_ids and not actor.parked:
-                continue
-            x, y, half_w = _ego_frame(obs, actor)
-            if x <= 0.0:
-                continue
-            y -= bend * x * x
-            if abs(y) <= c.corridor_half_width_m + half_w:
-                front = min(front, x)
-            elif x <= c.side_sector_range_m and 0 < y - half_w <= c.side_sector_width_m + 1.3:
-                left = min(left, math.hypot(x, y))
-            elif x <= c.side_sector_range_m and 0 < -y - half_w <= c.side_sector_width_m + 1.3:
-                right = min(right, math.hypot(x, y))
+        front, left, right = sector_distances(obs, self.config, reach)
         sigma = 0.03 * noise
         return tuple(
             clamp(v + self.rng.gauss(0.0, sigma), 0.0, reach) if v < reach else reach
@@ -199,8 +197,10 @@ class PrivilegedPerception:
 
     def _limitation(self, obs: Observation) -> float:
         c = self.config
-        near = [a for a in obs.actors if _distance(obs, a) <= c.near_m]
-        hidden = sum(1 for a in near if a.id in obs.occluded_ids) / len(near) if near else 0.0
+        rel = _relative(obs)
+        near = rel.centre_range <= c.near_m
+        count = int(near.sum())
+        hidden = int((near & rel.occluded).sum()) / count if count else 0.0
         total = (
             perception_limitation(obs.weather)
             + c.occlusion_weight * hidden
@@ -209,52 +209,74 @@ class PrivilegedPerception:
         return clamp(total, 0.0, 1.0)
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+def sector_distances(
+    obs: Observation, config: PrivilegedConfig, reach: float
+) -> tuple[float, float, float]:
+    """True nearest body ahead in the front / front-left / front-right sectors (from the front
+    bumper; the sectors bent along the lane's arc ahead); ``reach`` where a sector is empty.
+    Parked cars count always, moving actors when in line of sight."""
+    if not obs.actors:
+        return reach, reach, reach
+    rel = _relative(obs)
+    x, y, half_w = _ego_frame(obs)
+    counted = (~rel.occluded | columns(obs.actors).parked) & (x > 0.0)
+    y = y - 0.5 * obs.lane.curvature_1pm * x * x
+    c = config
+    ahead = counted & (np.abs(y) <= c.corridor_half_width_m + half_w)
+    side = counted & ~ahead & (x <= c.side_sector_range_m)
+    width = c.side_sector_width_m + 1.3
+    left = side & (y - half_w > 0) & (y - half_w <= width)
+    right = side & ~left & (-y - half_w > 0) & (-y - half_w <= width)
+    radial = np.hypot(x, y)
+    return (
+        min(reach, float(x[ahead].min())) if ahead.any() else reach,
+        min(reach, float(radial[left].min())) if left.any() else reach,
+        min(reach, float(radial[right].min())) if right.any() else reach,
+    )
+
+
+@dataclasses.dataclass(frozen=True)
 class _Relative:
-    distance: float  # from the ego's front bumper to the actor's nearest extent (approx.)
-    bearing: float  # [deg], > 0 left
-    closing: float  # [m/s], > 0 approaching
+    """Every actor of one observation relative to the ego's front bumper (arrays)."""
+
+    distance: np.ndarray  # from the front bumper to the actor's nearest extent (approx.)
+    centre_range: np.ndarray  # from the front bumper to the actor's centre
+    bearing: np.ndarray  # [deg], > 0 left
+    closing: np.ndarray  # [m/s], > 0 approaching
+    occluded: np.ndarray  # bool: not in line of sight
 
 
-_front_cache: list = [None, (0.0, 0.0)]  # the last observation's front bumper: read per actor
+_relative_cache: list = [None, None]  # the last observation's: read by detection and free space
 
 
-def _front(obs: Observation) -> tuple[float, float]:
-    if _front_cache[0] is obs:
-        return _front_cache[1]
-    e = obs.ego
-    front = (e.x + e.length_m / 2.0 * math.cos(e.yaw), e.y + e.length_m / 2.0 * math.sin(e.yaw))
-    _front_cache[0], _front_cache[1] = obs, front
-    return front
-
-
-def _distance(obs: Observation, actor: ActorState) -> float:
-    fx, fy = _front(obs)
-    return math.hypot(actor.x - fx, actor.y - fy)
-
-
-def _relative(obs: Observation, actor: ActorState) -> _Relative:
-    e = obs.ego
-    fx, fy = _front(obs)
-    dx, dy = actor.x - fx, actor.y - fy
-    rng = math.hypot(dx, dy)
-    bearing = math.degrees(math.atan2(dy, dx) - e.yaw)
+def _relative(obs: Observation) -> _Relative:
+    if _relative_cache[0] is obs:
+        return _relative_cache[1]
+    e, cols = obs.ego, columns(obs.actors)
+    fx, fy = front_bumper(e)
+    dx, dy = cols.x - fx, cols.y - fy
+    rng = np.hypot(dx, dy)
+    bearing = np.degrees(np.arctan2(dy, dx) - e.yaw)
     bearing = (bearing + 180.0) % 360.0 - 180.0
-    rvx = actor.speed_mps * math.cos(actor.yaw) - e.speed_mps * math.cos(e.yaw)
-    rvy = actor.speed_mps * math.sin(actor.yaw) - e.speed_mps * math.sin(e.yaw)
-    closing = -(dx * rvx + dy * rvy) / rng if rng > 1e-6 else 0.0
-    surface = max(rng - actor.length_m / 2.0, 0.0)
-    return _Relative(surface, bearing, closing)
+    rvx = cols.speed * np.cos(cols.yaw) - e.speed_mps * math.cos(e.yaw)
+    rvy = cols.speed * np.sin(cols.yaw) - e.speed_mps * math.sin(e.yaw)
+    safe = np.where(rng > 1e-6, rng, 1.0)
+    closing = np.where(rng > 1e-6, -(dx * rvx + dy * rvy) / safe, 0.0)
+    occluded = np.array([a.id in obs.occluded_ids for a in obs.actors], dtype=bool)
+    rel = _Relative(np.maximum(rng - cols.length / 2.0, 0.0), rng, bearing, closing, occluded)
+    _relative_cache[0], _relative_cache[1] = obs, rel
+    return rel
 
 
-def _ego_frame(obs: Observation, actor: ActorState) -> tuple[float, float, float]:
-    """Actor's nearest x ahead of the front bumper, its lateral y, and its half width there."""
-    e = obs.ego
-    fx, fy = _front(obs)
-    dx, dy = actor.x - fx, actor.y - fy
+def _ego_frame(obs: Observation) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Actors' nearest x ahead of the front bumper, their lateral y, and half widths there."""
+    e, cols = obs.ego, columns(obs.actors)
+    fx, fy = front_bumper(e)
+    dx, dy = cols.x - fx, cols.y - fy
     c, s = math.cos(e.yaw), math.sin(e.yaw)
     x, y = c * dx + s * dy, -s * dx + c * dy
-    rel_yaw = actor.yaw - e.yaw
-    half_l = (abs(math.cos(rel_yaw)) * actor.length_m + abs(math.sin(rel_yaw)) * actor.width_m) / 2
-    half_w = (abs(math.sin(rel_yaw)) * actor.length_m + abs(math.cos(rel_yaw)) * actor.width_m) / 2
+    rel_yaw = cols.yaw - e.yaw
+    ac, as_ = np.abs(np.cos(rel_yaw)), np.abs(np.sin(rel_yaw))
+    half_l = (ac * cols.length + as_ * cols.width) / 2
+    half_w = (as_ * cols.length + ac * cols.width) / 2
     return x - half_l, y, half_w

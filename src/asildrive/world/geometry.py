@@ -187,11 +187,10 @@ class Obstacles:
         h, w = self.grid.shape
         start = (np.asarray(eye, dtype=float) - self.origin) / GRID_M  # in cells
         d = (targets - self.origin) / GRID_M - start
-        steps = int(np.sqrt(np.max(np.einsum("ij,ij->i", d, d))) * GRID_M / SIGHT_STEP_M) + 2
-        t = _fractions(steps)
-        ix = np.clip((start[0] + np.outer(d[:, 0], t)).astype(np.intp), 0, w - 1)
-        iy = np.clip((start[1] + np.outer(d[:, 1], t)).astype(np.intp), 0, h - 1)
-        return ~self._flat[iy * w + ix].any(axis=1)  # the raster's border cells are empty
+        steps = int(math.sqrt(float((d * d).sum(axis=1).max())) * GRID_M / SIGHT_STEP_M) + 2
+        cells = (start + d[:, None, :] * _fractions(steps)[None, :, None]).astype(np.intp)
+        np.clip(cells, 0, (w - 1, h - 1), out=cells)
+        return ~self._flat[cells[:, :, 1] * w + cells[:, :, 0]].any(axis=1)  # border cells empty
 
     def occupied(self, points: np.ndarray) -> np.ndarray:
         """Bool per point (N, 2): inside a building."""

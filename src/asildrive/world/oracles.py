@@ -77,20 +77,27 @@ def shadowed(
     nearer than the target and not the target itself (vectorised over targets x blockers)."""
     if not len(blockers) or not len(targets):
         return np.zeros(len(targets), dtype=bool)
+    centres = np.array([(b.x, b.y) for b in blockers], dtype=float)
+    radii = np.array([b.width_m / 2.0 for b in blockers])
+    index = {a.id: i for i, a in enumerate(actors)}
+    target_ids = np.arange(len(targets))
+    blocker_ids = np.array([index.get(b.id, -1) for b in blockers])
+    return shadowed_by(eye, targets, centres, radii, target_ids[:, None] == blocker_ids[None, :])
+
+
+def shadowed_by(
+    eye: Point, targets: np.ndarray, centres: np.ndarray, radii: np.ndarray, same: np.ndarray
+) -> np.ndarray:
+    """:func:`shadowed` on arrays: blocker ``centres`` (M, 2) and ``radii`` (M,); ``same``
+    (N, M) marks a target that is the blocker itself."""
     e = np.asarray(eye, dtype=float)
     d = targets - e  # (N, 2)
-    c = np.array([(b.x, b.y) for b in blockers], dtype=float) - e  # (M, 2)
-    r = np.array([b.width_m / 2.0 for b in blockers])
+    c = centres - e  # (M, 2)
     dd = np.einsum("ij,ij->i", d, d)[:, None] + 1e-9
     t = np.clip((d @ c.T) / dd, 0.0, 1.0)  # (N, M) projection of blocker on each sight line
     gap = np.hypot(t * d[:, 0:1] - c[:, 0], t * d[:, 1:2] - c[:, 1])
     nearer = np.einsum("ij,ij->i", c, c)[None, :] < dd
-    index = {a.id: i for i, a in enumerate(actors)}
-    same = np.zeros(gap.shape, dtype=bool)
-    for j, b in enumerate(blockers):
-        if b.id in index:
-            same[index[b.id], j] = True
-    return ((gap < r) & nearer & (t > 0.05) & (t < 0.95) & ~same).any(axis=1)
+    return ((gap < radii) & nearer & (t > 0.05) & (t < 0.95) & ~same).any(axis=1)
 
 
 class Oracle:

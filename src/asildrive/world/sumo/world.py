@@ -34,6 +34,7 @@ from asildrive.messages import (
     Turn,
 )
 from asildrive.world import oracles
+from asildrive.world.actors import columns
 from asildrive.world.base import ActorState, EgoState, Event, Observation, SignalState, WorldError
 from asildrive.world.ego import EgoVehicle
 from asildrive.world.geometry import Point, point_along, point_from_end, wrap_angle
@@ -531,25 +532,25 @@ class SumoWorld:
     def _occluded(self, actors: tuple[ActorState, ...]) -> frozenset[str]:
         """Actors in the camera's field of view whose centre is out of sight: behind a building
         or a standing vehicle (actors outside the field of view are not judged)."""
+        if not actors:
+            return frozenset()
+        cols = columns(actors)
         eye = self.ego.front
+        dx, dy = cols.x - eye[0], cols.y - eye[1]
+        d = np.hypot(dx, dy)
         c, s = math.cos(self.ego.yaw), math.sin(self.ego.yaw)
         limit = math.cos(math.radians(self.config.camera_fov_half_deg))
-        judged = []
-        for a in actors:
-            dx, dy = a.x - eye[0], a.y - eye[1]
-            d = math.hypot(dx, dy)
-            if d > 1e-6 and (c * dx + s * dy) / d >= limit:
-                judged.append(a)
-        if not judged:
+        judged = np.flatnonzero((d > 1e-6) & (c * dx + s * dy >= limit * d))
+        if not len(judged):
             return frozenset()
-        targets = np.array([(a.x, a.y) for a in judged], dtype=float)
+        targets = np.column_stack((cols.x[judged], cols.y[judged]))
         seen = self.network.buildings.visible(eye, targets)
-        blockers = [
-            a for a in actors if a.kind is ObjectClass.VEHICLE and (a.parked or a.speed_mps < 0.5)
-        ]
-        if blockers:
-            seen &= ~oracles.shadowed(eye, targets, judged, blockers)
-        return frozenset(a.id for a, ok in zip(judged, seen, strict=True) if not ok)
+        blockers = np.flatnonzero(cols.standing_vehicle)
+        if len(blockers):
+            centres = np.column_stack((cols.x[blockers], cols.y[blockers]))
+            same = judged[:, None] == blockers[None, :]
+            seen &= ~oracles.shadowed_by(eye, targets, centres, cols.width[blockers] / 2.0, same)
+        return frozenset(actors[i].id for i in judged[~seen])
 
     def _faults(self) -> tuple:
         return tuple(f.fault for f in self.scenario.faults if f.active(self.time_s))
