@@ -44,6 +44,7 @@ def user_errors() -> Iterator[None]:
     """Turn known input mistakes into one line on stderr and exit code 2."""
     from asildrive.control.rl_strategies import PolicyPathError
     from asildrive.control.strategy import UnknownStrategyError
+    from asildrive.perception.factory import PerceptionModeError
     from asildrive.serialization import DataError
     from asildrive.world.base import WorldError
 
@@ -56,6 +57,7 @@ def user_errors() -> Iterator[None]:
         WorldError,
         FileNotFoundError,
         PolicyPathError,
+        PerceptionModeError,
     ) as exc:
         err.print(f"error: {exc}", markup=False, soft_wrap=True)
         raise typer.Exit(2) from None
@@ -462,10 +464,20 @@ def run(
         list[Path] | None,
         typer.Option(help="A train folder or policy.npz (repeatable; default: results/policies)."),
     ] = None,
+    perception: Annotated[
+        str, typer.Option(help="privileged (ground truth + noise) or sensor (camera + LiDAR).")
+    ] = "privileged",
+    detector: Annotated[
+        str, typer.Option(help="Sensor mode's object detector: simulated or yolo.")
+    ] = "simulated",
+    yolo_weights: Annotated[
+        Path | None, typer.Option(help="YOLO11 weights (.pt) for --detector yolo.")
+    ] = None,
 ) -> None:
     """Drive closed-loop episodes in the embedded SUMO world."""
     from asildrive.control.rl_strategies import resolve_policies
     from asildrive.evaluation.campaign import run_campaign
+    from asildrive.perception.factory import PerceptionOptions
 
     with user_errors():
         result = run_campaign(
@@ -479,6 +491,7 @@ def run(
             net=net,
             progress=not as_json,
             policies=resolve_policies(policy) if policy else None,
+            perception=PerceptionOptions(perception, detector, yolo_weights),
         )
         report_path = None
         if with_report:

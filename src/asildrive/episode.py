@@ -28,7 +28,7 @@ import orjson
 
 from asildrive.bench.decision import percentile
 from asildrive.messages import ControlCommand, Decision, PerceptionState
-from asildrive.perception.privileged import PrivilegedPerception
+from asildrive.perception.factory import PerceptionOptions, make_perception
 from asildrive.stack import DecisionStack
 from asildrive.world import oracles
 from asildrive.world.base import Event, EventKind, Observation, Simulator
@@ -174,6 +174,7 @@ class Episode:
         steps: int | None = None,
         policies: Path | None = None,
         respawn: bool = False,
+        perception: PerceptionOptions | None = None,
     ) -> None:
         from asildrive.control.strategy import make_strategy
 
@@ -181,11 +182,12 @@ class Episode:
         self.world, self.scenario, self.seed = world, scenario, seed
         self.strategy, self.out_dir = strategy, out_dir
         self.limit = steps or scenario.steps
+        self.perception_options = perception or PerceptionOptions()
         options = {} if strategy == "base" else {"policies": policies}
         self.stack = DecisionStack(strategy=make_strategy(strategy, **options), seed=seed)
 
     def reset(self) -> PerceptionState:
-        self.perception = PrivilegedPerception(self.seed)
+        self.perception = make_perception(self.perception_options, self.world, self.seed)
         self.stack.reset()
         self.tally = _Tally()
         self.ticks = 0
@@ -207,9 +209,11 @@ class Episode:
         self.ticks += 1
         self.tally.add(obs, decision)
         if self.writer:
-            self.writer.write(
-                tick_record(obs, self.state, decision, command, self.perception.seen_ids)
-            )
+            record = tick_record(obs, self.state, decision, command, self.perception.seen_ids)
+            sensor = getattr(self.perception, "last_trace", None)
+            if sensor is not None:
+                record["sensor"] = sensor  # sensor mode: what each perception module measured
+            self.writer.write(record)
         ended = bool({e.kind for e in obs.events} & oracles.ENDING) or self.tally.blocked(
             obs.tick, 0.05
         )
@@ -235,6 +239,7 @@ class Episode:
             self.strategy,
             self.limit,
         )
+        summary["perception"] = self.perception_options.mode
         if self.out_dir:
             (self.out_dir / "summary.json").write_bytes(
                 orjson.dumps(summary, option=orjson.OPT_INDENT_2)
@@ -251,10 +256,18 @@ def run_episode(
     out_dir: Path | None = None,
     steps: int | None = None,
     policies: Path | None = None,
+    perception: PerceptionOptions | None = None,
 ) -> EpisodeResult:
     """Drive one episode; writes ``trace.jsonl`` and ``summary.json`` under ``out_dir``."""
     episode = Episode(
-        world, scenario, seed, strategy=strategy, out_dir=out_dir, steps=steps, policies=policies
+        world,
+        scenario,
+        seed,
+        strategy=strategy,
+        out_dir=out_dir,
+        steps=steps,
+        policies=policies,
+        perception=perception,
     )
     episode.reset()
     try:

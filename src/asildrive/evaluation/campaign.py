@@ -15,6 +15,7 @@ from rich.table import Table
 
 from asildrive.control.strategy import make_strategy
 from asildrive.episode import run_episode
+from asildrive.perception.factory import PerceptionOptions
 from asildrive.world.scenario import load_scenario
 
 
@@ -68,9 +69,12 @@ def run_campaign(
     net: Path | None = None,
     progress: bool = True,
     policies: Path | None = None,
+    perception: PerceptionOptions | None = None,
 ) -> CampaignResult:
     """Validate every input first (no SUMO started on a mistake), then drive the episodes."""
     make_strategy(strategy)
+    if perception is not None:
+        perception.check()
     if net is not None:
         from asildrive.world.sumo.netbuild import check_net
 
@@ -88,7 +92,13 @@ def run_campaign(
             folder = out_dir if episodes == 1 else out_dir / f"ep{k:03d}_seed{s}"
             summaries.append(
                 run_episode(
-                    world, sc, s, strategy=strategy, out_dir=folder, policies=policies
+                    world,
+                    sc,
+                    s,
+                    strategy=strategy,
+                    out_dir=folder,
+                    policies=policies,
+                    perception=perception,
                 ).summary
             )
             bar.advance(task)

@@ -1,0 +1,269 @@
+"""Camera detections + LiDAR clusters -> DetectedObjects: range, bearing, lane relation, speed.
+
+Per detection box:
+
+- bearing from the box's centre column (pinhole model, the camera's mount);
+- range from the LiDAR: the nearest cluster whose angular span (seen from the camera) overlaps
+  the box's, within ``max_match_m`` of the ground-plane estimate; without a match (LiDAR out,
+  too few returns) from the ground plane: the ray through the box's bottom centre meets z = 0.
+  Range is measured from the ego's front bumper to the object's near side, as in privileged mode;
+- lane relation from the lateral position against the detected lane (centre line
+  ``y(x) = -offset - heading * x + curvature * x^2 / 2`` in the ego frame): ego lane within half
+  a lane width, oncoming one lane to the left, right of the lane (parked, kerb) or sidewalk for
+  walkers beyond it, crossing when a tracked object moves mostly across the lane or stands on a
+  detected crosswalk;
+- closing speed and own speed from a tracker: detections are matched to last tick's tracks of
+  the same kind by nearest map-frame position within ``gate_m`` (the ego's pose from
+  localisation); velocities are smoothed with ``alpha``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from asildrive.messages import DetectedObject, LaneGeometry, LaneRelation, ObjectClass
+from asildrive.perception.sensor.detector import Detection
+from asildrive.perception.sensor.lidar import LidarCluster
+from asildrive.world.base import Observation
+from asildrive.world.sensors.spec import CameraSpec
+
+
+@dataclasses.dataclass(frozen=True)
+class ObjectFusionConfig:
+    max_match_m: float = 8.0  # a LiDAR cluster this far from the ground-plane guess is not it
+    angle_margin_deg: float = 1.0  # widen the box's angular span by this for matching
+    gate_m: float = 3.0  # tracker association radius (map frame)
+    alpha: float = 0.5  # velocity smoothing
+    crossing_ratio: float = 0.7  # lateral share of a mover's velocity that makes it "crossing"
+    crossing_min_mps: float = 0.4
+    crosswalk_half_depth_m: float = 3.0  # a walker this close to a detected crosswalk is on it
+    ego_length_m: float = 4.7
+
+
+@dataclasses.dataclass
+class _Track:
+    kind: ObjectClass
+    x: float  # map frame
+    y: float
+    vx: float = 0.0
+    vy: float = 0.0
+    range_m: float = 0.0
+    closing: float = 0.0
+    age: int = 0
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class FusedObject:
+    """A DetectedObject with where it came from (for the trace)."""
+
+    obj: DetectedObject
+    actor_id: str
+    range_source: str  # "lidar" or "ground"
+    x_m: float  # ego frame
+    y_m: float
+
+
+class ObjectFusion:
+    """Stateful (the tracker): one per episode."""
+
+    def __init__(self, spec: CameraSpec, config: ObjectFusionConfig | None = None) -> None:
+        self.spec = spec
+        self.config = config or ObjectFusionConfig()
+        self._tracks: list[_Track] = []
+        self._k_inv = np.linalg.inv(spec.intrinsics())
+        cam = spec.ego_to_camera()
+        self._cam_to_ego = np.linalg.inv(cam)
+
+    def fuse(
+        self,
+        detections: tuple[Detection, ...],
+        clusters: tuple[LidarCluster, ...] | None,
+        lane: LaneGeometry,
+        obs: Observation,
+        crosswalk_m: float | None,
+        dt: float = 0.05,
+    ) -> tuple[FusedObject, ...]:
+        spans = self._cluster_spans(clusters) if clusters else []
+        fused, tracks = [], []
+        for det in detections:
+            if det.kind is ObjectClass.TRAFFIC_LIGHT:
+                continue
+            placed = self._place(det, spans)
+            if placed is None:
+                continue
+            x, y, rng, source = placed
+            track = self._track(det.kind, x, y, rng, obs, dt)
+            tracks.append(track)
+            fused.append(self._object(det, track, x, y, rng, source, lane, obs, crosswalk_m))
+        self._tracks = tracks
+        return tuple(fused)
+
+    # --- geometry --------------------------------------------------------------------------
+
+    def pixel_ray(self, u: float, v: float) -> np.ndarray:
+        """Unit direction (ego frame) of the ray through pixel (u, v)."""
+        d_cam = self._k_inv @ np.array([u, v, 1.0])
+        d = self._cam_to_ego[:3, :3] @ d_cam
+        return d / np.linalg.norm(d)
+
+    def ground_point(self, u: float, v: float) -> tuple[float, float] | None:
+        """Where the ray through (u, v) meets the ground, in the ego frame (None: above the
+        horizon)."""
+        d = self.pixel_ray(u, v)
+        if d[2] >= -1e-4:
+            return None
+        t = -self.spec.z_m / d[2]
+        return self.spec.x_m + t * d[0], self.spec.y_m + t * d[1]
+
+    def _angle(self, u: float) -> float:
+        """Bearing [rad, > 0 left] of image column u from the camera."""
+        return math.atan2(self.spec.width / 2.0 - u, self.spec.focal_px)
+
+    def _cluster_spans(
+        self, clusters: tuple[LidarCluster, ...]
+    ) -> list[tuple[float, float, float, float, float]]:
+        """(angle low, angle high, near range from the camera, x, y) per cluster."""
+        out = []
+        for c in clusters:
+            dx, dy = c.centroid[0] - self.spec.x_m, c.centroid[1] - self.spec.y_m
+            r = math.hypot(dx, dy)
+            if r < 0.5 or dx <= 0.0:
+                continue
+            half = math.atan2(0.5 * math.hypot(c.extent[0], c.extent[1]), r)
+            a = math.atan2(dy, dx)
+            near = max(r - 0.5 * max(c.extent[0], c.extent[1]), 0.1)
+            out.append((a - half, a + half, near, c.centroid[0], c.centroid[1]))
+        return out
+
+    def _place(
+        self, det: Detection, spans: list[tuple[float, float, float, float, float]]
+    ) -> tuple[float, float, float, str] | None:
+        """Ego-frame position, range from the front bumper and its source, for one box."""
+        u0, _, u1, v1 = det.box
+        margin = math.radians(self.config.angle_margin_deg)
+        a_hi, a_lo = self._angle(u0) + margin, self._angle(u1) - margin
+        ground = self.ground_point((u0 + u1) / 2.0, v1)
+        guess = math.hypot(ground[0] - self.spec.x_m, ground[1]) if ground else None
+        best = None
+        for lo, hi, near, cx, cy in spans:
+            if hi < a_lo or lo > a_hi:
+                continue
+            if guess is not None and abs(near - guess) > self.config.max_match_m:
+                continue
+            if best is None or near < best[0]:
+                best = (near, cx, cy)
+        front = self.config.ego_length_m / 2.0
+        if best is not None:
+            near, cx, cy = best
+            a = self._angle((u0 + u1) / 2.0)
+            x = self.spec.x_m + near * math.cos(a)
+            y = self.spec.y_m + near * math.sin(a)
+            return x, y, max(math.hypot(x - front, y), 0.0), "lidar"
+        if ground is None:
+            return None
+        x, y = ground
+        if x <= front:
+            return None
+        return x, y, max(math.hypot(x - front, y), 0.0), "ground"
+
+    # --- tracking --------------------------------------------------------------------------
+
+    def _track(
+        self, kind: ObjectClass, x: float, y: float, rng: float, obs: Observation, dt: float
+    ) -> _Track:
+        e = obs.ego
+        c, s = math.cos(e.yaw), math.sin(e.yaw)
+        mx, my = e.x + c * x - s * y, e.y + s * x + c * y
+        prev = self._nearest(kind, mx, my)
+        if prev is None:
+            return _Track(kind, mx, my, range_m=rng)
+        self._tracks.remove(prev)
+        a = self.config.alpha
+        vx = (1 - a) * prev.vx + a * (mx - prev.x) / dt
+        vy = (1 - a) * prev.vy + a * (my - prev.y) / dt
+        closing = (1 - a) * prev.closing + a * (prev.range_m - rng) / dt
+        return _Track(kind, mx, my, vx, vy, rng, closing, prev.age + 1)
+
+    def _nearest(self, kind: ObjectClass, x: float, y: float) -> _Track | None:
+        best, best_d = None, self.config.gate_m
+        for t in self._tracks:
+            if t.kind is not kind:
+                continue
+            d = math.hypot(t.x - x, t.y - y)
+            if d < best_d:
+                best, best_d = t, d
+        return best
+
+    # --- the message -----------------------------------------------------------------------
+
+    def _object(
+        self,
+        det: Detection,
+        track: _Track,
+        x: float,
+        y: float,
+        rng: float,
+        source: str,
+        lane: LaneGeometry,
+        obs: Observation,
+        crosswalk_m: float | None,
+    ) -> FusedObject:
+        front = self.config.ego_length_m / 2.0
+        bearing = math.degrees(math.atan2(y, x - front))
+        on_crosswalk = (
+            det.kind is ObjectClass.PEDESTRIAN
+            and crosswalk_m is not None
+            and abs(rng - crosswalk_m) <= self.config.crosswalk_half_depth_m
+            and abs(y - _lane_centre(lane, x)) <= 1.5 * lane.lane_width_m
+        )
+        relation = self._relation(det.kind, x, y, track, lane, obs, on_crosswalk)
+        obj = DetectedObject(
+            kind=det.kind,
+            confidence=det.confidence,
+            distance_m=rng,
+            closing_speed_mps=track.closing if track.age else 0.0,
+            bearing_deg=bearing,
+            lane=relation,
+            on_crosswalk=on_crosswalk,
+            speed_mps=math.hypot(track.vx, track.vy) if track.age else 0.0,
+        )
+        return FusedObject(obj, det.actor_id, source, x, y)
+
+    def _relation(
+        self,
+        kind: ObjectClass,
+        x: float,
+        y: float,
+        track: _Track,
+        lane: LaneGeometry,
+        obs: Observation,
+        on_crosswalk: bool,
+    ) -> LaneRelation:
+        c = self.config
+        if on_crosswalk:
+            return LaneRelation.CROSSING
+        if track.age and kind is not ObjectClass.STATIC:
+            e = obs.ego
+            speed = math.hypot(track.vx, track.vy)
+            lateral = abs(-math.sin(e.yaw) * track.vx + math.cos(e.yaw) * track.vy)
+            if speed >= c.crossing_min_mps and lateral >= c.crossing_ratio * speed:
+                return LaneRelation.CROSSING
+        w = lane.lane_width_m
+        off = y - _lane_centre(lane, x)
+        if abs(off) <= w / 2.0:
+            return LaneRelation.EGO_LANE
+        if kind is ObjectClass.PEDESTRIAN:
+            return LaneRelation.SIDEWALK if abs(off) > 1.5 * w or off < 0 else LaneRelation.ONCOMING
+        if w / 2.0 < off <= 1.5 * w:
+            return LaneRelation.ONCOMING
+        if off < 0:
+            return LaneRelation.RIGHT_LANE
+        return LaneRelation.UNKNOWN
+
+
+def _lane_centre(lane: LaneGeometry, x: float) -> float:
+    """Lateral position (ego frame, > 0 left) of the lane centre line x metres ahead."""
+    return -lane.center_offset_m - lane.heading_error_rad * x + 0.5 * lane.curvature_1pm * x * x
