@@ -16,6 +16,7 @@ import json
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -173,15 +174,21 @@ def train(
     steps_per_episode: int = 600,
     config: PPOConfig | None = None,
     envs: int = 1,
+    versions: Sequence[Path] = (),
 ) -> dict[str, Any]:
-    """Train (or resume) a controller for ``episodes`` episodes; returns the figures."""
+    """Train (or resume) a controller for ``episodes`` episodes; returns the figures.
+
+    ``reward`` is a version name (shipped, or in one of the ``versions`` folders) or a YAML file.
+    """
     if controller not in CONTROLLERS:
         raise TrainError(
             f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
         )
-    from asildrive.rl.rewards.version import load_version
+    from asildrive.rl.rewards.version import parse_version, version_file
 
-    version = load_version(reward) if controller == "curve" else None
+    reward_file = version_file(reward, versions).resolve() if controller == "curve" else None
+    version = parse_version(reward_file) if reward_file else None
+    env_reward = str(reward_file) if reward_file else reward  # the workers load the file
     import torch
     from stable_baselines3 import PPO
 
@@ -191,9 +198,9 @@ def train(
     csv_path = out_dir / "episodes.csv"
     done = _done_rows(csv_path)
     env = (
-        _make_env(controller, reward, seed + done, steps_per_episode)
+        _make_env(controller, env_reward, seed + done, steps_per_episode)
         if envs == 1
-        else _vector_env(controller, reward, seed + done, steps_per_episode, envs)
+        else _vector_env(controller, env_reward, seed + done, steps_per_episode, envs)
     )
     command = f"asildrive train --controller {controller} --reward {reward} --episodes {episodes}"
     callback = _logger(csv_path, command, seed, episodes, done)
@@ -242,6 +249,7 @@ def _save(
     figures = {
         "controller": controller,
         "reward": reward if version else None,
+        "reward_file": version.source if version else None,
         "episodes": _done_rows(out_dir / "episodes.csv"),
         "requested": episodes,
         "timesteps": steps,

@@ -1,14 +1,17 @@
 """Reward versions as data: load, validate, evaluate.
 
 A version that changes only weights or parameters needs no code: copy a YAML file, edit it, and
-point ``--reward`` at it (by name for the shipped ``v0`` ... ``v3``, or by path).
+point ``--reward`` at it (by name for the shipped ``v0`` ... ``v3``, or by path). Versions
+approved by ``asildrive refine review`` live in a user folder (``reward_versions/`` by default)
+and are found by name when that folder is searched; the shipped versions stay read-only.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import inspect
-from collections.abc import Mapping
+import re
+from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -64,23 +67,43 @@ def versions_dir() -> Path:
     return Path(str(resources.files("asildrive.rl.rewards") / "versions"))
 
 
-def version_names() -> list[str]:
-    return sorted(p.stem for p in versions_dir().glob("*.yaml"))
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 
 
-def load_version(name_or_path: str) -> RewardVersion:
-    """A shipped version by name (``v0`` ... ``v3``) or a YAML file."""
+def version_names(search: Sequence[Path] = ()) -> list[str]:
+    """The shipped versions' names, then those in the ``search`` folders."""
+    names = sorted(p.stem for p in versions_dir().glob("*.yaml"))
+    for folder in search:
+        names += sorted(p.stem for p in Path(folder).glob("*.yaml") if p.stem not in names)
+    return names
+
+
+def version_file(name_or_path: str, search: Sequence[Path] = ()) -> Path:
+    """The YAML file of a version: a ``.yaml`` path, a shipped name, or a name in ``search``."""
     path = Path(name_or_path)
-    if path.suffix not in (".yaml", ".yml"):
-        path = versions_dir() / f"{name_or_path}.yaml"
+    if path.suffix in (".yaml", ".yml"):
         if not path.exists():
-            raise RewardVersionError(
-                f"unknown reward version {name_or_path!r} (choose from: "
-                f"{', '.join(version_names())}, or a .yaml file)"
-            )
-    if not path.exists():
-        raise RewardVersionError(f"no such reward version file: {path}")
-    return parse_version(path)
+            raise RewardVersionError(f"no such reward version file: {path}")
+        return path
+    if _NAME.fullmatch(name_or_path):
+        for folder in (versions_dir(), *search):
+            candidate = Path(folder) / f"{name_or_path}.yaml"
+            if candidate.is_file():
+                return candidate
+    raise RewardVersionError(
+        f"unknown reward version {name_or_path!r} (choose from: "
+        f"{', '.join(version_names(search))}, or a .yaml file)"
+    )
+
+
+def is_shipped(path: Path) -> bool:
+    """Whether ``path`` is one of the package's read-only versions."""
+    return Path(path).resolve().parent == versions_dir().resolve()
+
+
+def load_version(name_or_path: str, search: Sequence[Path] = ()) -> RewardVersion:
+    """A shipped version by name (``v0`` ... ``v3``), a name in ``search``, or a YAML file."""
+    return parse_version(version_file(name_or_path, search))
 
 
 def parse_version(path: Path) -> RewardVersion:
