@@ -54,6 +54,7 @@ def summarize(train_dir: Path, last: int = 200) -> dict[str, Any]:
         "schema": SCHEMA,
         "train_dir": str(train_dir),
         "reward_version": info.get("reward"),
+        "reward_file": info.get("reward_file"),
         "controller": info.get("controller"),
         "episodes": len(rows),
         "first_episode": int(rows[0]["episode"]),
