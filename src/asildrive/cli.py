@@ -146,6 +146,62 @@ def rules_list(
     out.print(table)
 
 
+@rules_app.command("generate")
+def rules_generate(
+    provider: ProviderOpt = None,
+    model: ModelOpt = None,
+    base_url: BaseUrlOpt = None,
+    recording: RecordingOpt = None,
+    category: Annotated[str | None, typer.Option(help="One category (default: all).")] = None,
+    count: Annotated[int, typer.Option(min=1, max=50, help="Rules asked for.")] = 10,
+    out_file: Annotated[Path, typer.Option("--out", help="The candidates file.")] = Path(
+        "rules_candidates.yaml"
+    ),
+    attempts: AttemptsOpt = 3,
+    timeout: TimeoutOpt = 120.0,
+) -> None:
+    """Ask an LLM for candidate rules; keep the executable ones, list the dropped with reasons."""
+    from asildrive.knowledge.rules import default_rule_files
+    from asildrive.refinement import show
+    from asildrive.refinement.providers import default_provider
+    from asildrive.refinement.rulegen import generate, write_candidates
+
+    with user_errors():
+        name = provider or default_provider()
+        name = "replay" if provider is None and name == "offline" else name  # no offline rules
+        chosen = _provider(name, model, base_url, recording, timeout)
+        mapped, info = generate(
+            chosen, default_rule_files(), category=category, count=count, attempts=attempts
+        )
+        path = write_candidates(mapped, info, out_file)
+    show.mapped(mapped, out)
+    out.print(f"wrote {path}; review it, then: asildrive rules accept {path}", markup=False)
+
+
+@rules_app.command("accept")
+def rules_accept(
+    candidates: Annotated[Path, typer.Argument(help="A reviewed 'rules generate' file.")],
+    into: Annotated[
+        Path | None, typer.Option(help="The rule folder (default: the shipped base).")
+    ] = None,
+    reviewer: ReviewerOpt = None,
+) -> None:
+    """Merge reviewed candidates into the rule base, after 'rules check' passes on both."""
+    from asildrive.knowledge.rules import default_rule_files
+    from asildrive.refinement.rulegen import accept
+
+    with user_errors():
+        folder = into or default_rule_files()[0].parent
+        result = accept(candidates, folder, _reviewer(reviewer))
+    for problem in result.problems:
+        out.print(str(problem), markup=False, soft_wrap=True)
+    if result.problems:
+        err.print(f"{len(result.problems)} problem(s): nothing merged")
+        raise typer.Exit(1)
+    files = ", ".join(str(f) for f in result.files)
+    out.print(f"merged rules {', '.join(map(str, result.ids))} into {files}", markup=False)
+
+
 # --------------------------------------------------------------------------------- bench
 
 
