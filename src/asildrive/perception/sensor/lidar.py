@@ -73,7 +73,7 @@ class LidarCluster:
     centroid: tuple[float, float, float]
     extent: tuple[float, float, float]  # max - min of its points along x, y, z
     n_points: int
-    structure: bool  # a building's
+    structure: bool = False  # a building's
 
 
 @dataclasses.dataclass(frozen=True, slots=True)
