@@ -175,7 +175,11 @@ def rules_generate(
         )
         path = write_candidates(mapped, info, out_file)
     show.mapped(mapped, out)
-    out.print(f"wrote {path}; review it, then: asildrive rules accept {path}", markup=False)
+    out.print(
+        f"wrote {path}; review it, then: asildrive rules accept {path}",
+        markup=False,
+        soft_wrap=True,
+    )
 
 
 @rules_app.command("accept")
@@ -199,7 +203,9 @@ def rules_accept(
         err.print(f"{len(result.problems)} problem(s): nothing merged")
         raise typer.Exit(1)
     files = ", ".join(str(f) for f in result.files)
-    out.print(f"merged rules {', '.join(map(str, result.ids))} into {files}", markup=False)
+    out.print(
+        f"merged rules {', '.join(map(str, result.ids))} into {files}", markup=False, soft_wrap=True
+    )
 
 
 # --------------------------------------------------------------------------------- bench
@@ -481,7 +487,7 @@ def refine_propose(
         )
         review = load_review(path)
     show.review(review, out)
-    out.print(f"wrote {path}; next: asildrive refine review {path}", markup=False)
+    out.print(f"wrote {path}; next: asildrive refine review {path}", markup=False, soft_wrap=True)
 
 
 def _decide(review: Any, edits: dict[str, float]) -> Any:
@@ -544,14 +550,19 @@ def _apply(review: Any, decision: Any, reviewer: str, versions_dir: Path) -> Non
 
     if decision.verdict != "approve":
         reject(review, reviewer, versions_dir, decision.reason)
-        out.print(f"rejected: nothing written (recorded in {versions_dir}/reviews.jsonl)")
+        out.print(
+            f"rejected: nothing written (recorded in {versions_dir}/reviews.jsonl)",
+            markup=False,
+            soft_wrap=True,
+        )
         return
     path = approve(review, reviewer, versions_dir, decision.edits)
-    out.print(f"approved: wrote {path} (parent {review.parent.name})", markup=False)
+    out.print(f"approved: wrote {path} (parent {review.parent.name})", markup=False, soft_wrap=True)
     out.print(
         f"next: asildrive train --controller curve --reward {path.stem} "
         f"--versions-dir {versions_dir} --out runs/{path.stem}",
         markup=False,
+        soft_wrap=True,
     )
 
 

@@ -23,9 +23,10 @@ def review(r: Review, out: Console) -> None:
         f"proposal {r.path}: critique of {r.parent.name} (round {parent.get('round')}) by "
         f"{p.get('provider')}, {p.get('model')}; prompt sha256 {sha}",
         markup=False,
+        soft_wrap=True,
     )
     if c.worst_problem:
-        out.print(f"worst problem: {c.worst_problem}", markup=False)
+        out.print(f"worst problem: {c.worst_problem}", markup=False, soft_wrap=True)
     if c.root_cause:
         out.print(f"root cause: {c.root_cause}", markup=False, soft_wrap=True)
     table = Table("group", r.parent.name, "proposed", "change", title="group weights")
@@ -56,7 +57,7 @@ def _notes(r: Review, out: Console) -> None:
         out.print(f"summary: {c.summary}", markup=False, soft_wrap=True)
     rejected = [a for a in r.proposal.get("attempts", []) if "rejected" in a]
     for a in rejected:
-        out.print(f"rejected attempt {a['attempt']}: {a['rejected']}", markup=False)
+        out.print(f"rejected attempt {a['attempt']}: {a['rejected']}", markup=False, soft_wrap=True)
 
 
 def _delta(d: float) -> str:
@@ -66,7 +67,7 @@ def _delta(d: float) -> str:
 def history(data: Mapping[str, Any], out: Console) -> None:
     """The chains ``v0 -> v1 -> ...`` and one row per version."""
     for chain in data["chains"]:
-        out.print(" -> ".join(chain), markup=False)
+        out.print(" -> ".join(chain), markup=False, soft_wrap=True)
     table = Table("version", "parent", "source", "by", "reviewer", "when", "weights")
     for row in data["versions"]:
         by = row["model"] if not row["provider"] else f"{row['provider']}: {row['model']}"
@@ -86,13 +87,17 @@ def history(data: Mapping[str, Any], out: Console) -> None:
 
 def loop_round(r: Round, out: Console) -> None:
     if r.version is None:
-        out.print(f"round {r.number}: rejected ({r.proposal}); the loop stops", markup=False)
+        out.print(
+            f"round {r.number}: rejected ({r.proposal}); the loop stops",
+            markup=False,
+            soft_wrap=True,
+        )
         return
     table = Table("figure", "before", "after", title=f"round {r.number}: {r.version}")
     for name, before, after in r.figures:
         table.add_row(name, f"{before:.3f}", f"{after:.3f}")
     out.print(table)
-    out.print(f"trained {r.version} into {r.train_dir}", markup=False)
+    out.print(f"trained {r.version} into {r.train_dir}", markup=False, soft_wrap=True)
 
 
 def mapped(m: Mapped, out: Console) -> None:
