@@ -234,8 +234,9 @@ class LidarProcessor:
         c = self.config
         tall = height > c.max_height_m
         structure = self._structure(self._cells(xyz[tall]), cells)
-        top = self._view_top(xyz) - c.fov_top_margin_m
-        near_wall = ~tall & (height > np.maximum(top, c.structure_min_height_m))
+        near_wall = ~tall & (height > c.structure_min_height_m)
+        top = self._view_top(xyz[near_wall]) - c.fov_top_margin_m
+        near_wall[near_wall] = height[near_wall] > top
         if near_wall.any():
             beside = ~self._front_corridor(*self._bumper_frame(obstacles, curvature_1pm))
             structure |= beside & self._structure(self._cells(xyz[near_wall]), cells)
