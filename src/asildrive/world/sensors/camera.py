@@ -46,11 +46,14 @@ from asildrive.world.sensors.spec import CameraSpec
 from asildrive.world.weather import DEFAULT_EFFECTS, Weather, daylight
 
 MAX_SAMPLES_PER_ROW = 16  # depth supersampling cap of one image row
+DEPTH_STRIDE = 2.5  # [texels] largest spacing of the depth samples before a coarser level
 NEAR_M = 0.2  # near clipping plane (camera depth)
 MAX_RANGE_M = 120.0  # road users and lights farther than this are not drawn
 LAMP_RADIUS_M = 0.11
 HEADLAMP_X_M = 2.3  # ego low beams: ahead of the ego centre
 LAYERS = 4  # precomputed rain / droplet layers
+STREAK_ALPHA = 0.3  # opacity of a rain streak's core at precipitation 100
+WET_DARKENING = 0.5  # a wet road's dark asphalt loses up to this share of its brightness
 
 SKY_CLEAR = ((92, 138, 206), (178, 204, 232))  # top, horizon (RGB)
 SKY_OVERCAST = ((142, 146, 154), (186, 189, 194))
@@ -205,7 +208,11 @@ class CameraRenderer:
         look = self._look(obs.weather)
         pose = _ego_to_map(obs.ego.x, obs.ego.y, obs.ego.yaw)
         img = look.sky.copy()
-        ground = self._ground(pose) * look.ground_mul + look.ground_add
+        ground = self._ground(pose)
+        if look.wet > 0.0:  # water darkens porous asphalt more than paint or stone
+            k = WET_DARKENING * look.wet
+            ground *= (1.0 - k) + (k / 255.0) * ground
+        ground = ground * look.ground_mul + look.ground_add
         np.clip(ground, 0.0, 255.0, out=ground)
         img[self._v_ground :] = ground
         img = img.astype(np.uint8)
@@ -535,7 +542,7 @@ class CameraRenderer:
             layers = self._streaks(round(8 + 25 * look.wind))
             layer = layers[int(gen.integers(LAYERS))]
             oy, ox = int(gen.integers(h)), int(gen.integers(w))
-            alpha = layer[oy : oy + h, ox : ox + w, None] * (0.45 * look.rain)
+            alpha = layer[oy : oy + h, ox : ox + w, None] * (STREAK_ALPHA * look.rain)
             streak = 70.0 + 150.0 * look.ambient + 110.0 * look.night * self._beam[..., None]
             f += alpha * (streak - f)
             drops = self._drops[int(gen.integers(LAYERS))][..., None] * min(1.0, 1.3 * look.rain)
@@ -687,10 +694,9 @@ def _bands(spec: CameraSpec, hg_inv: np.ndarray, v_ground: int, res: float) -> t
         lateral = abs(side[1] - _ground_at(hg_inv, spec.width / 2.0, v)[1])
         depth = abs(far[0] - near[0]) if far[0] > 0 else 1e3
         level = int(np.clip(math.floor(math.log2(max(lateral / res, 1.0))), 0, 4))
-        level = max(
-            level,
-            int(np.clip(math.ceil(math.log2(max(depth / (res * MAX_SAMPLES_PER_ROW), 1.0))), 0, 4)),
-        )
+        # depth samples may be up to DEPTH_STRIDE texels apart: coarser levels only far away
+        spacing = depth / (res * MAX_SAMPLES_PER_ROW * DEPTH_STRIDE)
+        level = max(level, int(np.clip(math.ceil(math.log2(max(spacing, 1.0))), 0, 4)))
         k = int(np.clip(math.ceil(depth / (res * 2**level)), 1, MAX_SAMPLES_PER_ROW))
         k = min(2 ** math.ceil(math.log2(k)), MAX_SAMPLES_PER_ROW)  # few bands: powers of 2
         rows.append((v, level, k))
@@ -743,7 +749,7 @@ def _make_look(w: Weather, r: CameraRenderer) -> _Look:
     )
     trans = look.transmittance(r._ground_depth)[..., None]
     light = ambient + (1.0 - day) * 1.1 * r._ground_head
-    mul = light * (1.0 - 0.45 * wet) * trans
+    mul = light * trans
     sheen = sky[int(max(r._v_horizon, 0)), 0] * r._fresnel * (wet * 0.7 * ambient)
     if day < 1.0:
         sheen = (
@@ -786,7 +792,7 @@ def _rain_layer(h: int, w: int, slant_deg: int, rng: np.random.Generator) -> np.
     a = math.radians(slant_deg)
     for _ in range(n):
         x, y = rng.uniform(0, 2 * w), rng.uniform(0, 2 * h)
-        length = rng.uniform(6, 18) * scale
+        length = rng.uniform(10, 28) * scale
         x2, y2 = x + math.sin(a) * length, y + math.cos(a) * length
         level = int(rng.uniform(90, 255))
         cv2.line(

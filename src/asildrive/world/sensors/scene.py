@@ -92,15 +92,17 @@ class GroundTexture:
     """North-up RGB texture pyramid of the ground (texels of ``m_per_px * 2**k`` at level k)."""
 
     levels: tuple[np.ndarray, ...]
-    origin: Point  # map (x, y) of the top-left corner of texel (0, 0)
+    origin: Point  # map (x, y) of the centre of texel (0, 0), the top-left one
     m_per_px: float
 
     def map_to_texel(self, level: int = 0) -> np.ndarray:
-        """3 x 3 affine: map (x, y, 1) -> texel (col, row, 1) of ``level`` (texel centres at
-        integer coordinates)."""
-        s = 1.0 / (self.m_per_px * 2**level)
+        """3 x 3 affine: map (x, y, 1) -> texel (col, row, 1) of ``level``, in the coordinates the
+        texture was drawn with (cv2: integer coordinates at texel centres, the origin at the
+        centre of texel 0); ``cv2.pyrDown`` puts level-k texel i at level-0 texel 2^k i."""
+        s = 1.0 / self.m_per_px
         x0, y_top = self.origin
-        return np.array([[s, 0.0, -x0 * s - 0.5], [0.0, -s, y_top * s - 0.5], [0.0, 0.0, 1.0]])
+        base = np.array([[s, 0.0, -x0 * s], [0.0, -s, y_top * s], [0.0, 0.0, 1.0]])
+        return np.diag([0.5**level, 0.5**level, 1.0]) @ base
 
 
 @dataclasses.dataclass(frozen=True)
