@@ -709,6 +709,25 @@ def bench_replay(
     out.print(table)
 
 
+@bench_app.command("perception")
+def bench_perception(
+    ticks: Annotated[int, typer.Option(min=20, help="Ticks per bench episode.")] = 300,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Sensor mode per tick: rendering the camera and LiDAR, and perception, timed apart."""
+    from asildrive.bench.perception import bench_perception as run_bench
+
+    with user_errors():
+        figures = run_bench(ticks)
+    if as_json:
+        out.print_json(json.dumps(figures))
+        return
+    table = Table("figure", "value", title="sensor perception per tick")
+    for key, value in figures.items():
+        table.add_row(key, f"{value:.2f}")
+    out.print(table)
+
+
 # --------------------------------------------------------------------------------- world
 
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import random
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Protocol
 
@@ -26,6 +27,8 @@ import numpy as np
 from asildrive.messages import ObjectClass
 from asildrive.perception.factory import PerceptionModeError
 from asildrive.world.base import ActorState, Observation
+from asildrive.world.geometry import Obstacles
+from asildrive.world.sensors.scene import LIGHT_HEAD_M, LIGHT_POLE_M, LightHead
 from asildrive.world.sensors.spec import CameraSpec
 from asildrive.world.weather import daylight, detection_probability
 
@@ -73,11 +76,18 @@ class SimulatedDetector:
     """Projected ground-truth boxes through a miss and false-positive model (seeded)."""
 
     def __init__(
-        self, spec: CameraSpec, seed: int, config: SimulatedDetectorConfig | None = None
+        self,
+        spec: CameraSpec,
+        seed: int,
+        config: SimulatedDetectorConfig | None = None,
+        heads: Sequence[LightHead] = (),
+        buildings: Obstacles | None = None,
     ) -> None:
         self.spec = spec
         self.config = config or SimulatedDetectorConfig()
         self.rng = random.Random(f"detector-{seed}")
+        self.heads, self.buildings = tuple(heads), buildings
+        self._head_xy = np.array([(h.x, h.y) for h in self.heads], dtype=float).reshape(-1, 2)
 
     def detect(self, image: np.ndarray, obs: Observation) -> tuple[Detection, ...]:
         found = []
@@ -87,8 +97,44 @@ class SimulatedDetector:
             det = self._detect_one(actor, obs)
             if det is not None:
                 found.append(det)
+        found += self._lights(obs)
         found += self._false_positives(obs)
         return tuple(found)
+
+    def _lights(self, obs: Observation) -> list[Detection]:
+        """Heads facing the ego (within 60 deg) in range and in line of sight."""
+        if not self.heads:
+            return []
+        e = obs.ego
+        d2 = (self._head_xy[:, 0] - e.x) ** 2 + (self._head_xy[:, 1] - e.y) ** 2
+        out = []
+        for k in np.flatnonzero(d2 <= self.config.range_m**2).tolist():
+            head = self.heads[k]
+            if math.cos(head.yaw - e.yaw - math.pi) < 0.5:
+                continue  # its lamps face another approach
+            if self.buildings is not None and self.buildings.blocks((e.x, e.y), (head.x, head.y)):
+                continue
+            det = self._detect_head(head, obs)
+            if det is not None:
+                out.append(det)
+        return out
+
+    def _detect_head(self, head: LightHead, obs: Observation) -> Detection | None:
+        depth, width, height = LIGHT_HEAD_M
+        box = ActorState(
+            head.key, ObjectClass.TRAFFIC_LIGHT, head.x, head.y, head.yaw, 0.0, depth, width
+        )
+        projected = project_box(self.spec, obs, box, z0=LIGHT_POLE_M - height, z1=LIGHT_POLE_M)
+        if projected is None:
+            return None
+        rect, share, distance = projected
+        if min(rect[2] - rect[0], rect[3] - rect[1]) < 1.0:
+            return None
+        p = detection_probability(obs.weather, distance) * share
+        if self.rng.random() >= p:
+            return None
+        confidence = min(max(p + self.rng.gauss(0.0, self.config.confidence_jitter), 0.05), 1.0)
+        return Detection(ObjectClass.TRAFFIC_LIGHT, confidence, rect, head.key)
 
     def _detect_one(self, actor: ActorState, obs: Observation) -> Detection | None:
         c = self.config
@@ -138,26 +184,31 @@ def to_ego(obs: Observation, x: float, y: float) -> tuple[float, float]:
     return c * dx + s * dy, -s * dx + c * dy
 
 
-def box_points(obs: Observation, actor: ActorState) -> np.ndarray:
-    """The 8 corners (8, 3) of an actor's 3D box in the ego frame."""
+def box_points(
+    obs: Observation, actor: ActorState, z0: float = 0.0, z1: float | None = None
+) -> np.ndarray:
+    """The 8 corners (8, 3) of an actor's 3D box in the ego frame (from z0 to z1, default its
+    kind's height)."""
     x, y = to_ego(obs, actor.x, actor.y)
     yaw = actor.yaw - obs.ego.yaw
     c, s = math.cos(yaw), math.sin(yaw)
     hl, hw = actor.length_m / 2.0, actor.width_m / 2.0
-    height = HEIGHT_M.get(ObjectClass.STATIC if actor.parked else actor.kind, 1.5)
+    top = (
+        HEIGHT_M.get(ObjectClass.STATIC if actor.parked else actor.kind, 1.5) if z1 is None else z1
+    )
     corners = []
     for a, b in ((hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw)):
         px, py = x + c * a - s * b, y + s * a + c * b
-        corners += [(px, py, 0.0), (px, py, height)]
+        corners += [(px, py, z0), (px, py, top)]
     return np.array(corners)
 
 
 def project_box(
-    spec: CameraSpec, obs: Observation, actor: ActorState
+    spec: CameraSpec, obs: Observation, actor: ActorState, z0: float = 0.0, z1: float | None = None
 ) -> tuple[tuple[float, float, float, float], float, float] | None:
     """The actor's image box, the share of it inside the image, and its range from the camera;
     None when it is behind the camera or wholly outside the image."""
-    pts = box_points(obs, actor)
+    pts = box_points(obs, actor, z0, z1)
     uv, depth = spec.project(pts)
     if (depth <= 0.3).any():
         return None
@@ -256,10 +307,18 @@ class YoloDetector:
         return tuple(out)
 
 
-def make_detector(name: str, spec: CameraSpec, seed: int, weights: Path | None = None) -> Detector:
-    """The detector called ``name`` (one of :data:`DETECTOR_NAMES`)."""
+def make_detector(
+    name: str,
+    spec: CameraSpec,
+    seed: int,
+    weights: Path | None = None,
+    heads: Sequence[LightHead] = (),
+    buildings: Obstacles | None = None,
+) -> Detector:
+    """The detector called ``name`` (one of :data:`DETECTOR_NAMES`); the simulated one needs
+    the scene's light heads and buildings to find traffic lights."""
     if name == "simulated":
-        return SimulatedDetector(spec, seed)
+        return SimulatedDetector(spec, seed, heads=heads, buildings=buildings)
     if name == "yolo":
         if weights is None:
             try:

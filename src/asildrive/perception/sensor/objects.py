@@ -41,6 +41,8 @@ class ObjectFusionConfig:
     crossing_min_mps: float = 0.4
     crosswalk_half_depth_m: float = 3.0  # a walker this close to a detected crosswalk is on it
     ego_length_m: float = 4.7
+    lidar_only_range_m: float = 30.0  # unexplained road-user clusters reported this close
+    lidar_only_confidence: float = 0.5
 
 
 @dataclasses.dataclass
@@ -88,18 +90,56 @@ class ObjectFusion:
     ) -> tuple[FusedObject, ...]:
         spans = self._cluster_spans(clusters) if clusters else []
         fused, tracks = [], []
+        matched: set[int] = set()
         for det in detections:
             if det.kind is ObjectClass.TRAFFIC_LIGHT:
                 continue
             placed = self._place(det, spans)
             if placed is None:
                 continue
-            x, y, rng, source = placed
+            x, y, rng, source, used = placed
+            matched.add(used)
             track = self._track(det.kind, x, y, rng, obs, dt)
             tracks.append(track)
             fused.append(self._object(det, track, x, y, rng, source, lane, obs, crosswalk_m))
+        for k, span in enumerate(spans):
+            if k not in matched:
+                lidar_only = self._lidar_object(span, lane, obs, dt, crosswalk_m)
+                if lidar_only is not None:
+                    tracks.append(lidar_only[1])
+                    fused.append(lidar_only[0])
         self._tracks = tracks
         return tuple(fused)
+
+    def _lidar_object(
+        self,
+        span: tuple[float, float, float, float, float, LidarCluster],
+        lane: LaneGeometry,
+        obs: Observation,
+        dt: float,
+        crosswalk_m: float | None,
+    ) -> tuple[FusedObject, _Track] | None:
+        """A road-user cluster no camera box explains (outside the camera's view, or missed):
+        reported with a class guessed from its footprint and a lower confidence."""
+        c = self.config
+        cluster = span[5]
+        cx, cy = cluster.centroid[0], cluster.centroid[1]
+        ex, ey = cluster.extent[0], cluster.extent[1]
+        front = c.ego_length_m / 2.0
+        if cx + ex / 2.0 < front - 1.0 or math.hypot(cx - front, cy) > c.lidar_only_range_m:
+            return None
+        size = max(ex, ey)
+        kind = (
+            ObjectClass.VEHICLE
+            if size >= 2.5
+            else ObjectClass.CYCLIST
+            if size >= 1.2
+            else ObjectClass.PEDESTRIAN
+        )
+        rng = math.hypot(max(cx - ex / 2.0 - front, 0.0), max(abs(cy) - ey / 2.0, 0.0))
+        track = self._track(kind, cx, cy, rng, obs, dt)
+        det = Detection(kind, c.lidar_only_confidence, (0.0, 0.0, 0.0, 0.0))
+        return self._object(det, track, cx, cy, rng, "lidar_only", lane, obs, crosswalk_m), track
 
     # --- geometry --------------------------------------------------------------------------
 
@@ -124,50 +164,54 @@ class ObjectFusion:
 
     def _cluster_spans(
         self, clusters: tuple[LidarCluster, ...]
-    ) -> list[tuple[float, float, float, float, float]]:
-        """(angle low, angle high, near range from the camera, x, y) per cluster."""
+    ) -> list[tuple[float, float, float, float, float, LidarCluster]]:
+        """(angle low, angle high, near range from the camera, x, y, cluster) per road-user
+        cluster ahead of the camera."""
         out = []
         for c in clusters:
+            if c.structure:
+                continue  # a building wall, not a road user
             dx, dy = c.centroid[0] - self.spec.x_m, c.centroid[1] - self.spec.y_m
             r = math.hypot(dx, dy)
-            if r < 0.5 or dx <= 0.0:
+            if r < 0.5 or dx <= -3.0:  # behind the camera: kept for LiDAR-only objects
                 continue
             half = math.atan2(0.5 * math.hypot(c.extent[0], c.extent[1]), r)
             a = math.atan2(dy, dx)
             near = max(r - 0.5 * max(c.extent[0], c.extent[1]), 0.1)
-            out.append((a - half, a + half, near, c.centroid[0], c.centroid[1]))
+            out.append((a - half, a + half, near, c.centroid[0], c.centroid[1], c))
         return out
 
     def _place(
-        self, det: Detection, spans: list[tuple[float, float, float, float, float]]
-    ) -> tuple[float, float, float, str] | None:
-        """Ego-frame position, range from the front bumper and its source, for one box."""
+        self, det: Detection, spans: list[tuple[float, float, float, float, float, LidarCluster]]
+    ) -> tuple[float, float, float, str, int] | None:
+        """Ego-frame position, range from the front bumper, its source and the matched
+        cluster's index (-1: none) for one box."""
         u0, _, u1, v1 = det.box
         margin = math.radians(self.config.angle_margin_deg)
         a_hi, a_lo = self._angle(u0) + margin, self._angle(u1) - margin
         ground = self.ground_point((u0 + u1) / 2.0, v1)
         guess = math.hypot(ground[0] - self.spec.x_m, ground[1]) if ground else None
         best = None
-        for lo, hi, near, cx, cy in spans:
+        for k, (lo, hi, near, _, _, _) in enumerate(spans):
             if hi < a_lo or lo > a_hi:
                 continue
             if guess is not None and abs(near - guess) > self.config.max_match_m:
                 continue
             if best is None or near < best[0]:
-                best = (near, cx, cy)
+                best = (near, k)
         front = self.config.ego_length_m / 2.0
         if best is not None:
-            near, cx, cy = best
+            near, k = best
             a = self._angle((u0 + u1) / 2.0)
             x = self.spec.x_m + near * math.cos(a)
             y = self.spec.y_m + near * math.sin(a)
-            return x, y, max(math.hypot(x - front, y), 0.0), "lidar"
+            return x, y, max(math.hypot(x - front, y), 0.0), "lidar", k
         if ground is None:
             return None
         x, y = ground
         if x <= front:
             return None
-        return x, y, max(math.hypot(x - front, y), 0.0), "ground"
+        return x, y, max(math.hypot(x - front, y), 0.0), "ground", -1
 
     # --- tracking --------------------------------------------------------------------------
 
