@@ -70,7 +70,7 @@ class LaneConfig:
     extent_full_m: float = 10.0  # x extent of a fully supported line
     weight_decay_m: float = 4.0  # fit weights exp(-(x - nearest x) / this)
     min_curve_extent_m: float = 7.0  # shorter lines are fitted straight (curvature 0)
-    snr_full: float = 12.0  # marking contrast / pixel noise of a clearly visible line
+    snr_full: float = 20.0  # marking contrast / pixel noise of a clearly visible line
     width_range_m: tuple[float, float] = (2.6, 4.6)
     nominal_width_m: float = 3.5
     max_heading_rad: float = 0.4  # a lane line more across the ego's heading is not its lane
@@ -299,14 +299,16 @@ class LaneDetector:
         return hist, self._centers
 
     def _best_pair(self, hist: np.ndarray, centers: np.ndarray) -> tuple[int, int, int] | None:
-        """(grid cell, left bin, right bin) maximising the weaker line's votes, among the
-        grid cells with the most voted bins."""
+        """(grid cell, left bin, right bin) with the most votes for both lines, each line
+        with at least ``min_seed_votes``, among the grid cells with the most voted bins."""
         c = self.config
         top = np.argsort(-hist.max(axis=1))[: c.pair_cells]
         left = hist[top][:, self._pair_left]  # (T, S, n)
-        score = np.where(self._pair_ok[None], np.minimum(left, hist[top][:, None, :]), 0)
+        right = hist[top][:, None, :]
+        both = self._pair_ok[None] & (np.minimum(left, right) >= c.min_seed_votes)
+        score = np.where(both, left + right, 0)
         h, si, kr = np.unravel_index(int(np.argmax(score)), score.shape)
-        if score[h, si, kr] < c.min_seed_votes:
+        if score[h, si, kr] <= 0:
             return None
         return int(top[h]), int(kr + self._pair_shifts[si]), int(kr)
 
@@ -339,6 +341,12 @@ class LaneDetector:
         xs, ys = x[keep], y[keep]
         return _Track(poly, xs, ys, float(np.median(pts.strength[keep])), float(xs[-1] - xs[0]))
 
+    def _rms(self, track: _Track, arc: Arc) -> float:
+        """Residual RMS of a track about a fitted line, weighted as the fit."""
+        r = track.y - _arc_eval(arc, track.x)[0]
+        wt = np.exp(-(track.x - track.x[0]) / self.config.weight_decay_m)
+        return float(np.sqrt((wt * r * r).sum() / wt.sum()))
+
     def _quality(self, track: _Track, rms_m: float, noise: float) -> float:
         """support * extent * residual * contrast-to-noise terms, each in [0, 1]."""
         c = self.config
@@ -369,7 +377,7 @@ class LaneDetector:
         arc = _arc_fit(one.x, one.y, start, c.weight_decay_m, short)
         if not self._plausible(arc, 1.0 if one is left else -1.0):
             return None
-        quality = self._quality(one, _rms(one.y - _arc_eval(arc, one.x)[0]), noise)
+        quality = self._quality(one, self._rms(one, arc), noise)
         width = self._last.lane_width_m if self._last and not self._last.held else c.nominal_width_m
         center = _parallel(arc, -width / 2.0 if one is left else width / 2.0)
         return self._lane(center, width, 0.5 * quality, left, right, arc)
@@ -393,8 +401,8 @@ class LaneDetector:
         l_arc, r_arc = _parallel(center, half), _parallel(center, -half)
         if not (self._plausible(l_arc, 1.0) and self._plausible(r_arc, -1.0)):
             return None
-        ql = self._quality(left, _rms(left.y - _arc_eval(l_arc, left.x)[0]), noise)
-        qr = self._quality(right, _rms(right.y - _arc_eval(r_arc, right.x)[0]), noise)
+        ql = self._quality(left, self._rms(left, l_arc), noise)
+        qr = self._quality(right, self._rms(right, r_arc), noise)
         lane = self._lane(center, 2.0 * half, (ql + qr) / 2.0, left, right, l_arc)
         return dataclasses.replace(lane, right=r_arc)
 
@@ -483,10 +491,6 @@ def _poly_arc(poly: np.ndarray) -> Arc:
     """The arc with the polynomial's offset, heading and curvature at x = 0."""
     a, b, c = poly
     return float(a), math.atan(b), float(2.0 * c / (1.0 + b * b) ** 1.5)
-
-
-def _rms(r: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(r * r))) if len(r) else 0.0
 
 
 def _arc_eval(arc: Arc, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

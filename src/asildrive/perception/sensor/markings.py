@@ -47,18 +47,20 @@ class MarkingConfig:
     side_m: float = 7.0  # sampled from the lane centre: -side/2 .. +side (the lane on the left)
     line_margin_m: float = 0.35  # the lane's interior keeps this far from its lines
     nominal_width_m: float = 3.5
-    min_lane_confidence: float = 0.3  # a weaker lane estimate is not followed
+    min_lane_confidence: float = 0.1  # a weaker lane estimate is not followed
     floor_percentile: float = 10.0
-    ref_rows: int = 15  # asphalt reference: a low percentile of the floor of these rows
-    ref_percentile: float = 30.0
+    ref_gap_m: float = 0.6  # asphalt reference: the floor of the rows this far (plus half a
+    ref_width_m: float = 1.5  # row) to this much farther on either side
     noise_factor: float = 5.0  # a raise must exceed this many floor-noise sigmas
-    bar_fraction: float = 0.3  # ... and this share of (marking contrast * bar coverage)
+    bar_fraction: float = 0.2  # ... and this share of (marking contrast * bar coverage)
     bar_max_m: float = 1.5  # ground depth a stop line's raised rows may span
     bar_uniformity: float = 0.35  # a bar row's spread across the lane / its raise, at most
     max_bend_m: float = 2.0  # rows where the lane's centre bends farther sideways are not used
     unknown_lane_range_m: float = 12.0  # rows analysed without a lane estimate
     zebra_score: float = 0.35
     zebra_contrast: float = 4.0  # profile std over pixel noise
+    zebra_score_low: float = 0.25  # rows joined to a zebra band need only these
+    zebra_contrast_low: float = 2.0
     zebra_min_m: float = 1.5  # ground depth of a crosswalk band (or two rows far away)
 
 
@@ -115,7 +117,28 @@ class MarkingDetector:
         self._near_x, self._far_x = near, far
         self._coverage = np.minimum(1.0, STOP_BAR_M / np.maximum(far - near, 1e-3))
         self._y = np.arange(-c.side_m / 2.0, c.side_m + 1e-9, c.dy_m)
+        self._ring = self._ring_rows()
         self._ground_rows = int(rows[0]) if len(rows) else spec.height - 1
+
+    def _ring_rows(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+        """Row index ranges [lo, hi) of each row's reference ring, farther and nearer (rows
+        run far to near, so x falls with the index)."""
+        c = self.config
+        x, depth = self._x, self._far_x - self._near_x
+        inner = c.ref_gap_m + depth / 2.0
+        outer = inner + c.ref_width_m
+        # farther rows: x in [x + inner, x + outer]; x is decreasing, so use the reversed order
+        rev = -x
+        far_lo = np.searchsorted(rev, -(x + outer), side="left")
+        far_hi = np.searchsorted(rev, -(x + inner), side="right")
+        near_lo = np.searchsorted(rev, -(x - inner), side="left")
+        near_hi = np.searchsorted(rev, -(x - outer), side="right")
+        idx = np.arange(len(x))
+        far_hi = np.minimum(far_hi, idx)  # at least one row away
+        near_lo = np.maximum(near_lo, idx + 1)
+        far_lo = np.minimum(far_lo, np.maximum(far_hi - 1, 0))  # at least one row wide
+        near_hi = np.maximum(near_hi, np.minimum(near_lo + 1, len(x)))
+        return (far_lo, far_hi), (near_lo, near_hi)
 
     def detect(self, image: np.ndarray, lane: LaneEstimate | None = None) -> MarkingEstimate:
         """Markings in an RGB image; ``lane`` (the lane detector's estimate of the same image)
@@ -126,19 +149,24 @@ class MarkingDetector:
         use_lane = lane is not None and lane.confidence >= c.min_lane_confidence
         width = lane.lane_width_m if use_lane else c.nominal_width_m
         strip = self._strip(white, lane if use_lane else None)
-        if use_lane:  # as far as the lane's centre stays within max_bend_m of its tangent
-            reach = math.sqrt(2.0 * c.max_bend_m / max(abs(lane.curvature_1pm), 1e-6))
-        else:  # without a lane the road is taken straight: not far
-            reach = c.unknown_lane_range_m
-        self._in_range = self._x <= reach
+        in_range = self._x <= self._reach(lane if use_lane else None)
         road = strip[:, self._columns(-width / 2 + 0.1, 1.5 * width - 0.1)]
         score, spread = _periodicity(road, round(1.0 / c.dy_m), round(0.5 / c.dy_m))
-        zebra_rows = (score > c.zebra_score) & (spread > c.zebra_contrast * noise)
-        zebra_rows &= self._in_range
-        stop = self._stop_line(strip, width, noise, zebra_rows)
+        core = (score > c.zebra_score) & (spread > c.zebra_contrast * noise) & in_range
+        loose = (score > c.zebra_score_low) & (spread > c.zebra_contrast_low * noise) & in_range
+        zebra_rows = _hysteresis(core, loose)  # a band's hazier far rows count with it
+        stop = self._stop_line(strip, width, noise, zebra_rows, in_range)
         zebra = self._crosswalk(zebra_rows, score)
         measured = width if use_lane else self._lane_width(strip, noise)
         return MarkingEstimate(*stop, *zebra, measured)
+
+    def _reach(self, lane: LaneEstimate | None) -> float:
+        """Ground x up to which the rows follow the lane: while its centre stays within
+        ``max_bend_m`` of its tangent; without a lane the road is taken straight, not far."""
+        c = self.config
+        if lane is None:
+            return c.unknown_lane_range_m
+        return math.sqrt(2.0 * c.max_bend_m / max(abs(lane.curvature_1pm), 1e-6))
 
     def _strip(self, white: np.ndarray, lane: LaneEstimate | None) -> np.ndarray:
         """(rows, samples) float32: each analysed row sampled at ``centre(x) + y``."""
@@ -159,14 +187,44 @@ class MarkingDetector:
     # --- stop line -------------------------------------------------------------------------
 
     def _stop_line(
-        self, strip: np.ndarray, width: float, noise: float, zebra_rows: np.ndarray
+        self,
+        strip: np.ndarray,
+        width: float,
+        noise: float,
+        zebra_rows: np.ndarray,
+        in_range: np.ndarray,
     ) -> tuple[bool, float, float]:
         c = self.config
         inner = strip[:, self._columns(-width / 2 + c.line_margin_m, width / 2 - c.line_margin_m)]
-        if inner.shape[1] < 4 or len(inner) < c.ref_rows:
+        if inner.shape[1] < 4 or len(inner) < 8:
             return False, 0.0, 0.0
+        raise_, need = self._bar_raise(strip, inner, width, noise, zebra_rows)
+        hit = (raise_ > need) & in_range
+        best = _best_run(hit, raise_ / np.maximum(need, 1e-6))
+        if best is None or not self._bar_shaped(best, raise_, need):
+            return False, 0.0, 0.0
+        lo, hi = best
+        # overlap of the bar with each row ~ raise * the row's ground depth; the neighbours
+        # hold the rest of a bar that straddles two rows
+        a, b = lo - 1, min(hi + 1, len(raise_))
+        overlap = np.maximum(raise_[a:b], 0.0) * (self._far_x[a:b] - self._near_x[a:b])
+        distance = float((overlap * self._x[a:b]).sum() / max(overlap.sum(), 1e-9))
+        strength = float((raise_[lo:hi] / need[lo:hi]).max())
+        return True, distance, float(min(1.0, (strength - 1.0) / 2.0 + 0.5))
+
+    def _bar_raise(
+        self,
+        strip: np.ndarray,
+        inner: np.ndarray,
+        width: float,
+        noise: float,
+        zebra_rows: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Per row: the floor's raise over the asphalt nearby and the raise a bar needs
+        (0 where the row is not uniform across the lane, as a bar is)."""
+        c = self.config
         floor = np.percentile(inner, c.floor_percentile, axis=1)
-        ref = _running_percentile(floor, c.ref_rows, c.ref_percentile)
+        ref = self._ring_reference(floor)
         raise_ = floor - ref
         sigma = 1.25 * noise / math.sqrt(inner.shape[1] / 2.0)  # neighbours are correlated
         contrast = self._contrast(strip, width, ref)
@@ -176,22 +234,29 @@ class MarkingDetector:
         raise_ = np.where(zebra_rows, floor - _band_floor(floor, zebra_rows), raise_)
         # a bar is uniform across the lane (a kerb or sidewalk entering the lane is not)
         uniform = zebra_rows | (inner.std(axis=1) < c.bar_uniformity * np.maximum(raise_, 1e-6))
-        hit = (raise_ > need) & uniform & self._in_range
-        best = _best_run(hit, raise_ / np.maximum(need, 1e-6))
-        if best is None:
-            return False, 0.0, 0.0
-        lo, hi = best  # rows run far (lo) to near (hi - 1)
-        if self._x[lo] - self._x[hi - 1] > c.bar_max_m + (self._far_x[lo] - self._near_x[lo]):
-            return False, 0.0, 0.0  # too deep for a bar: a car, the kerb beyond a junction
-        if lo == 0 or raise_[lo - 1] > need[lo - 1]:
-            return False, 0.0, 0.0  # not seen to end: a step (kerb, sidewalk), not a bar
-        # overlap of the bar with each row ~ raise * the row's ground depth; the neighbours
-        # hold the rest of a bar that straddles two rows
-        a, b = lo - 1, min(hi + 1, len(raise_))
-        overlap = np.maximum(raise_[a:b], 0.0) * (self._far_x[a:b] - self._near_x[a:b])
-        distance = float((overlap * self._x[a:b]).sum() / max(overlap.sum(), 1e-9))
-        strength = float((raise_[lo:hi] / need[lo:hi]).max())
-        return True, distance, float(min(1.0, (strength - 1.0) / 2.0 + 0.5))
+        return np.where(uniform, raise_, 0.0), need
+
+    def _ring_reference(self, floor: np.ndarray) -> np.ndarray:
+        """Per row, the mean floor of the rows ``ref_gap_m`` to ``ref_gap_m + ref_width_m``
+        beyond it on either side (averaged; one side at the ends): a thin bar around the
+        row does not move it, and a smooth gradient (headlights, haze) cancels."""
+        cum = np.concatenate(([0.0], np.cumsum(floor)))
+        means = []
+        for lo, hi in self._ring:
+            n = np.maximum(hi - lo, 0)
+            means.append(np.where(n > 0, (cum[hi] - cum[lo]) / np.maximum(n, 1), np.nan))
+        far, near = means
+        both = np.where(np.isnan(far), near, np.where(np.isnan(near), far, (far + near) / 2.0))
+        return np.where(np.isnan(both), floor, both)
+
+    def _bar_shaped(self, run: tuple[int, int], raise_: np.ndarray, need: np.ndarray) -> bool:
+        """A run of raised rows (far ``lo`` to near ``hi - 1``) that is thin and ends."""
+        lo, hi = run
+        if self._x[lo] - self._x[hi - 1] > self.config.bar_max_m + (
+            self._far_x[lo] - self._near_x[lo]
+        ):
+            return False  # too deep for a bar: a car, the kerb beyond a junction
+        return lo > 0 and raise_[lo - 1] <= need[lo - 1]  # else a step (kerb), not a bar
 
     def _contrast(self, strip: np.ndarray, width: float, ref: np.ndarray) -> np.ndarray:
         """Marking contrast (white paint over asphalt) from the right lane line's brightest
@@ -246,13 +311,6 @@ def _noise(gray: np.ndarray) -> float:
     return max(float(np.median(d)) * 1.4826 / math.sqrt(2.0), 0.7) if d.size else 1.0
 
 
-def _running_percentile(values: np.ndarray, window: int, q: float) -> np.ndarray:
-    half = window // 2
-    padded = np.pad(values, half, mode="edge")
-    view = np.lib.stride_tricks.sliding_window_view(padded, window)
-    return np.percentile(view, q, axis=1)
-
-
 def _best_run(hit: np.ndarray, weight: np.ndarray) -> tuple[int, int] | None:
     """The run of consecutive True rows with the largest weight sum, nearest first on ties
     (rows run far to near); (start, end) indices."""
@@ -266,6 +324,19 @@ def _best_run(hit: np.ndarray, weight: np.ndarray) -> tuple[int, int] | None:
                 best, best_w = (start, i), w
             start = None
     return best
+
+
+def _hysteresis(core: np.ndarray, loose: np.ndarray) -> np.ndarray:
+    """The runs of ``loose`` rows that hold at least one ``core`` row."""
+    out = np.zeros(len(core), dtype=bool)
+    start = None
+    for i, b in enumerate(np.append(loose | core, False)):
+        if b and start is None:
+            start = i
+        elif not b and start is not None:
+            out[start:i] = core[start:i].any()
+            start = None
+    return out
 
 
 def _band_floor(floor: np.ndarray, band: np.ndarray) -> np.ndarray:

@@ -1,0 +1,143 @@
+"""Lane detection on frames rendered from the SUMO world at known poses, against obs.lane."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from asildrive.messages import ControlCommand
+from asildrive.perception.sensor.lanes import LaneDetector
+from asildrive.world.ego import EgoVehicle
+from asildrive.world.geometry import point_along
+from asildrive.world.scenario import Scenario, Traffic
+
+EMPTY = Traffic(vehicles=0, pedestrians=0, cyclists=0, parked=0)
+BRAKE = ControlCommand(brake=1.0)
+
+# (edge, metres along its lane, ego left of the lane centre [m], heading offset [rad])
+STRAIGHT = [
+    ("e_n1_c1", 30.0, 0.0, 0.0),
+    ("e_n1_c1", 35.0, 0.5, 0.0),
+    ("e_n1_c1", 40.0, -0.5, 0.05),
+    ("e_nw_w1", 40.0, 0.3, -0.05),
+]
+CURVED = [  # inside the town's bends: R 45 m (north-east) and R 25 m (south-east)
+    ("e_n2_e1", 30.0, 0.0, 0.0),
+    ("e_n2_e1", 40.0, 0.4, 0.0),
+    ("e_e1_n2", 45.0, -0.4, 0.0),
+    ("e_e2_s2", 30.0, 0.0, 0.0),
+    ("e_e2_s2", 32.0, 0.4, 0.0),
+    ("e_s2_e2", 48.0, -0.4, 0.0),
+]
+POSES = STRAIGHT + CURVED
+
+
+@pytest.fixture(scope="module")
+def world():
+    from asildrive.world.sumo.world import SumoWorld
+
+    return SumoWorld()
+
+
+@pytest.fixture(scope="module")
+def camera(world):
+    from asildrive.world.sensors.camera import CameraRenderer
+    from asildrive.world.sensors.scene import StaticScene
+
+    return CameraRenderer(StaticScene.from_network(world.network))
+
+
+def place(world, edge: str, along: float, left: float, dyaw: float, weather: str):
+    """The observation with the ego's centre ``along`` m down ``edge``'s lane, ``left`` m
+    beside its centre line, turned ``dyaw``; moved in hops of at most 40 m so the world's
+    path projection follows."""
+    world.reset(Scenario("t", traffic=EMPTY, start_edge=edge, weather=weather), seed=1)
+    shape = world.network.lane_shape(world.network.driving_lane(edge))
+    start = min(8.0, 0.3 * world.network.edge_length(edge))
+    obs = None
+    for s in [*np.arange(start + 40.0, along, 40.0), along]:
+        x, y, h = point_along(shape, float(s))
+        x, y = x - math.sin(h) * left, y + math.cos(h) * left
+        yaw = h + dyaw
+        ego = EgoVehicle(0.0, 0.0, yaw)
+        back = ego.params.length_m / 2.0 - ego.params.rear_overhang_m  # centre -> rear axle
+        world.ego = EgoVehicle(x - back * math.cos(yaw), y - back * math.sin(yaw), yaw)
+        obs = world.step(BRAKE, None)
+    return obs
+
+
+def measure(world, camera, poses, weather: str) -> list[tuple]:
+    detector = LaneDetector(camera.spec)
+    out = []
+    for pose in poses:
+        obs = place(world, *pose, weather)
+        detector.reset()
+        out.append((pose, obs.lane, detector.detect(camera.render(obs, 5))))
+    return out
+
+
+def errors(results) -> np.ndarray:
+    return np.array(
+        [
+            (
+                abs(e.center_offset_m - t.center_offset_m),
+                abs(e.curvature_1pm - t.curvature_1pm),
+                abs(e.heading_error_rad - t.heading_error_rad),
+            )
+            for _, t, e in results
+        ]
+    )
+
+
+def test_clear_day_lanes_within_tolerance(world, camera) -> None:
+    results = measure(world, camera, POSES, "ClearNoon")
+    err = errors(results)
+    assert err[:, 0].max() <= 0.15, err[:, 0]  # centre offset [m]
+    assert err[:, 1].max() <= 0.01, err[:, 1]  # curvature [1/m]
+    assert err[:, 2].max() <= 0.05, err[:, 2]  # heading [rad]
+    for _, truth, est in results:
+        assert est.found_left and est.found_right and est.confidence >= 0.5
+        assert abs(est.lane_width_m - truth.lane_width_m) <= 0.2
+        assert est.to_geometry().is_curve == (abs(est.curvature_1pm) > 0.01)
+
+
+def test_heavy_rain_lanes_within_tolerance_and_less_confident(world, camera) -> None:
+    clear = measure(world, camera, POSES, "ClearNoon")
+    rain = measure(world, camera, POSES, "HardRainNoon")
+    err = errors(rain)
+    assert err[:, 0].max() <= 0.3, err[:, 0]
+    assert err[:, 1].max() <= 0.02, err[:, 1]
+    for (_, _, dry), (_, _, wet) in zip(clear, rain, strict=True):
+        assert wet.confidence < dry.confidence
+
+
+def test_night_lanes_in_the_headlights(world, camera) -> None:
+    err = errors(measure(world, camera, STRAIGHT + CURVED[:3], "ClearNight"))
+    assert err[:, 0].max() <= 0.15 and err[:, 1].max() <= 0.01
+
+
+def test_no_markings_confidence_zero_then_the_last_estimate_is_held(world, camera) -> None:
+    detector = LaneDetector(camera.spec)
+    blank = np.full((camera.spec.height, camera.spec.width, 3), 80, np.uint8)
+    first = detector.detect(blank)
+    assert first.confidence == 0.0 and not (first.found_left or first.found_right)
+    good = detector.detect(camera.render(place(world, *STRAIGHT[1], "ClearNoon"), 5))
+    held = detector.detect(blank)
+    assert held.held and not (held.found_left or held.found_right)
+    assert held.center_offset_m == good.center_offset_m
+    assert held.confidence == pytest.approx(good.confidence * detector.config.hold_decay)
+
+
+def test_one_line_gives_the_lane_from_that_line_and_the_width(world, camera) -> None:
+    obs = place(world, *STRAIGHT[1], "ClearNoon")
+    image = camera.render(obs, 5)
+    both = LaneDetector(camera.spec).detect(image)
+    left_gone = image.copy()
+    v0 = int(camera.spec.height * 0.45)
+    left_gone[v0:, : camera.spec.width // 2] = image[-1, camera.spec.width // 2]  # asphalt
+    one = LaneDetector(camera.spec).detect(left_gone)
+    assert one.found_right and not one.found_left
+    assert abs(one.center_offset_m - obs.lane.center_offset_m) <= 0.3
+    assert 0.0 < one.confidence <= 0.5 < both.confidence  # one side: at most half
