@@ -89,7 +89,7 @@ def test_stop_line_and_crosswalk_found_at_5_to_25_m(world, camera, edge) -> None
         assert abs(est.crosswalk_m - zebra) <= 0.5 + 0.04 * d, (d, est.crosswalk_m, zebra)
         assert est.crosswalk_near_m < zebra < est.crosswalk_far_m
         # the world's junction distance counts from the bumper to the bar's far edge
-        bumper = est.stop_line_m - obs.ego.length_m / 2.0 + STOP_BAR_M / 2.0
+        bumper = est.stop_distance_m(obs.ego.length_m / 2.0)
         assert abs(bumper - obs.intersection.distance_m) <= 1.0 + 0.04 * d  # world: 1 m steps
         assert abs(est.lane_width_m - obs.lane.lane_width_m) <= 0.2
 

@@ -1,31 +1,47 @@
-"""Lane detection on the camera image (paper, Section 3.1): edges + 2nd-order polynomial fits.
+"""Lane detection on the camera image (paper, Section 3.1): edges + 2nd-order fits.
 
-Per image:
+Per image (only the image and the camera's mount are used):
 
-1. *Bird's-eye view*: the image's white-channel (the minimum of R, G, B: markings are bright in
-   all three, coloured things are not) is warped onto the ground plane of the ego frame through
-   the camera's ground homography (``x`` 4.5-26 m ahead of the ego centre, ``y`` +-8 m, 0.1 m x
-   0.05 m cells).
-2. *Marking pixels*: a lateral dark-bright-dark gradient test, ``min(I - I(y - d), I - I(y + d))``
-   above a threshold set from the image's own noise (a thin line passes, the step to a sidewalk
-   or a wide car does not); rows crossed by many of them (zebra crossings) are dropped.
-3. *Hough seeds*: the pixels vote for lines ``y = a + b x + c x^2`` over a small grid of heading
-   ``b`` and curvature ``c``; the best grid cell's histogram of ``a`` gives the candidate lines,
-   the nearest one left (``a > 0``) and right (``a < 0``) of the ego bound its lane.
-4. *Sliding windows + fit*: per side, 2 m windows along ``x`` keep the pixels within a band
-   around the seed curve; a least-squares 2nd-order fit, refitted once on the inliers.
-5. *Lane*: the centre polynomial (mean of both sides) evaluated at the ego (x = 0, not the
-   camera): centre offset, heading error, curvature (at 3 m, the world's look-ahead mean), lane
-   width.
+1. *Bird's-eye view*: the image's white channel (the minimum of R, G, B: paint is bright in all
+   three, coloured things are not) is warped onto the ego frame's ground plane through the
+   camera's ground homography (``x`` 4.5-26 m ahead of the ego centre, ``y`` +-8 m, cells of
+   0.1 m x 0.05 m).
+2. *Edges*: a lateral gradient pair (dark-bright-dark), ``min(I - I(y - d), I - I(y + d))``,
+   above a threshold from the image's own noise; its row-wise peaks, with a sub-cell position,
+   are the marking points. A peak must be wider than a hair (thin rain streaks fall off within
+   one cell); the step to a sidewalk or a wide car gives none; rows crossed by many bars (a
+   zebra) are dropped.
+3. *Hough seeds*: the points vote for lines ``y = a + b x + c x^2`` over a grid of heading
+   ``b`` and curvature ``c``. Candidates, in order: the pair of lines (left ``a > 0``, right
+   ``a < 0``) a lane width apart with the most votes for both; the strongest line nearest the
+   ego on each side.
+4. *Windows and fits*: per line, windows growing along ``x`` (9, 14, 20, 26 m) keep the points
+   within a band around the line predicted by a 2nd-order least-squares fit of the points so
+   far. Both lines are then fitted at once as concentric circular arcs (a conic: offset,
+   heading and curvature of the lane centre, and the half width) by weighted Gauss-Newton, the
+   weights falling with distance (the road near the ego counts most); a line shorter than
+   ``min_curve_extent_m`` is fitted straight. One line alone gets its own arc.
+5. *Lane at the ego* (x = 0, the ego centre, not the camera): centre offset, heading error,
+   curvature and lane width of the centre arc. A fitted pair must bound the ego, be a
+   plausible width apart and not lie across the ego's heading, else the next candidate.
 
-Confidence: per side ``min(1, support / support_full) * exp(-(rms / rms_scale)^2) * extent``;
-both sides found: their mean, scaled by the plausibility of the width; one side: half of it.
+Confidence, per line ``support * extent * residual * contrast-to-noise`` (each in [0, 1]:
+points against ``support_full``, x extent against ``extent_full_m``,
+``exp(-(weighted rms / rms_scale)^2)``, median response over the image noise against
+``snr_full``); both lines: their mean, one line: half of its own; times a factor falling from
+1 at ``heading_ok_rad`` to 0.2 at ``max_heading_rad`` (a lane seen far across the heading is
+mostly the road beyond a bend that starts or ends in the blind zone, extrapolated).
 
-Fallback: one side found -> the centre is that line shifted by half the last good lane width
-(3.5 m before any); no side -> the last estimate is held with its confidence multiplied by
-``hold_decay`` per frame (``found_left = found_right = False``, ``held = True``); with nothing
-held the estimate is zero with confidence 0. The caller (fusion) replaces a low-confidence
-camera lane by the map's.
+Fallback (documented for the caller): one line found -> the centre is that line moved half the
+last two-line width (3.5 m before any) towards the ego's side; no line -> the last estimate is
+held, its confidence times ``hold_decay`` per frame (``found_left = found_right = False``,
+``held = True``); with nothing held: zeros with confidence 0. Fusion replaces a camera lane
+below its confidence threshold by the map's.
+
+Limits: the camera sees the road from 4.5 m ahead; where a bend starts, ends or reverses (an S)
+inside that blind zone, offset and heading at the ego are extrapolated from the road beyond
+(the centre line ``center_y(x)`` ahead stays right); the confidence factor on the heading
+catches most of these frames.
 """
 
 from __future__ import annotations
@@ -75,7 +91,6 @@ class LaneConfig:
     nominal_width_m: float = 3.5
     max_heading_rad: float = 0.4  # a lane line more across the ego's heading is not its lane
     heading_ok_rad: float = 0.1  # beyond this the confidence falls (to 0.2 x at the max)
-    curve_threshold_1pm: float = 0.01
     hold_decay: float = 0.7
 
 
@@ -168,8 +183,11 @@ class BirdsEye:
 
 
 def white_channel(image: np.ndarray) -> np.ndarray:
-    """Per-pixel minimum of R, G and B (uint8)."""
-    return cv2.min(cv2.min(image[:, :, 0], image[:, :, 1]), image[:, :, 2])
+    """Per-pixel minimum of R, G and B (uint8): a 1 x 3 erosion of the interleaved rows,
+    read at each pixel's middle channel."""
+    h, w = image.shape[:2]
+    rows = np.ascontiguousarray(image).reshape(h, 3 * w)
+    return np.ascontiguousarray(cv2.erode(rows, _ROW3)[:, 1::3])
 
 
 class LaneDetector:

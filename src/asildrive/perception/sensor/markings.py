@@ -2,27 +2,33 @@
 stop lines, zebra crossings and the lane width.
 
 A camera without roll or yaw on the ego sees each image row as one line ``x = const`` of the
-ground, so the detector works on image rows between 4.5 and 32 m ahead: each row is sampled
-laterally every 0.1 m across the ego lane and the lane beside it (following the lane estimate's
-centre line when one is given, else straight ahead) from the image's white channel.
+ground, so the detector works on image rows 4.5 to 32 m ahead: each row is sampled laterally
+every 0.1 m across the ego lane and the lane on its left, along the lane estimate's centre line
+when one is given (and only as far as that line bends less than ``max_bend_m`` from its
+tangent), else straight ahead and only up to ``unknown_lane_range_m``.
 
-- *Stop line*: a bright bar across the whole lane raises the row's floor (the 25th percentile
+- *Stop line*: a bright bar across the whole lane raises the row's floor (the 10th percentile
   of the lane's interior, which lane lines, rain streaks and a zebra's bars do not move) above
-  the asphalt of the neighbouring rows. Far away a 0.5 m bar covers a fraction of a row's
-  ground depth, so the raise is compared with that fraction (known from the camera model). The
-  raised rows must span at most ``bar_max_m`` of ground (a car or the kerb beyond a junction
-  raise many more rows). Distance: the raise-weighted mean of the rows' ground x.
+  the asphalt reference (the mean floor 0.6-2.1 m beyond the row on either side: a thin bar
+  does not move it and smooth gradients, e.g. the headlight cone, cancel). Far away a 0.5 m
+  bar covers only a fraction of a row's ground depth (known from the camera model), so the
+  raise needed is ``bar_fraction`` of the lane lines' contrast times that fraction (and at
+  least ``noise_factor`` noise sigmas). A bar row is uniform across the lane (a kerb or
+  sidewalk entering it is not); the raised rows span at most ``bar_max_m`` of ground (a car or
+  the kerb beyond a junction span more) and are followed by asphalt. Inside a zebra band the
+  raise counts over the band's own lowest floor (a stop line just before a zebra shares its
+  first row). Distance: the mean ground x of the rows weighted by their share of the bar.
 - *Crosswalk*: zebra bars (0.5 m every 1.0 m across the road) make a row's profile periodic:
-  normalised autocorrelation at a 1.0 m lag minus that at 0.5 m. Rows above ``zebra_score``
-  with enough contrast, over at least ``zebra_min_m`` of ground. Distance: the middle of the
-  band (its near and far edge are reported too).
+  normalised autocorrelation at a 1.0 m lag minus that at 0.5 m, with enough contrast; hazier
+  rows joined to such a band count with it (hysteresis). Distance: the middle of the band
+  (rows weighted by score and ground depth); its near and far edge are reported too.
 - *Lane width*: the lane estimate's when given, else the distance between the two strongest
-  line peaks left and right of the ego in the near rows.
+  line peaks left and right of the ego in the near rows (the nominal 3.5 m when unclear).
 
 Distances are measured along the ego's x axis from the ego origin (its centre on the ground),
 as everything in the ego frame; a stop line's distance is that of the bar's middle. The
 world's ``IntersectionInfo.distance_m`` counts from the front bumper to the lane's end (the
-bar's far edge): ``stop_line_m - length / 2 + STOP_LINE_M / 2``.
+bar's far edge): :meth:`MarkingEstimate.stop_distance_m` converts.
 """
 
 from __future__ import annotations
@@ -77,6 +83,12 @@ class MarkingEstimate:
     crosswalk_far_m: float
     crosswalk_confidence: float
     lane_width_m: float
+
+    def stop_distance_m(self, front_m: float) -> float:
+        """Distance from a point ``front_m`` ahead of the ego origin (its front bumper: half
+        its length) to where the stop line asks it to stop (the bar's far edge, the lane's
+        end): the convention of ``IntersectionInfo.distance_m``."""
+        return self.stop_line_m + STOP_BAR_M / 2.0 - front_m
 
     def to_trace(self) -> dict:
         return {

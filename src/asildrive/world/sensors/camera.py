@@ -7,9 +7,9 @@ One frame, in order:
    image pixel -> ego ground plane (fixed per camera) -> map (the ego pose) -> texel, in bands
    of rows that pick a mip level by the pixel's lateral footprint and average ``k`` samples
    down the pixel's (long) depth footprint: thin markings far away fade instead of flickering.
-   Lighting, wet darkening, the wet sheen (sky reflected at grazing angles) and fog are one
-   multiply-add with per-pixel maps precomputed per camera and weather (the ground's depth per
-   pixel is fixed).
+   Water darkens the dark asphalt more than paint; lighting, the wet sheen (sky and low beams
+   reflected at grazing angles) and fog are one multiply-add with per-pixel maps precomputed
+   per camera and weather (the ground's depth per pixel is fixed).
 3. *Buildings*: one ray per image column against the wall segments (ray casting): the nearest
    wall gives the column's wall distance, the rows between its foot and top, a window pattern.
 4. *Road users and traffic lights*: 3D boxes (vehicles: body + cabin; cyclists: bike + rider;
@@ -69,6 +69,8 @@ TAIL_LAMP = (215, 24, 18)
 POLE = (96.0, 98.0, 100.0)
 HOUSING = (36.0, 38.0, 38.0)
 FLOOR_M, BAY_M = 3.2, 3.0  # window grid of the walls
+BEAM_SHEEN = np.array([200.0, 196.0, 180.0])  # low beams reflected by a wet road
+BEAM_AIR = np.array([70.0, 70.0, 64.0])  # low beams scattered back by fog and rain
 SUN_MAP = np.array([0.6, -0.8])  # horizontal light direction that shades walls (map frame)
 SUN_EGO = np.array([-0.45, 0.55])  # light direction that shades vertical faces (ego frame)
 VEHICLE_COLORS = (
@@ -111,8 +113,7 @@ class _Look:
     noise_sigma: float
 
     def transmittance(self, d: np.ndarray | float) -> np.ndarray:
-        d = np.asarray(d, dtype=np.float32)
-        return np.exp(-self.beta_rain * d - self.beta_fog * np.maximum(d - self.fog_start_m, 0.0))
+        return _transmittance(d, self.beta_rain, self.beta_fog, self.fog_start_m)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -195,7 +196,54 @@ class CameraRenderer:
 
     @functools.lru_cache(maxsize=16)  # noqa: B019
     def _look(self, w: Weather) -> _Look:
-        return _make_look(w, self)
+        """Per-weather constants: light, extinction (the weather model's Koschmieder
+        coefficients), the sky, and the ground's multiply-add maps."""
+        cfg = DEFAULT_EFFECTS
+        day, cloud, rain = daylight(w), w.cloudiness / 100.0, w.precipitation / 100.0
+        beta_rain = cfg.contrast_ln / cfg.rain_visibility_full_m * rain**cfg.rain_exponent
+        beta_fog = cfg.contrast_ln / cfg.fog_visibility_full_m * w.fog_density / 100.0
+        air = AIR_DAY * (0.35 + 0.65 * (1.0 - 0.3 * cloud)) * day + AIR_NIGHT * (1.0 - day)
+        ambient = 0.05 + 0.95 * day * (1.0 - 0.35 * cloud)
+        wet = max(w.wetness, w.precipitation_deposits, w.precipitation) / 100.0
+        sky = _sky(self.spec, self._v_horizon, day, cloud, air, beta_rain + beta_fog)
+        trans = _transmittance(self._ground_depth, beta_rain, beta_fog, w.fog_distance)
+        mul, add = self._ground_maps(day, ambient, wet, air, sky, trans[..., None])
+        return _Look(
+            ambient=ambient,
+            night=1.0 - day,
+            wet=wet,
+            rain=rain,
+            wind=w.wind_intensity / 100.0,
+            beta_rain=beta_rain,
+            beta_fog=beta_fog,
+            fog_start_m=w.fog_distance,
+            air=air.astype(np.float32),
+            sky=sky,
+            ground_mul=mul,
+            ground_add=add,
+            noise_sigma=1.5 + 2.5 * rain + 4.0 * (1.0 - day),
+        )
+
+    def _ground_maps(
+        self,
+        day: float,
+        ambient: float,
+        wet: float,
+        air: np.ndarray,
+        sky: np.ndarray,
+        trans: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """ground * mul + add: daylight and the ego's low beams, the wet sheen (the sky and
+        the beams reflected at grazing angles), fog towards the airlight (lit by the beams)."""
+        night = 1.0 - day
+        mul = (ambient + night * 1.1 * self._ground_head) * trans
+        horizon = sky[int(max(self._v_horizon, 0)), 0]
+        sheen = (
+            self._fresnel * wet * (horizon * 0.7 * ambient + night * self._ground_head * BEAM_SHEEN)
+        )
+        beam = self._beam[self._v_ground :, :, None] * night * BEAM_AIR
+        add = sheen * trans + (air + beam) * (1.0 - trans)
+        return mul.astype(np.float32), add.astype(np.float32)
 
     # --- one frame ------------------------------------------------------------------------
 
@@ -719,54 +767,12 @@ def _ground_at(hg_inv: np.ndarray, u: float, v: float) -> tuple[float, float]:
     return g[0] / g[2], g[1] / g[2]
 
 
-def _make_look(w: Weather, r: CameraRenderer) -> _Look:
-    cfg = DEFAULT_EFFECTS
-    day = daylight(w)
-    cloud = w.cloudiness / 100.0
-    rain = w.precipitation / 100.0
-    ambient = 0.05 + 0.95 * day * (1.0 - 0.35 * cloud)
-    wet = max(w.wetness, w.precipitation_deposits, w.precipitation) / 100.0
-    beta_rain = cfg.contrast_ln / cfg.rain_visibility_full_m * rain**cfg.rain_exponent
-    beta_fog = cfg.contrast_ln / cfg.fog_visibility_full_m * w.fog_density / 100.0
-    air = (AIR_DAY * (0.35 + 0.65 * (1.0 - 0.3 * cloud)) * day + AIR_NIGHT * (1.0 - day)).astype(
-        np.float32
-    )
-    sky = _sky(r.spec, r._v_horizon, day, cloud, air, beta_rain + beta_fog)
-    look = _Look(
-        ambient,
-        1.0 - day,
-        wet,
-        rain,
-        w.wind_intensity / 100.0,
-        beta_rain,
-        beta_fog,
-        w.fog_distance,
-        air,
-        sky,
-        np.zeros(0),
-        np.zeros(0),
-        1.5 + 2.5 * rain + 4.0 * (1.0 - day),
-    )
-    trans = look.transmittance(r._ground_depth)[..., None]
-    light = ambient + (1.0 - day) * 1.1 * r._ground_head
-    mul = light * trans
-    sheen = sky[int(max(r._v_horizon, 0)), 0] * r._fresnel * (wet * 0.7 * ambient)
-    if day < 1.0:
-        sheen = (
-            sheen
-            + (1.0 - day)
-            * wet
-            * 0.25
-            * r._ground_head
-            * np.array([200, 196, 180], np.float32)
-            * r._fresnel
-            * 4.0
-        )
-    beam = r._beam[r._v_ground :, :, None] * (1.0 - day) * np.array([70, 70, 64], np.float32)
-    add = sheen * trans + (air + beam) * (1.0 - trans)
-    return dataclasses.replace(
-        look, ground_mul=mul.astype(np.float32), ground_add=add.astype(np.float32)
-    )
+def _transmittance(
+    d: np.ndarray | float, beta_rain: float, beta_fog: float, fog_start_m: float
+) -> np.ndarray:
+    """Share of light over ``d`` metres: rain everywhere, fog beyond its start."""
+    d = np.asarray(d, dtype=np.float32)
+    return np.exp(-beta_rain * d - beta_fog * np.maximum(d - fog_start_m, 0.0))
 
 
 def _sky(
