@@ -309,6 +309,7 @@ class CameraRenderer:
             return dist
         seg = idx[j]
         along = walls.along_m[seg] + u[cols, j] * np.hypot(e[j, 0], e[j, 1])
+        along = np.where(hit, along, 0.0)  # columns without a wall: no window pattern
         self._paint_walls(img, dist, hit, seg, along, look)
         return dist
 
