@@ -116,7 +116,7 @@ class SensorPerception:
         clock = _Clock()
         lane, lane_source, lane_raw = self._lane(image, obs)
         clock.lap("lanes")
-        marks = self.markings.detect(image) if image is not None else None
+        marks = self.markings.detect(image, lane_raw) if image is not None else None
         clock.lap("markings")
         cloud = frame.lidar
         lidar = self.lidar.process(cloud, lane.curvature_1pm) if cloud is not None else None
@@ -191,8 +191,9 @@ class SensorPerception:
             self._light_hold = None
             return TrafficLightInfo(), {"read": "none"}
         distance = governing.distance_m
-        if marks is not None and marks.stop_line and abs(marks.stop_line_m - distance) < 5.0:
-            distance = marks.stop_line_m
+        seen = _stop_distance(marks, obs)
+        if seen is not None and abs(seen - distance) < 5.0:
+            distance = seen  # the painted line, measured
         state, trace = self._read_light(image, detections, obs)
         if state not in (TrafficLightState.UNKNOWN, TrafficLightState.NONE):
             self._light_hold = (state, obs.tick)
@@ -238,9 +239,9 @@ class SensorPerception:
     ) -> IntersectionInfo:
         prior = obs.intersection  # the map: approach, control, exits
         distance = prior.distance_m
-        seen = marks is not None and marks.stop_line and prior.approaching
-        if seen and abs(marks.stop_line_m - distance) < 5.0:
-            distance = marks.stop_line_m
+        seen = _stop_distance(marks, obs) if prior.approaching else None
+        if seen is not None and abs(seen - distance) < 5.0:
+            distance = seen
         return dataclasses.replace(
             prior,
             distance_m=distance,
@@ -260,6 +261,14 @@ class _Clock:
         now = time.perf_counter()
         self.laps[name] = (now - self._t) * 1000.0
         self._t = now
+
+
+def _stop_distance(marks: Any, obs: Observation) -> float | None:
+    """The detected stop line's distance in the world's convention (front bumper to the lane
+    end), None when none was seen."""
+    if marks is None or not marks.stop_line:
+        return None
+    return max(marks.stop_distance_m(obs.ego.length_m / 2.0), 0.0)
 
 
 def _crosswalk_distance(marks: Any) -> float | None:
