@@ -253,7 +253,7 @@ class CameraRenderer:
         gen = (
             rng if isinstance(rng, np.random.Generator) else np.random.default_rng((rng, obs.tick))
         )
-        look = self._look(obs.weather)
+        look = self._look(_quantised(obs.weather))
         pose = _ego_to_map(obs.ego.x, obs.ego.y, obs.ego.yaw)
         img = look.sky.copy()
         ground = self._ground(pose)
@@ -717,6 +717,23 @@ def _actor_color(a: ActorState) -> tuple[float, float, float]:
     if a.kind is ObjectClass.CYCLIST:
         return (40.0, 150.0, 200.0) if h % 2 else (220.0, 120.0, 30.0)
     return tuple(float(c) for c in VEHICLE_COLORS[h % len(VEHICLE_COLORS)])
+
+
+def _quantised(w: Weather) -> Weather:
+    """The weather rounded for the look cache (1 unit of each 0-100 field, 1 deg of sun, 1 m of
+    fog start): a storm rolling in changes the look every few seconds instead of every tick."""
+    return dataclasses.replace(
+        w,
+        cloudiness=round(w.cloudiness),
+        precipitation=round(w.precipitation),
+        precipitation_deposits=round(w.precipitation_deposits),
+        wind_intensity=round(w.wind_intensity),
+        sun_azimuth_angle=round(w.sun_azimuth_angle),
+        sun_altitude_angle=round(w.sun_altitude_angle),
+        fog_density=round(w.fog_density),
+        fog_distance=round(w.fog_distance),
+        wetness=round(w.wetness),
+    )
 
 
 def _ego_to_map(x: float, y: float, yaw: float) -> np.ndarray:
