@@ -194,7 +194,7 @@ class CameraRenderer:
             _rain_layer(self.spec.height, self.spec.width, slant_deg, rng) for _ in range(LAYERS)
         )
 
-    @functools.lru_cache(maxsize=16)  # noqa: B019
+    @functools.lru_cache(maxsize=64)  # noqa: B019
     def _look(self, w: Weather) -> _Look:
         """Per-weather constants: light, extinction (the weather model's Koschmieder
         coefficients), the sky, and the ground's multiply-add maps."""
@@ -235,15 +235,18 @@ class CameraRenderer:
     ) -> tuple[np.ndarray, np.ndarray]:
         """ground * mul + add: daylight and the ego's low beams, the wet sheen (the sky and
         the beams reflected at grazing angles), fog towards the airlight (lit by the beams)."""
-        night = 1.0 - day
-        mul = (ambient + night * 1.1 * self._ground_head) * trans
-        horizon = sky[int(max(self._v_horizon, 0)), 0]
+        f32 = np.float32
+        night, ambient, wet = f32(1.0 - day), f32(ambient), f32(wet)
+        trans = trans.astype(f32, copy=False)
+        head = self._ground_head
+        mul = (ambient + night * f32(1.1) * head) * trans
+        horizon = sky[int(max(self._v_horizon, 0)), 0].astype(f32)
         sheen = (
-            self._fresnel * wet * (horizon * 0.7 * ambient + night * self._ground_head * BEAM_SHEEN)
+            self._fresnel * wet * (horizon * f32(0.7) * ambient + night * head * f32(BEAM_SHEEN))
         )
-        beam = self._beam[self._v_ground :, :, None] * night * BEAM_AIR
-        add = sheen * trans + (air + beam) * (1.0 - trans)
-        return mul.astype(np.float32), add.astype(np.float32)
+        beam = self._beam[self._v_ground :, :, None] * (night * f32(BEAM_AIR))
+        add = sheen * trans + (air.astype(f32) + beam) * (f32(1.0) - trans)
+        return mul, add.astype(f32, copy=False)
 
     # --- one frame ------------------------------------------------------------------------
 
@@ -720,19 +723,23 @@ def _actor_color(a: ActorState) -> tuple[float, float, float]:
 
 
 def _quantised(w: Weather) -> Weather:
-    """The weather rounded for the look cache (1 unit of each 0-100 field, 1 deg of sun, 1 m of
+    """The weather rounded for the look cache (2 units of each 0-100 field, 2 deg of sun, 1 m of
     fog start): a storm rolling in changes the look every few seconds instead of every tick."""
+
+    def q(v: float) -> float:
+        return float(2 * round(v / 2))
+
     return dataclasses.replace(
         w,
-        cloudiness=round(w.cloudiness),
-        precipitation=round(w.precipitation),
-        precipitation_deposits=round(w.precipitation_deposits),
-        wind_intensity=round(w.wind_intensity),
-        sun_azimuth_angle=round(w.sun_azimuth_angle),
-        sun_altitude_angle=round(w.sun_altitude_angle),
-        fog_density=round(w.fog_density),
-        fog_distance=round(w.fog_distance),
-        wetness=round(w.wetness),
+        cloudiness=q(w.cloudiness),
+        precipitation=q(w.precipitation),
+        precipitation_deposits=q(w.precipitation_deposits),
+        wind_intensity=q(w.wind_intensity),
+        sun_azimuth_angle=q(w.sun_azimuth_angle),
+        sun_altitude_angle=q(w.sun_altitude_angle),
+        fog_density=q(w.fog_density),
+        fog_distance=float(round(w.fog_distance)),
+        wetness=q(w.wetness),
     )
 
 
