@@ -723,11 +723,12 @@ def _actor_color(a: ActorState) -> tuple[float, float, float]:
 
 
 def _quantised(w: Weather) -> Weather:
-    """The weather rounded for the look cache (2 units of each 0-100 field, 2 deg of sun, 1 m of
-    fog start): a storm rolling in changes the look every few seconds instead of every tick."""
+    """The weather for the look cache: a steady weather (whole-numbered fields, as every preset)
+    as it is; one in transition in 2-unit steps of each 0-100 field and 2 deg of sun, so a storm
+    rolling in or a dawn changes the look every few seconds instead of every tick."""
 
     def q(v: float) -> float:
-        return float(2 * round(v / 2))
+        return float(v) if float(v).is_integer() else float(2 * round(v / 2))
 
     return dataclasses.replace(
         w,
