@@ -274,3 +274,47 @@ def test_dataset_export_writes_yolo_labels_that_match_the_images(tmp_path) -> No
             cls, cx, cy, w, h = line.split()
             assert int(cls) in range(len(CLASSES))
             assert all(0.0 <= float(v) <= 1.0 for v in (cx, cy, w, h))
+
+
+def test_yolo_detector_maps_ultralytics_results_to_detections(tmp_path, monkeypatch) -> None:
+    """The YOLO path against a stand-in module with ultralytics' result API (the real package
+    is an optional extra, never installed by make test)."""
+    import sys
+    import types
+
+    from asildrive.perception.sensor.detector import YoloDetector
+
+    class _Column(list):
+        def tolist(self) -> list:
+            return list(self)
+
+    class _Boxes:
+        xyxy = _Column([[10.0, 20.0, 50.0, 60.0], [100.0, 30.0, 104.0, 40.0], [0, 0, 5, 5]])
+        conf = _Column([0.9, 0.6, 0.8])
+        cls = _Column([2.0, 9.0, 63.0])
+
+    class _Result:
+        def __init__(self) -> None:
+            self.names = {2: "car", 9: "traffic light", 63: "laptop"}
+            self.boxes = _Boxes()
+
+    seen = {}
+
+    class _YOLO:
+        def __init__(self, path: str) -> None:
+            seen["weights"] = path
+
+        def predict(self, image, verbose: bool, conf: float):
+            seen["shape"], seen["conf"] = image.shape, conf
+            return [_Result()]
+
+    monkeypatch.setitem(sys.modules, "ultralytics", types.SimpleNamespace(YOLO=_YOLO))
+    weights = tmp_path / "best.pt"
+    weights.write_bytes(b"weights")
+    detector = YoloDetector(weights)
+    found = detector.detect(np.zeros((180, 320, 3), dtype=np.uint8), None)
+    assert seen["weights"] == str(weights) and seen["shape"] == (180, 320, 3)
+    assert [d.kind for d in found] == [ObjectClass.VEHICLE, ObjectClass.TRAFFIC_LIGHT]
+    assert found[0].box == (10.0, 20.0, 50.0, 60.0) and found[0].confidence == 0.9
+    with pytest.raises(DetectorError, match="no such YOLO weights"):
+        YoloDetector(tmp_path / "missing.pt")
