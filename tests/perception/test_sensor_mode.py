@@ -157,18 +157,14 @@ def test_light_colour_is_right_in_95_percent_of_frames_10_to_50_m_ahead_in_clear
 def _read_governing_light(perception, obs, heads, seed: int):
     """The classifier's colour for the governing head when it is 10-50 m ahead and wholly in
     the image (None otherwise)."""
-    from asildrive.perception.sensor.detector import project_box
-    from asildrive.world.base import ActorState
-    from asildrive.world.sensors.scene import LIGHT_HEAD_M, LIGHT_POLE_M
+    from asildrive.perception.sensor.detector import project_head
 
     truth = obs.traffic_light
     lit = (TrafficLightState.RED, TrafficLightState.YELLOW, TrafficLightState.GREEN)
     head = _governing_head(obs, heads)
     if truth.state not in lit or not 10.0 <= truth.distance_m <= 50.0 or head is None:
         return None
-    d, w, h = LIGHT_HEAD_M
-    box = ActorState(head.key, ObjectClass.TRAFFIC_LIGHT, head.x, head.y, head.yaw, 0.0, d, w)
-    projected = project_box(perception.rig.camera_spec, obs, box, LIGHT_POLE_M - h, LIGHT_POLE_M)
+    projected = project_head(perception.rig.camera_spec, obs, head)
     if projected is None or projected[1] <= 0.9:
         return None
     image = perception.rig.camera.render(obs, seed)

@@ -35,17 +35,9 @@ class PerceptionOptions:
             raise PerceptionModeError(
                 f"unknown perception {self.mode!r}; choose one of: {', '.join(PERCEPTION_MODES)}"
             )
-        from asildrive.perception.sensor.detector import DETECTOR_NAMES, DetectorError
+        from asildrive.perception.sensor.detector import check_detector
 
-        if self.detector not in DETECTOR_NAMES:
-            raise DetectorError(
-                f"unknown detector {self.detector!r}; choose one of: {', '.join(DETECTOR_NAMES)}"
-            )
-        if self.detector == "yolo":
-            from asildrive.perception.sensor.detector import make_detector
-            from asildrive.world.sensors.spec import CameraSpec
-
-            make_detector("yolo", CameraSpec(), 0, self.yolo_weights)  # raises the install hint
+        check_detector(self.detector, self.yolo_weights)  # e.g. the YOLO extra's install hint
         return self
 
 

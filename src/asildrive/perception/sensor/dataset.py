@@ -20,9 +20,9 @@ import cv2
 import numpy as np
 
 from asildrive.messages import ObjectClass
-from asildrive.world.base import ActorState, Observation
+from asildrive.world.base import Observation
 from asildrive.world.sensors.camera import CameraRenderer
-from asildrive.world.sensors.scene import LIGHT_HEAD_M, LIGHT_POLE_M, LightHead, StaticScene
+from asildrive.world.sensors.scene import LightHead, StaticScene
 from asildrive.world.sensors.spec import CameraSpec
 
 CLASSES = ("vehicle", "pedestrian", "cyclist", "traffic_light")
@@ -58,7 +58,7 @@ def labels_for(
     config: DatasetConfig | None = None,
 ) -> list[tuple[int, tuple[float, float, float, float]]]:
     """(class index, pixel box) of everything labelled in ``obs``'s camera frame."""
-    from asildrive.perception.sensor.detector import project_box
+    from asildrive.perception.sensor.detector import head_in_view, project_box, project_head
 
     c = config or DatasetConfig()
     out = []
@@ -69,15 +69,10 @@ def labels_for(
         if box is not None:
             out.append((_CLASS_OF[a.kind], box))
     e = obs.ego
-    depth, width, height = LIGHT_HEAD_M
     for h in heads:
-        if math.hypot(h.x - e.x, h.y - e.y) > c.range_m or math.cos(h.yaw - e.yaw - math.pi) < 0.5:
+        if math.hypot(h.x - e.x, h.y - e.y) > c.range_m or not head_in_view(h, obs, buildings):
             continue
-        if buildings is not None and buildings.blocks((e.x, e.y), (h.x, h.y)):
-            continue
-        head = ActorState(h.key, ObjectClass.TRAFFIC_LIGHT, h.x, h.y, h.yaw, 0.0, depth, width)
-        projected = project_box(spec, obs, head, LIGHT_POLE_M - height, LIGHT_POLE_M)
-        box = _usable(projected, dataclasses.replace(c, min_box_px=1.0))
+        box = _usable(project_head(spec, obs, h), dataclasses.replace(c, min_box_px=1.0))
         if box is not None:
             out.append((3, box))
     return out

@@ -102,7 +102,7 @@ class SimulatedDetector:
         return tuple(found)
 
     def _lights(self, obs: Observation) -> list[Detection]:
-        """Heads facing the ego (within 60 deg) in range and in line of sight."""
+        """Heads facing the ego in range and in line of sight."""
         if not self.heads:
             return []
         e = obs.ego
@@ -110,21 +110,14 @@ class SimulatedDetector:
         out = []
         for k in np.flatnonzero(d2 <= self.config.range_m**2).tolist():
             head = self.heads[k]
-            if math.cos(head.yaw - e.yaw - math.pi) < 0.5:
-                continue  # its lamps face another approach
-            if self.buildings is not None and self.buildings.blocks((e.x, e.y), (head.x, head.y)):
-                continue
-            det = self._detect_head(head, obs)
-            if det is not None:
-                out.append(det)
+            if head_in_view(head, obs, self.buildings):
+                det = self._detect_head(head, obs)
+                if det is not None:
+                    out.append(det)
         return out
 
     def _detect_head(self, head: LightHead, obs: Observation) -> Detection | None:
-        depth, width, height = LIGHT_HEAD_M
-        box = ActorState(
-            head.key, ObjectClass.TRAFFIC_LIGHT, head.x, head.y, head.yaw, 0.0, depth, width
-        )
-        projected = project_box(self.spec, obs, box, z0=LIGHT_POLE_M - height, z1=LIGHT_POLE_M)
+        projected = project_head(self.spec, obs, head)
         if projected is None:
             return None
         rect, share, distance = projected
@@ -228,6 +221,25 @@ def project_box(
     return clipped, inside / area, distance
 
 
+def head_in_view(head: LightHead, obs: Observation, buildings: Obstacles | None = None) -> bool:
+    """Whether a light head's lamps face the ego (within 60 deg) and no building hides it."""
+    e = obs.ego
+    if math.cos(head.yaw - e.yaw - math.pi) < 0.5:
+        return False  # its lamps face another approach
+    return buildings is None or not buildings.blocks((e.x, e.y), (head.x, head.y))
+
+
+def project_head(
+    spec: CameraSpec, obs: Observation, head: LightHead
+) -> tuple[tuple[float, float, float, float], float, float] | None:
+    """:func:`project_box` of a traffic-light head's housing."""
+    depth, width, height = LIGHT_HEAD_M
+    box = ActorState(
+        head.key, ObjectClass.TRAFFIC_LIGHT, head.x, head.y, head.yaw, 0.0, depth, width
+    )
+    return project_box(spec, obs, box, LIGHT_POLE_M - height, LIGHT_POLE_M)
+
+
 def _ground_box(
     spec: CameraSpec, distance: float, lateral: float, size: float
 ) -> tuple[float, float, float, float] | None:
@@ -282,12 +294,9 @@ class YoloDetector:
     """Ultralytics YOLO11 on the camera image (CPU), user-supplied weights."""
 
     def __init__(self, weights: Path, min_confidence: float = 0.25) -> None:
-        try:
-            from ultralytics import YOLO  # optional extra, imported only when asked for
-        except ImportError as exc:
-            raise DetectorError(YOLO_INSTALL_HINT) from exc
-        if not weights.is_file():
-            raise DetectorError(f"no such YOLO weights file: {weights}")
+        check_detector("yolo", weights)
+        from ultralytics import YOLO  # optional extra, imported only when asked for
+
         self.model = YOLO(str(weights))
         self.min_confidence = min_confidence
 
@@ -307,6 +316,25 @@ class YoloDetector:
         return tuple(out)
 
 
+def check_detector(name: str, weights: Path | None = None) -> None:
+    """Raise :class:`DetectorError` with one line when ``name`` cannot run here: an unknown
+    name, the YOLO extra not installed, its weights not given or missing. Loads nothing."""
+    if name not in DETECTOR_NAMES:
+        raise DetectorError(
+            f"unknown detector {name!r}; choose one of: {', '.join(DETECTOR_NAMES)}"
+        )
+    if name != "yolo":
+        return
+    try:
+        import ultralytics  # noqa: F401
+    except ImportError as exc:
+        raise DetectorError(YOLO_INSTALL_HINT) from exc
+    if weights is None:
+        raise DetectorError("the YOLO detector needs --yolo-weights FILE.pt")
+    if not weights.is_file():
+        raise DetectorError(f"no such YOLO weights file: {weights}")
+
+
 def make_detector(
     name: str,
     spec: CameraSpec,
@@ -317,14 +345,7 @@ def make_detector(
 ) -> Detector:
     """The detector called ``name`` (one of :data:`DETECTOR_NAMES`); the simulated one needs
     the scene's light heads and buildings to find traffic lights."""
+    check_detector(name, weights)
     if name == "simulated":
         return SimulatedDetector(spec, seed, heads=heads, buildings=buildings)
-    if name == "yolo":
-        if weights is None:
-            try:
-                import ultralytics  # noqa: F401
-            except ImportError as exc:
-                raise DetectorError(YOLO_INSTALL_HINT) from exc
-            raise DetectorError("the YOLO detector needs --yolo-weights FILE.pt")
-        return YoloDetector(weights)
-    raise DetectorError(f"unknown detector {name!r}; choose one of: {', '.join(DETECTOR_NAMES)}")
+    return YoloDetector(weights)  # type: ignore[arg-type]  # check_detector: weights given
