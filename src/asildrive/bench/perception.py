@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from asildrive.bench.decision import percentile
 
-BENCH_CASES = (("random", 1, None), ("red_light_heavy_rain", 0, None))
+BENCH_CASES = (("random", 1), ("red_light_heavy_rain", 0))  # (scenario, seed)
 
 
 def bench_perception(ticks: int = 300) -> dict[str, float]:
@@ -18,8 +18,8 @@ def bench_perception(ticks: int = 300) -> dict[str, float]:
     world = SumoWorld()
     render, perceive = [], []
     stages: dict[str, list[float]] = {}
-    for name, seed, weather in BENCH_CASES:
-        scenario = load_scenario(name, seed).with_overrides(weather=weather, steps=ticks)
+    for name, seed in BENCH_CASES:
+        scenario = load_scenario(name, seed).with_overrides(steps=ticks)
         episode = Episode(world, scenario, seed, perception=PerceptionOptions("sensor"))
         episode.reset()
         done = False

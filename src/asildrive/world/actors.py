@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
 
 import numpy as np
 
@@ -67,7 +66,3 @@ def columns(actors: tuple[ActorState, ...]) -> ActorColumns:
 def front_bumper(ego: EgoState) -> tuple[float, float]:
     half = ego.length_m / 2.0
     return ego.x + half * math.cos(ego.yaw), ego.y + half * math.sin(ego.yaw)
-
-
-def ids(cols: ActorColumns, mask: np.ndarray) -> Sequence[str]:
-    return [cols.actors[i].id for i in np.flatnonzero(mask)]

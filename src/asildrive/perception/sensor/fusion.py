@@ -225,12 +225,14 @@ class SensorPerception:
             return lidar.front_distance_m, lidar.front_left_distance_m, lidar.front_right_distance_m
         reach = min(lidar_range_m(obs.weather), self.config.camera_range_m)
         front = left = right = reach
+        corridor = self.lidar.config.sectors.corridor_half_width_m  # the privileged sectors'
+        side = corridor + self.lidar.config.sectors.side_sector_width_m
         for f in fused:  # the camera's objects stand in, coarsely
-            if abs(f.y_m) <= 1.3:
+            if abs(f.y_m) <= corridor:
                 front = min(front, f.obj.distance_m)
-            elif 0 < f.y_m <= 4.8:
+            elif 0 < f.y_m <= side:
                 left = min(left, f.obj.distance_m)
-            elif -4.8 <= f.y_m < 0:
+            elif -side <= f.y_m < 0:
                 right = min(right, f.obj.distance_m)
         return front, left, right
 

@@ -40,7 +40,6 @@ class ObjectFusionConfig:
     crossing_ratio: float = 0.7  # lateral share of a mover's velocity that makes it "crossing"
     crossing_min_mps: float = 0.4
     crosswalk_half_depth_m: float = 3.0  # a walker this close to a detected crosswalk is on it
-    ego_length_m: float = 4.7
     lidar_only_range_m: float = 30.0  # unexplained road-user clusters reported this close
     lidar_only_confidence: float = 0.5
 
@@ -94,7 +93,7 @@ class ObjectFusion:
         for det in detections:
             if det.kind is ObjectClass.TRAFFIC_LIGHT:
                 continue
-            placed = self._place(det, spans)
+            placed = self._place(det, spans, obs.ego.length_m / 2.0)
             if placed is None:
                 continue
             x, y, rng, source, used = placed
@@ -125,7 +124,7 @@ class ObjectFusion:
         cluster = span[5]
         cx, cy = cluster.centroid[0], cluster.centroid[1]
         ex, ey = cluster.extent[0], cluster.extent[1]
-        front = c.ego_length_m / 2.0
+        front = obs.ego.length_m / 2.0
         if cx + ex / 2.0 < front - 1.0 or math.hypot(cx - front, cy) > c.lidar_only_range_m:
             return None
         size = max(ex, ey)
@@ -182,10 +181,13 @@ class ObjectFusion:
         return out
 
     def _place(
-        self, det: Detection, spans: list[tuple[float, float, float, float, float, LidarCluster]]
+        self,
+        det: Detection,
+        spans: list[tuple[float, float, float, float, float, LidarCluster]],
+        front: float,
     ) -> tuple[float, float, float, str, int] | None:
-        """Ego-frame position, range from the front bumper, its source and the matched
-        cluster's index (-1: none) for one box."""
+        """Ego-frame position, range from the front bumper (``front`` m ahead of the ego
+        centre), its source and the matched cluster's index (-1: none) for one box."""
         u0, _, u1, v1 = det.box
         margin = math.radians(self.config.angle_margin_deg)
         a_hi, a_lo = self._angle(u0) + margin, self._angle(u1) - margin
@@ -199,7 +201,6 @@ class ObjectFusion:
                 continue
             if best is None or near < best[0]:
                 best = (near, k)
-        front = self.config.ego_length_m / 2.0
         if best is not None:
             near, k = best
             a = self._angle((u0 + u1) / 2.0)
@@ -255,7 +256,7 @@ class ObjectFusion:
         obs: Observation,
         crosswalk_m: float | None,
     ) -> FusedObject:
-        front = self.config.ego_length_m / 2.0
+        front = obs.ego.length_m / 2.0
         bearing = math.degrees(math.atan2(y, x - front))
         on_crosswalk = (
             det.kind is ObjectClass.PEDESTRIAN
