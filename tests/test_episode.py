@@ -15,13 +15,6 @@ from asildrive.messages import TIMING_FIELDS
 from asildrive.world.scenario import load_scenario, scenario_names
 
 
-@pytest.fixture(scope="module")
-def world():
-    from asildrive.world.sumo.world import SumoWorld
-
-    return SumoWorld()
-
-
 def _trace(folder: Path) -> list[dict]:
     return [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
 

@@ -34,21 +34,6 @@ CURVED = [  # inside the town's bends: R 45 m (north-east) and R 25 m (south-eas
 POSES = STRAIGHT + CURVED
 
 
-@pytest.fixture(scope="module")
-def world():
-    from asildrive.world.sumo.world import SumoWorld
-
-    return SumoWorld()
-
-
-@pytest.fixture(scope="module")
-def camera(world):
-    from asildrive.world.sensors.camera import CameraRenderer
-    from asildrive.world.sensors.scene import StaticScene
-
-    return CameraRenderer(StaticScene.from_network(world.network))
-
-
 def place(world, edge: str, along: float, left: float, dyaw: float, weather: str):
     """The observation with the ego's centre ``along`` m down ``edge``'s lane, ``left`` m
     beside its centre line, turned ``dyaw``; moved in hops of at most 40 m so the world's

@@ -220,13 +220,6 @@ def test_in_heavy_rain_a_far_lead_may_be_missed_but_never_misread(gap: float) ->
     assert np.abs(readings[hits] - truth).max() <= 0.5
 
 
-@pytest.fixture(scope="module")
-def world():
-    from asildrive.world.sumo.world import SumoWorld
-
-    return SumoWorld()
-
-
 def test_front_distance_to_a_real_lead_in_sumo(world) -> None:
     """The lead_vehicle_emergency_brake hazard places the lead ``gap_m`` ahead on the town's
     roads (with its buildings): the LiDAR front distance is the true gap to its rear."""

@@ -21,21 +21,6 @@ BUMPER_DISTANCES = (5.0, 8.0, 12.0, 16.0, 20.0, 25.0)  # front bumper to the sto
 BUMPER = EgoParams().length_m / 2.0  # ego centre to front bumper
 
 
-@pytest.fixture(scope="module")
-def world():
-    from asildrive.world.sumo.world import SumoWorld
-
-    return SumoWorld()
-
-
-@pytest.fixture(scope="module")
-def camera(world):
-    from asildrive.world.sensors.camera import CameraRenderer
-    from asildrive.world.sensors.scene import StaticScene
-
-    return CameraRenderer(StaticScene.from_network(world.network))
-
-
 def place(world, edge: str, along: float, weather: str):
     """The observation with the ego centred on ``edge``'s lane ``along`` m down it (hops of
     at most 40 m so the world's path projection follows)."""

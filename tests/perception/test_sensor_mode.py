@@ -25,13 +25,6 @@ from asildrive.world.sensors.spec import CameraSpec
 SENSOR = PerceptionOptions("sensor")
 
 
-@pytest.fixture(scope="module")
-def world():
-    from asildrive.world.sumo.world import SumoWorld
-
-    return SumoWorld()
-
-
 def _trace(folder: Path) -> list[dict]:
     return [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
 

@@ -13,13 +13,6 @@ from asildrive.rl import envs
 from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv, speed_reward
 
 
-@pytest.fixture(scope="module")
-def world():
-    from asildrive.world.sumo.world import SumoWorld
-
-    return SumoWorld()
-
-
 def test_curve_env_passes_the_checker(world) -> None:
     env = CurveSteeringEnv(reward="v3", steps=40, world=world)
     check_env(env, skip_render_check=True)

@@ -21,21 +21,6 @@ BRAKE = ControlCommand(brake=1.0)
 EDGE = "e_n1_c1"  # straight, southbound, 73 m, into the traffic light of n_c1
 
 
-@pytest.fixture(scope="module")
-def world():
-    from asildrive.world.sumo.world import SumoWorld
-
-    return SumoWorld()
-
-
-@pytest.fixture(scope="module")
-def camera(world):
-    from asildrive.world.sensors.camera import CameraRenderer
-    from asildrive.world.sensors.scene import StaticScene
-
-    return CameraRenderer(StaticScene.from_network(world.network))
-
-
 def place(world, along: float):
     """The ego centred on EDGE's lane ``along`` m down it, in clear noon and an empty town
     (moved in hops of at most 40 m so the world's path projection follows)."""

@@ -4,21 +4,12 @@ from __future__ import annotations
 
 import math
 
-import pytest
-
 from asildrive.messages import ControlCommand, Turn
 from asildrive.world.scenario import Scenario, Traffic
 
 EMPTY = Traffic(vehicles=0, pedestrians=0, cyclists=0, parked=0)
 DRIVE = ControlCommand(throttle=0.4)
 BRAKE = ControlCommand(brake=1.0)
-
-
-@pytest.fixture(scope="module")
-def world():
-    from asildrive.world.sumo.world import SumoWorld
-
-    return SumoWorld()
 
 
 def _longest_straight_edge(world) -> str:

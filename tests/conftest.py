@@ -1,0 +1,24 @@
+"""Fixtures shared by the test packages: one embedded world (and its camera) per test module.
+
+libsumo runs one simulation per process; every episode reloads it, so a module's tests share a
+world object and each test's ``reset`` starts clean.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+
+@pytest.fixture(scope="module")
+def world():
+    from asildrive.world.sumo.world import SumoWorld
+
+    return SumoWorld()
+
+
+@pytest.fixture(scope="module")
+def camera(world):
+    from asildrive.world.sensors.camera import CameraRenderer
+    from asildrive.world.sensors.scene import StaticScene
+
+    return CameraRenderer(StaticScene.from_network(world.network))
