@@ -79,15 +79,7 @@ def _dashed(
 
 
 def _draw_lanes(img: np.ndarray, m: MapImage, net: RoadNetwork) -> None:
-    walk, drive = [], []
-    for edge in net.net.getEdges(withInternal=True):
-        if edge.getFunction() == "crossing":
-            continue
-        for lane in edge.getLanes():
-            road = lane.allows("passenger") or (
-                lane.allows("bicycle") and not lane.allows("pedestrian")
-            )
-            (drive if road else walk).append(lane)
+    drive, walk = net.surface_lanes()
     for lane in walk:  # sidewalks and walking areas under the road
         if lane.getEdge().getFunction() == "walkingarea":
             cv2.fillPoly(img, [_poly(m, lane.getShape())], SIDEWALK, cv2.LINE_AA, shift=2)

@@ -224,15 +224,7 @@ def _draw_surfaces(c: _Canvas, net: RoadNetwork) -> None:
     for node in net.net.getNodes():
         if node.getType() != "dead_end" and len(node.getShape()) >= 3:
             c.fill([tuple(p[:2]) for p in node.getShape()], ASPHALT)
-    walk, drive = [], []
-    for edge in net.net.getEdges(withInternal=True):
-        if edge.getFunction() == "crossing":
-            continue
-        for lane in edge.getLanes():
-            road = lane.allows("passenger") or (
-                lane.allows("bicycle") and not lane.allows("pedestrian")
-            )
-            (drive if road else walk).append(lane)
+    drive, walk = net.surface_lanes()
     for lane in walk:
         shape = [tuple(p[:2]) for p in lane.getShape()]
         if lane.getEdge().getFunction() == "walkingarea":

@@ -126,6 +126,21 @@ class RoadNetwork:
                 return other.getID()
         return None
 
+    @functools.cache  # noqa: B019
+    def surface_lanes(self) -> tuple[tuple, tuple]:
+        """(road, walk): every lane but the crossings', road where cars or bicycles only may
+        use it, walk for sidewalks and walking areas (what the map images paint)."""
+        walk, drive = [], []
+        for edge in self.net.getEdges(withInternal=True):
+            if edge.getFunction() == "crossing":
+                continue
+            for lane in edge.getLanes():
+                road = lane.allows("passenger") or (
+                    lane.allows("bicycle") and not lane.allows("pedestrian")
+                )
+                (drive if road else walk).append(lane)
+        return tuple(drive), tuple(walk)
+
     # --- junctions -------------------------------------------------------------------------
 
     @functools.cache  # noqa: B019
