@@ -42,6 +42,7 @@ from asildrive.messages import (
 )
 from asildrive.numeric import clamp
 from asildrive.perception.factory import PerceptionOptions
+from asildrive.perception.privileged import PrivilegedConfig
 from asildrive.perception.sensor.detector import Detection, Detector, make_detector
 from asildrive.perception.sensor.lanes import LaneDetector
 from asildrive.perception.sensor.lidar import LidarProcessor, LidarResult
@@ -59,8 +60,8 @@ class SensorFusionConfig:
     min_lane_confidence: float = 0.35  # below: the map's lane geometry is used
     map_lane_confidence: float = 0.5  # the confidence reported for the map fallback
     lane_limitation_weight: float = 0.3
-    fault_limitation: float = 0.35
-    delay_s: float = 0.2  # delayed-data fault: age of the data
+    fault_limitation: float = PrivilegedConfig.fault_limitation  # as in privileged mode
+    delay_s: float = PrivilegedConfig.delay_s  # delayed-data fault: age of the data
     camera_range_m: float = 80.0  # free space from camera objects when the LiDAR is out
     light_range_m: float = 60.0  # a governing light farther than this is not read
     light_hold_ticks: int = 30  # a definite colour is kept this long while the head is unread
