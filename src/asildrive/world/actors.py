@@ -1,9 +1,9 @@
 """The actors of one tick as numpy columns, built once per Observation and shared.
 
-The world's occlusion, the privileged perception's range / bearing / free-space maths and the
-oracles all work on every actor in range every tick; doing that per actor in Python was the
-largest cost of a closed-loop tick after SUMO itself. :func:`columns` turns the actor tuple into
-arrays once (cached by identity of the tuple, the last one only) and the callers vectorise.
+The world's occlusion and the privileged perception's range / bearing / free-space maths work on
+every actor in range every tick. :func:`columns` turns the actor tuple into arrays once (cached
+by identity of the tuple, the last one only) and both read them. (Measured: with ~15 actors this
+is no faster than the per-actor Python it replaced; it keeps the maths in one shape.)
 """
 
 from __future__ import annotations
