@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import math
+import random
 from collections.abc import Callable
 from typing import Any
 
 import pytest
 
 from asildrive.knowledge.engine import RuleEngine, RuleEvaluation, fires_on_facts
+from asildrive.knowledge.expr import compile_node
+from asildrive.knowledge.fields import BOOL, ENUM, FIELDS
 from asildrive.knowledge.rules import Rule
 from asildrive.messages import (
     DetectedObject,
@@ -360,3 +363,41 @@ def test_unknown_ego_speed_fires_a_time_gap_stop_rule(make_rules: MakeRules) -> 
     lead = DetectedObject(ObjectClass.VEHICLE, 0.9, 5.0, 0.0, 0.0, LaneRelation.EGO_LANE)
     ev = engine.evaluate(PerceptionState(ego_speed_kmh=math.nan, objects=(lead,)))
     assert ev.rule_ids == (1,)
+
+
+def _random_facts(engine: RuleEngine, rng: random.Random) -> list[Any]:
+    """A facts vector of the right kinds per slot, with unknowns, zeros and infinities."""
+    numbers = (0.0, 1.0, 2.5, 10.0, 30.0, 55.0, 120.0, -3.0, math.inf)
+    values: list[Any] = []
+    for name in engine.field_names:
+        field = FIELDS[name]
+        if rng.random() < 0.1:
+            values.append(None)
+        elif field.kind == BOOL:
+            values.append(rng.random() < 0.5)
+        elif field.kind == ENUM:
+            values.append(rng.choice(list(field.enum)))
+        else:
+            values.append(rng.choice(numbers) if rng.random() < 0.5 else rng.uniform(-5, 150))
+    return values
+
+
+def test_compiled_rule_base_agrees_with_each_compiled_condition() -> None:
+    """The one-function rule base fires exactly the rules whose own compiled condition is true,
+    or unknown for a stop rule, on random facts of the shipped base."""
+    engine = RuleEngine.default()
+    index = {name: i for i, name in enumerate(engine.field_names)}
+    conditions = [compile_node(r.tree, index) for r in engine.rules]
+    rng = random.Random(3)
+    fired_somewhere = set()
+    for _ in range(400):
+        facts = _random_facts(engine, rng)
+        expected = []
+        for rule, condition in zip(engine.rules, conditions, strict=True):
+            v = condition(facts)
+            if v is True or (v is None and rule.is_stop):
+                expected.append((rule.id, v is None))
+        got = [(t.rule_id, t.on_unknown) for t in engine.evaluate_facts(facts).triggered]
+        assert got == expected
+        fired_somewhere |= {rule_id for rule_id, _ in got}
+    assert len(fired_somewhere) >= 30  # the draw reaches many rules, not only trivial ones

@@ -1,11 +1,12 @@
 """Evaluate every rule against a PerceptionState and pick the most critical one.
 
-Each condition is parsed once, typed and compiled to closures over a facts vector (one slot per
-registry field the rule base reads). A NaN fact is *unknown*: a rule whose condition comes out
-unknown fires if its action is a stop (unknown never silences a stop rule) and stays quiet
-otherwise. Criticality orders triggered rules by (emergency stop, stop, severity, lower target
-speed, lower id); the Safety agent acts on the first. The speed envelope of the tick is the
-tightest target of *all* triggered rules, so no triggered rule is ever silenced by another.
+Each condition is parsed once and typed; the whole rule base is compiled into one function over
+a facts vector (one slot per registry field the rule base reads), called once a tick. A NaN fact
+is *unknown*: a rule whose condition comes out unknown fires if its action is a stop (unknown
+never silences a stop rule) and stays quiet otherwise. Criticality orders triggered rules by
+(emergency stop, stop, severity, lower target speed, lower id); the Safety agent acts on the
+first. The speed envelope of the tick is the tightest target of *all* triggered rules, so no
+triggered rule is ever silenced by another.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from asildrive.knowledge.actions import Effect, compile_action
-from asildrive.knowledge.expr import compile_node
+from asildrive.knowledge.expr import compile_rule_base
 from asildrive.knowledge.fields import FIELDS, scene_facts
 from asildrive.knowledge.rules import Rule, Severity, load_rules
 from asildrive.messages import DrivingMode, PerceptionState
@@ -59,7 +60,6 @@ _QUIET = RuleEvaluation((), None, math.inf, False, False, 0.0, DrivingMode.NORMA
 @dataclasses.dataclass(frozen=True, slots=True)
 class _Compiled:
     rule: Rule
-    condition: Callable[[Sequence[Any]], Any]
     effect: Callable[[Sequence[Any]], Effect]
 
 
@@ -72,9 +72,9 @@ class RuleEngine:
         self.field_names = tuple(names)
         self._index = {name: i for i, name in enumerate(names)}
         self._readers = tuple(FIELDS[name].read for name in names)
-        self._compiled = tuple(
-            _Compiled(r, compile_node(r.tree, self._index), compile_action(r.action, self._index))
-            for r in rules
+        self._compiled = tuple(_Compiled(r, compile_action(r.action, self._index)) for r in rules)
+        self._rule_base = compile_rule_base(
+            [r.tree for r in rules], [r.is_stop for r in rules], self._index
         )
 
     @classmethod
@@ -107,13 +107,10 @@ class RuleEngine:
 
     def evaluate_facts(self, facts: Sequence[Any]) -> RuleEvaluation:
         triggered = []
-        for c in self._compiled:
-            result = c.condition(facts)
-            if result is True or (result is None and c.rule.is_stop):
-                r = c.rule
-                triggered.append(
-                    Triggered(r.id, r.severity, c.effect(facts), result is None, r.rationale)
-                )
+        for i, unknown in self._rule_base(facts):
+            c = self._compiled[i]
+            r = c.rule
+            triggered.append(Triggered(r.id, r.severity, c.effect(facts), unknown, r.rationale))
         return _summarise(triggered) if triggered else _QUIET
 
 

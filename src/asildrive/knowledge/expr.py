@@ -1,4 +1,4 @@
-"""The rule-condition language: parsed here, typed against the field registry, never eval'd.
+"""The rule-condition language: parsed, typed against the field registry, compiled from the tree.
 
 Grammar (lowest precedence first)::
 
@@ -15,7 +15,9 @@ Grammar (lowest precedence first)::
 
 ``FIELD`` is a name from :data:`asildrive.knowledge.fields.FIELDS`; ``FUNC`` is ``abs``, ``min``
 or ``max``; a ``STRING`` ('red') may only be compared with an Enum field and must be one of its
-values. There is no attribute access, indexing, or call of anything else.
+values. There is no attribute access, indexing, or call of anything else. The text is never
+eval'd: the typed tree is compiled to Python source made only of slot numbers, a fixed operator
+table and names of constants (see :func:`compile_rule_base`).
 
 Evaluation is three-valued (Kleene): a NaN or missing fact is *unknown* (``None``), which
 propagates through arithmetic and comparisons; ``unknown and false`` is false, ``unknown or
@@ -324,155 +326,113 @@ def parse_condition(text: str) -> Node:
 
 
 # ---------------------------------------------------------------------------------------------
-# compilation to plain closures over a facts vector (index per field, None = unknown)
+# compilation: the typed tree becomes the source of one Python function over a facts vector
+# (index per field, None = unknown). The source is built only from the tree: slot numbers, the
+# fixed operator table below and names of constants bound in the function's namespace; no text
+# of the condition reaches it. One function per rule base evaluates every rule in one call.
+
+_ARITHMETIC = {"+", "-", "*", "/"}
+
+
+class _Source:
+    """Builds Kleene-logic Python expressions for typed nodes."""
+
+    def __init__(self, index: dict[str, int]) -> None:
+        self.index = index
+        self.constants: dict[str, Any] = {}
+        self._temps = 0
+
+    def temp(self) -> str:
+        self._temps += 1
+        return f"_t{self._temps}"
+
+    def constant(self, value: Any) -> str:
+        name = f"_k{len(self.constants)}"
+        self.constants[name] = value
+        return name
+
+    def expr(self, node: Node) -> str:
+        op = node.op
+        if op in ("num", "bool", "enum"):
+            return self.constant(node.value)
+        if op == "field":
+            return f"_f[{self.index[node.value.name]}]"
+        if op in ("neg", "not", "in"):
+            return self._unary(node)
+        if op.startswith("call:"):
+            return self._checked(node.children, f"{op[5:]}({{}})", ", ")
+        if op in ("and", "or"):
+            return self._junction(node)
+        if op in _ARITHMETIC:
+            return self._arith(node)
+        if op in _COMPARE:
+            return self._checked(node.children, f"{{}} {op} {{}}")
+        raise ConditionError(f"cannot compile {op!r}", 1)
+
+    def _unary(self, node: Node) -> str:
+        t = self.temp()
+        inner = self.expr(node.children[0])
+        body = {"neg": f"-{t}", "not": f"not {t}"}.get(node.op)
+        if body is None:  # in
+            body = f"{t} in {self.constant(frozenset(node.value))}"
+        return f"(None if ({t} := {inner}) is None else {body})"
+
+    def _checked(self, children: tuple[Node, ...], template: str, sep: str = "") -> str:
+        """None when any operand is unknown (operands are evaluated left to right, stopping at
+        the first unknown), else ``template`` over the operands."""
+        temps = [self.temp() for _ in children]
+        tests = " or ".join(
+            f"({t} := {self.expr(c)}) is None" for t, c in zip(temps, children, strict=True)
+        )
+        body = template.format(sep.join(temps)) if sep else template.format(*temps)
+        return f"(None if {tests} else {body})"
+
+    def _arith(self, node: Node) -> str:
+        """Like a comparison, and a NaN result (inf - inf) or a division by zero is unknown."""
+        a, b, r = self.temp(), self.temp(), self.temp()
+        left, right = (self.expr(c) for c in node.children)
+        zero = f" or {b} == 0" if node.op == "/" else ""
+        return (
+            f"(None if ({a} := {left}) is None or ({b} := {right}) is None{zero}"
+            f" or ({r} := {a} {node.op} {b}) != {r} else {r})"
+        )
+
+    def _junction(self, node: Node) -> str:
+        """Kleene and / or: the deciding value at the first child that has it, else unknown if
+        any child was unknown."""
+        decide, other = ("False", "True") if node.op == "and" else ("True", "False")
+        temps = [self.temp() for _ in node.children]
+        tests = " or ".join(
+            f"({t} := {self.expr(c)}) is {decide}"
+            for t, c in zip(temps, node.children, strict=True)
+        )
+        unknown = " or ".join(f"{t} is None" for t in temps)
+        return f"({decide} if {tests} else (None if {unknown} else {other}))"
+
+
+def _define(source: str, constants: dict[str, Any], name: str) -> Callable[..., Any]:
+    namespace = {"__builtins__": {"abs": abs, "min": min, "max": max}, **constants}
+    exec(compile(source, f"<compiled {name}>", "exec"), namespace)  # built from the typed tree only
+    return namespace[name]
 
 
 def compile_node(node: Node, index: dict[str, int]) -> Getter:
     """A callable ``f(facts) -> value | None`` for ``node``; ``index`` maps field -> slot."""
-    builder = _BUILDERS.get(node.op) or _BUILDERS[node.op.split(":")[0]]
-    return builder(node, index)
+    src = _Source(index)
+    body = src.expr(node)
+    return _define(f"def condition(_f):\n    return {body}\n", src.constants, "condition")
 
 
-def _leaf(node: Node, _index: dict[str, int]) -> Getter:
-    value = node.value
-    return lambda _facts: value
-
-
-def _field(node: Node, index: dict[str, int]) -> Getter:
-    slot = index[node.value.name]
-    return lambda facts: facts[slot]
-
-
-def _neg(node: Node, index: dict[str, int]) -> Getter:
-    f = compile_node(node.children[0], index)
-
-    def neg(facts: Sequence[Any]) -> Any:
-        v = f(facts)
-        return None if v is None else -v
-
-    return neg
-
-
-_ARITH = {
-    "+": lambda a, b: a + b,
-    "-": lambda a, b: a - b,
-    "*": lambda a, b: a * b,
-    "/": lambda a, b: a / b if b != 0 else None,
-    "<": lambda a, b: a < b,
-    "<=": lambda a, b: a <= b,
-    ">": lambda a, b: a > b,
-    ">=": lambda a, b: a >= b,
-    "==": lambda a, b: a == b,
-    "!=": lambda a, b: a != b,
-}
-
-
-def _compare(node: Node, index: dict[str, int]) -> Getter:
-    f, g = (compile_node(c, index) for c in node.children)
-    op = _ARITH[node.op]
-
-    def compare(facts: Sequence[Any]) -> Any:
-        a = f(facts)
-        if a is None:
-            return None
-        b = g(facts)
-        return None if b is None else op(a, b)
-
-    return compare
-
-
-def _binary(node: Node, index: dict[str, int]) -> Getter:
-    f, g = (compile_node(c, index) for c in node.children)
-    op = _ARITH[node.op]
-
-    def binary(facts: Sequence[Any]) -> Any:
-        a = f(facts)
-        if a is None:
-            return None
-        b = g(facts)
-        if b is None:
-            return None
-        result = op(a, b)
-        return None if result != result else result  # inf - inf and the like: unknown
-
-    return binary
-
-
-def _call(node: Node, index: dict[str, int]) -> Getter:
-    fs = [compile_node(c, index) for c in node.children]
-    func = {"abs": abs, "min": min, "max": max}[node.op.split(":")[1]]
-
-    def call(facts: Sequence[Any]) -> Any:
-        args = [f(facts) for f in fs]
-        return None if None in args else func(*args)
-
-    return call
-
-
-def _in(node: Node, index: dict[str, int]) -> Getter:
-    f = compile_node(node.children[0], index)
-    members = frozenset(node.value)
-
-    def is_in(facts: Sequence[Any]) -> Any:
-        v = f(facts)
-        return None if v is None else v in members
-
-    return is_in
-
-
-def _not(node: Node, index: dict[str, int]) -> Getter:
-    f = compile_node(node.children[0], index)
-
-    def negate(facts: Sequence[Any]) -> Any:
-        v = f(facts)
-        return None if v is None else not v
-
-    return negate
-
-
-def _and(node: Node, index: dict[str, int]) -> Getter:
-    fs = tuple(compile_node(c, index) for c in node.children)
-
-    def conj(facts: Sequence[Any]) -> Any:
-        unknown = False
-        for f in fs:
-            v = f(facts)
-            if v is False:
-                return False
-            if v is None:
-                unknown = True
-        return None if unknown else True
-
-    return conj
-
-
-def _or(node: Node, index: dict[str, int]) -> Getter:
-    fs = tuple(compile_node(c, index) for c in node.children)
-
-    def disj(facts: Sequence[Any]) -> Any:
-        unknown = False
-        for f in fs:
-            v = f(facts)
-            if v is True:
-                return True
-            if v is None:
-                unknown = True
-        return None if unknown else False
-
-    return disj
-
-
-_BUILDERS: dict[str, Callable[[Node, dict[str, int]], Getter]] = {
-    "num": _leaf,
-    "bool": _leaf,
-    "enum": _leaf,
-    "field": _field,
-    "neg": _neg,
-    "call": _call,
-    "in": _in,
-    "not": _not,
-    "and": _and,
-    "or": _or,
-    **{op: _binary for op in "+-*/"},
-    **{op: _compare for op in _COMPARE},
-}
+def compile_rule_base(
+    nodes: Sequence[Node], fires_on_unknown: Sequence[bool], index: dict[str, int]
+) -> Callable[[Sequence[Any]], list[tuple[int, bool]]]:
+    """One callable over a facts vector that evaluates every condition in order and returns
+    ``(position, unknown)`` for each that fires: true, or unknown where ``fires_on_unknown``."""
+    src = _Source(index)
+    lines = ["def rule_base(_f):", "    fired = []"]
+    for i, (node, on_unknown) in enumerate(zip(nodes, fires_on_unknown, strict=True)):
+        lines.append(f"    v = {src.expr(node)}")
+        test = "v is not False" if on_unknown else "v is True"
+        lines.append(f"    if {test}:\n        fired.append(({i}, v is None))")
+    lines.append("    return fired\n")
+    return _define("\n".join(lines), src.constants, "rule_base")
