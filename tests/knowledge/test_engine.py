@@ -7,6 +7,7 @@ import random
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 import pytest
 
 from asildrive.knowledge.engine import RuleEngine, RuleEvaluation, fires_on_facts
@@ -17,6 +18,7 @@ from asildrive.messages import (
     DetectedObject,
     DrivingMode,
     Environment,
+    LaneGeometry,
     LaneRelation,
     ObjectClass,
     PerceptionState,
@@ -401,3 +403,24 @@ def test_compiled_rule_base_agrees_with_each_compiled_condition() -> None:
         assert got == expected
         fired_somewhere |= {rule_id for rule_id, _ in got}
     assert len(fired_somewhere) >= 30  # the draw reaches many rules, not only trivial ones
+
+
+def test_numpy_facts_compare_like_python_numbers(make_rules: MakeRules) -> None:
+    """A lane offset that arrives as a numpy scalar must not make ``offset > 0.5 and ...`` true
+    (numpy comparisons give numpy bools, which are not ``False``)."""
+    oncoming = DetectedObject(ObjectClass.VEHICLE, 0.9, 2.0, 5.0, 10.0, LaneRelation.ONCOMING)
+    engine = RuleEngine(
+        make_rules(
+            rule(
+                1,
+                "center_offset_m > 0.5 and oncoming_vehicle_distance_m < 30",
+                "stop",
+                {"center_offset_m": 0.8, "oncoming_vehicle_distance_m": 10},
+                {"center_offset_m": 0.1, "oncoming_vehicle_distance_m": 10},
+            )
+        )
+    )
+    for offset, fires in ((np.float64(-2e-16), False), (np.float64(0.8), True)):
+        s = state(lane=LaneGeometry(center_offset_m=offset), objects=(oncoming,))
+        assert all(type(v) is float for v in engine.facts(s) if isinstance(v, float))
+        assert bool(engine.evaluate(s).triggered) is fires

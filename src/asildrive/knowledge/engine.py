@@ -19,7 +19,7 @@ from typing import Any
 
 from asildrive.knowledge.actions import Effect, compile_action
 from asildrive.knowledge.expr import compile_rule_base
-from asildrive.knowledge.fields import FIELDS, scene_facts
+from asildrive.knowledge.fields import BOOL, FIELDS, NUMBER, scene_facts
 from asildrive.knowledge.rules import Rule, Severity, load_rules
 from asildrive.messages import DrivingMode, PerceptionState
 
@@ -72,6 +72,7 @@ class RuleEngine:
         self.field_names = tuple(names)
         self._index = {name: i for i, name in enumerate(names)}
         self._readers = tuple(FIELDS[name].read for name in names)
+        self._kinds = tuple(FIELDS[name].kind for name in names)
         self._compiled = tuple(_Compiled(r, compile_action(r.action, self._index)) for r in rules)
         self._rule_base = compile_rule_base(
             [r.tree for r in rules], [r.is_stop for r in rules], self._index
@@ -83,15 +84,21 @@ class RuleEngine:
         return _default_engine()
 
     def facts(self, state: PerceptionState) -> list[Any]:
-        """The facts vector of ``state``; NaN becomes ``None`` (unknown)."""
+        """The facts vector of ``state``: Python floats and bools, NaN becomes ``None``."""
         scene = scene_facts(state)
         values = []
-        for read in self._readers:
+        for read, kind in zip(self._readers, self._kinds, strict=True):
             try:
                 v = read(state, scene)
+                if v is None or v != v:
+                    v = None  # NaN -> unknown
+                elif kind == NUMBER:
+                    v = float(v)  # a numpy scalar's comparisons give numpy bools, not True
+                elif kind == BOOL:
+                    v = bool(v)
             except (TypeError, ValueError, AttributeError):
                 v = None
-            values.append(None if v != v else v)  # NaN -> unknown
+            values.append(v)
         return values
 
     def facts_from_mapping(self, values: Mapping[str, Any]) -> list[Any]:
