@@ -95,9 +95,7 @@ def tick_record(
         "perception": state,
         "decision": decision,
         "command": command,
-        "events": [
-            {"kind": ev.kind.value, "detail": ev.detail, "other": ev.other} for ev in obs.events
-        ],
+        "events": [{"kind": ev.kind, "detail": ev.detail, "other": ev.other} for ev in obs.events],
         "ego": {
             "x": e.x,
             "y": e.y,
@@ -112,7 +110,7 @@ def tick_record(
         "actors": [
             {
                 "id": a.id,
-                "kind": a.kind.value,
+                "kind": a.kind,  # orjson writes an Enum as its value
                 "x": a.x,
                 "y": a.y,
                 "yaw": a.yaw,

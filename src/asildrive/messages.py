@@ -391,11 +391,16 @@ TIMING_FIELDS = frozenset({"latency_ms", "deadline_overrun", "overruns_total"})
 
 
 def to_jsonable(value: Any) -> Any:
-    """Plain JSON data for a message (Enums by value, non-finite floats as strings)."""
+    """Plain JSON data for a message (Enums by value, non-finite floats as strings; private
+    ``_fields`` left out, as orjson does)."""
     if isinstance(value, enum.Enum):
         return value.value
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {f.name: to_jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return {
+            f.name: to_jsonable(getattr(value, f.name))
+            for f in dataclasses.fields(value)
+            if not f.name.startswith("_")
+        }
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
     if isinstance(value, (tuple, list, frozenset, set)):

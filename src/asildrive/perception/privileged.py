@@ -30,8 +30,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import random
-
-import numpy as np
+from typing import NamedTuple
 
 from asildrive.messages import (
     DetectedObject,
@@ -46,7 +45,6 @@ from asildrive.messages import (
     WeatherTrend,
 )
 from asildrive.numeric import clamp
-from asildrive.world.actors import columns, front_bumper
 from asildrive.world.base import ActorState, Observation
 from asildrive.world.weather import (
     camera_range_m,
@@ -132,18 +130,13 @@ class PrivilegedPerception:
 
     def _detect(self, obs: Observation) -> tuple[DetectedObject, ...]:
         w = obs.weather
-        rel = _relative(obs)
-        candidates = np.flatnonzero(
-            (rel.distance <= camera_range_m(w))
-            & (np.abs(rel.bearing) <= self.config.camera_fov_half_deg)
-            & ~rel.occluded
-        )
+        reach, fov = camera_range_m(w), self.config.camera_fov_half_deg
         sigma_gain = 1.0 + self.config.noise_limitation_gain * perception_limitation(w)
         found, tracks = [], {}
-        for i in candidates.tolist():
-            actor = obs.actors[i]
-            distance = float(rel.distance[i])
-            p = detection_probability(w, distance)
+        for actor, rel in zip(obs.actors, _relative(obs), strict=True):
+            if rel.distance > reach or abs(rel.bearing) > fov or rel.occluded:
+                continue
+            p = detection_probability(w, rel.distance)
             acquired = self._tracks.get(actor.id)
             if acquired is not None and obs.tick - acquired <= self.config.track_hold_ticks:
                 tracks[actor.id] = acquired  # still tracked
@@ -151,7 +144,7 @@ class PrivilegedPerception:
                 tracks[actor.id] = obs.tick  # (re-)acquired by the detector
             else:
                 continue
-            found.append(self._noisy(actor, rel, i, p, sigma_gain, obs))
+            found.append(self._noisy(actor, rel, p, sigma_gain, obs))
         self._tracks = tracks  # out of view or missed: the track is lost
         self.seen_ids = tuple(tracks)
         return tuple(found)
@@ -160,13 +153,12 @@ class PrivilegedPerception:
         self,
         actor: ActorState,
         rel: _Relative,
-        i: int,
         p: float,
         gain: float,
         obs: Observation,
     ) -> DetectedObject:
         c, g = self.config, self.rng.gauss
-        distance, bearing, closing = (float(v[i]) for v in (rel.distance, rel.bearing, rel.closing))
+        distance, bearing, closing = rel.distance, rel.bearing, rel.closing
         sigma = (c.distance_noise_frac * distance + c.distance_noise_floor_m) * gain
         lane = obs.relations.get(actor.id, LaneRelation.UNKNOWN)
         return DetectedObject(
@@ -197,10 +189,8 @@ class PrivilegedPerception:
 
     def _limitation(self, obs: Observation) -> float:
         c = self.config
-        rel = _relative(obs)
-        near = rel.centre_range <= c.near_m
-        count = int(near.sum())
-        hidden = int((near & rel.occluded).sum()) / count if count else 0.0
+        near = [r.occluded for r in _relative(obs) if r.centre_range <= c.near_m]
+        hidden = sum(near) / len(near) if near else 0.0
         total = (
             perception_limitation(obs.weather)
             + c.occlusion_weight * hidden
@@ -215,68 +205,73 @@ def sector_distances(
     """True nearest body ahead in the front / front-left / front-right sectors (from the front
     bumper; the sectors bent along the lane's arc ahead); ``reach`` where a sector is empty.
     Parked cars count always, moving actors when in line of sight."""
-    if not obs.actors:
-        return reach, reach, reach
-    rel = _relative(obs)
-    x, y, half_w = _ego_frame(obs)
-    counted = (~rel.occluded | columns(obs.actors).parked) & (x > 0.0)
-    y = y - 0.5 * obs.lane.curvature_1pm * x * x
     c = config
-    ahead = counted & (np.abs(y) <= c.corridor_half_width_m + half_w)
-    side = counted & ~ahead & (x <= c.side_sector_range_m)
-    width = c.side_sector_width_m + 1.3
-    left = side & (y - half_w > 0) & (y - half_w <= width)
-    right = side & ~left & (-y - half_w > 0) & (-y - half_w <= width)
-    radial = np.hypot(x, y)
-    return (
-        min(reach, float(x[ahead].min())) if ahead.any() else reach,
-        min(reach, float(radial[left].min())) if left.any() else reach,
-        min(reach, float(radial[right].min())) if right.any() else reach,
-    )
+    front = left = right = reach
+    bend = 0.5 * obs.lane.curvature_1pm
+    corridor, width = c.corridor_half_width_m, c.side_sector_width_m + 1.3
+    for actor, rel in zip(obs.actors, _relative(obs), strict=True):
+        x, half_w = rel.x_near, rel.half_width
+        if x <= 0.0 or (rel.occluded and not actor.parked):
+            continue
+        y = rel.y - bend * x * x
+        if abs(y) <= corridor + half_w:
+            front = min(front, x)
+        elif x <= c.side_sector_range_m:
+            if 0.0 < y - half_w <= width:
+                left = min(left, math.hypot(x, y))
+            elif 0.0 < -y - half_w <= width:
+                right = min(right, math.hypot(x, y))
+    return front, left, right
 
 
-@dataclasses.dataclass(frozen=True)
-class _Relative:
-    """Every actor of one observation relative to the ego's front bumper (arrays)."""
+class _Relative(NamedTuple):
+    """One actor relative to the ego's front bumper."""
 
-    distance: np.ndarray  # from the front bumper to the actor's nearest extent (approx.)
-    centre_range: np.ndarray  # from the front bumper to the actor's centre
-    bearing: np.ndarray  # [deg], > 0 left
-    closing: np.ndarray  # [m/s], > 0 approaching
-    occluded: np.ndarray  # bool: not in line of sight
+    distance: float  # from the front bumper to the actor's nearest extent (approx.)
+    centre_range: float  # from the front bumper to the actor's centre
+    bearing: float  # [deg], > 0 left
+    closing: float  # [m/s], > 0 approaching
+    occluded: bool  # not in line of sight
+    x_near: float  # the actor's nearest x ahead of the front bumper, in the ego frame
+    y: float  # its lateral position in the ego frame, > 0 left
+    half_width: float  # its half extent across the ego's heading
 
 
 _relative_cache: list = [None, None]  # the last observation's: read by detection and free space
 
 
-def _relative(obs: Observation) -> _Relative:
+def _relative(obs: Observation) -> list[_Relative]:
+    """Every actor of ``obs`` relative to the ego (computed once per observation)."""
     if _relative_cache[0] is obs:
         return _relative_cache[1]
-    e, cols = obs.ego, columns(obs.actors)
-    fx, fy = front_bumper(e)
-    dx, dy = cols.x - fx, cols.y - fy
-    rng = np.hypot(dx, dy)
-    bearing = np.degrees(np.arctan2(dy, dx) - e.yaw)
-    bearing = (bearing + 180.0) % 360.0 - 180.0
-    rvx = cols.speed * np.cos(cols.yaw) - e.speed_mps * math.cos(e.yaw)
-    rvy = cols.speed * np.sin(cols.yaw) - e.speed_mps * math.sin(e.yaw)
-    safe = np.where(rng > 1e-6, rng, 1.0)
-    closing = np.where(rng > 1e-6, -(dx * rvx + dy * rvy) / safe, 0.0)
-    occluded = np.array([a.id in obs.occluded_ids for a in obs.actors], dtype=bool)
-    rel = _Relative(np.maximum(rng - cols.length / 2.0, 0.0), rng, bearing, closing, occluded)
-    _relative_cache[0], _relative_cache[1] = obs, rel
-    return rel
-
-
-def _ego_frame(obs: Observation) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Actors' nearest x ahead of the front bumper, their lateral y, and half widths there."""
-    e, cols = obs.ego, columns(obs.actors)
-    fx, fy = front_bumper(e)
-    dx, dy = cols.x - fx, cols.y - fy
+    e = obs.ego
+    fx, fy = e.front_bumper
     c, s = math.cos(e.yaw), math.sin(e.yaw)
-    x, y = c * dx + s * dy, -s * dx + c * dy
-    rel_yaw = cols.yaw - e.yaw
-    ac, as_ = np.abs(np.cos(rel_yaw)), np.abs(np.sin(rel_yaw))
-    half_l = (ac * cols.length + as_ * cols.width) / 2
-    half_w = (as_ * cols.length + ac * cols.width) / 2
-    return x - half_l, y, half_w
+    evx, evy = e.speed_mps * c, e.speed_mps * s
+    hidden = obs.occluded_ids
+    out = []
+    for a in obs.actors:
+        dx, dy = a.x - fx, a.y - fy
+        rng = math.hypot(dx, dy)
+        bearing = (math.degrees(math.atan2(dy, dx) - e.yaw) + 180.0) % 360.0 - 180.0
+        closing = 0.0
+        if rng > 1e-6:
+            rvx = a.speed_mps * math.cos(a.yaw) - evx
+            rvy = a.speed_mps * math.sin(a.yaw) - evy
+            closing = -(dx * rvx + dy * rvy) / rng
+        rel_yaw = a.yaw - e.yaw
+        ac, as_ = abs(math.cos(rel_yaw)), abs(math.sin(rel_yaw))
+        out.append(
+            _Relative(
+                distance=max(rng - a.length_m / 2.0, 0.0),
+                centre_range=rng,
+                bearing=bearing,
+                closing=closing,
+                occluded=a.id in hidden,
+                x_near=c * dx + s * dy - (ac * a.length_m + as_ * a.width_m) / 2,
+                y=-s * dx + c * dy,
+                half_width=(as_ * a.length_m + ac * a.width_m) / 2,
+            )
+        )
+    _relative_cache[0], _relative_cache[1] = obs, out
+    return out

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import math
 from collections.abc import Mapping
 from typing import Protocol
 
@@ -81,6 +82,11 @@ class EgoState:
     width_m: float
     edge_id: str
     distance_m: float  # driven since reset
+
+    @property
+    def front_bumper(self) -> tuple[float, float]:
+        half = self.length_m / 2.0
+        return self.x + half * math.cos(self.yaw), self.y + half * math.sin(self.yaw)
 
 
 @dataclasses.dataclass(frozen=True, slots=True)

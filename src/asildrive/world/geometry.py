@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 import functools
 import itertools
@@ -39,19 +40,43 @@ class Path:
     def length(self) -> float:
         return float(self.s[-1])
 
+    @functools.cached_property
+    def points(self) -> list[Point]:
+        """The points as Python floats (the per-tick code reads them one at a time)."""
+        return [(float(x), float(y)) for x, y in self.xy]
+
+    @functools.cached_property
+    def s_list(self) -> list[float]:
+        return self.s.tolist()
+
+    @functools.cached_property
+    def heading_list(self) -> list[float]:
+        return self.heading.tolist()
+
+    @functools.cached_property
+    def curvature_list(self) -> list[float]:
+        return self.curvature.tolist()
+
+    def mean_curvature(self, i: int, j: int) -> float:
+        """Mean curvature over points ``i..j`` (inclusive), summed in order."""
+        total = 0.0
+        for k in self.curvature_list[i : j + 1]:
+            total += k
+        return total / (j + 1 - i)
+
     def project(self, x: float, y: float, hint: int = 0, window: int = 60) -> tuple[int, float]:
         """Index of the nearest point near ``hint`` and the signed lateral offset (> 0 left)."""
         lo, hi = max(hint - window, 0), min(hint + window, len(self.s))
         d = self.xy[lo:hi] - (x, y)
         i = lo + int(np.argmin(np.einsum("ij,ij->i", d, d)))
-        h = self.heading[i]
-        dx, dy = x - self.xy[i, 0], y - self.xy[i, 1]
-        return i, -math.sin(h) * dx + math.cos(h) * dy
+        px, py = self.points[i]
+        h = self.heading_list[i]
+        return i, -math.sin(h) * (x - px) + math.cos(h) * (y - py)
 
     def ahead(self, index: int, distance_m: float, step: int = 2) -> list[Point]:
         """Points of the path from ``index`` over the next ``distance_m``."""
-        end = int(np.searchsorted(self.s, self.s[index] + distance_m))
-        return [(float(p[0]), float(p[1])) for p in self.xy[index : end + 1 : step]]
+        end = bisect.bisect_left(self.s_list, self.s_list[index] + distance_m)
+        return self.points[index : end + 1 : step]
 
 
 def _dedupe(pts: np.ndarray) -> np.ndarray:
@@ -203,6 +228,18 @@ class Obstacles:
         out = np.zeros(len(points), dtype=bool)
         out[inside] = self.grid[iy[inside], ix[inside]]
         return out
+
+    def contains(self, x: float, y: float) -> bool:
+        """Whether the point lies inside a building (one point of :meth:`occupied`)."""
+        if not self.polygons:
+            return False
+        ix, iy = int((x - self.origin[0]) / GRID_M), int((y - self.origin[1]) / GRID_M)
+        h, w = self.grid.shape
+        return 0 <= ix < w and 0 <= iy < h and bool(self._cells[iy * w + ix])
+
+    @functools.cached_property
+    def _cells(self) -> bytes:
+        return self.grid.astype(np.uint8).tobytes()
 
     def blocks(self, p: Point, q: Point) -> bool:
         """Whether a building blocks the line of sight from p to q."""

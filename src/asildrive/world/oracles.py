@@ -73,31 +73,38 @@ def boxes_block(eye: Point, target: Point, actors: Iterable[ActorState]) -> bool
 def shadowed(
     eye: Point, targets: np.ndarray, actors: Sequence[ActorState], blockers: Sequence[ActorState]
 ) -> np.ndarray:
-    """Bool per target: a blocker's body (a disc of half its width) lies on the sight line,
-    nearer than the target and not the target itself (vectorised over targets x blockers)."""
-    if not len(blockers) or not len(targets):
-        return np.zeros(len(targets), dtype=bool)
-    centres = np.array([(b.x, b.y) for b in blockers], dtype=float)
-    radii = np.array([b.width_m / 2.0 for b in blockers])
-    index = {a.id: i for i, a in enumerate(actors)}
-    target_ids = np.arange(len(targets))
-    blocker_ids = np.array([index.get(b.id, -1) for b in blockers])
-    return shadowed_by(eye, targets, centres, radii, target_ids[:, None] == blocker_ids[None, :])
+    """Bool per target (``actors[i]`` is target i where given): a blocker's body (a disc of
+    half its width) lies on the sight line, nearer than the target and not the target itself."""
+    ids = [a.id for a in actors]
+    return np.array(
+        [
+            body_hides(eye, float(x), float(y), ids[i] if i < len(ids) else None, blockers)
+            for i, (x, y) in enumerate(np.asarray(targets, dtype=float).reshape(-1, 2))
+        ],
+        dtype=bool,
+    )
 
 
-def shadowed_by(
-    eye: Point, targets: np.ndarray, centres: np.ndarray, radii: np.ndarray, same: np.ndarray
-) -> np.ndarray:
-    """:func:`shadowed` on arrays: blocker ``centres`` (M, 2) and ``radii`` (M,); ``same``
-    (N, M) marks a target that is the blocker itself."""
-    e = np.asarray(eye, dtype=float)
-    d = targets - e  # (N, 2)
-    c = centres - e  # (M, 2)
-    dd = np.einsum("ij,ij->i", d, d)[:, None] + 1e-9
-    t = np.clip((d @ c.T) / dd, 0.0, 1.0)  # (N, M) projection of blocker on each sight line
-    gap = np.hypot(t * d[:, 0:1] - c[:, 0], t * d[:, 1:2] - c[:, 1])
-    nearer = np.einsum("ij,ij->i", c, c)[None, :] < dd
-    return ((gap < radii) & nearer & (t > 0.05) & (t < 0.95) & ~same).any(axis=1)
+def body_hides(
+    eye: Point, x: float, y: float, target_id: str | None, blockers: Sequence[ActorState]
+) -> bool:
+    """Whether a blocker's disc of half its width lies on the sight line from ``eye`` to
+    (x, y), between 5 % and 95 % of the way and nearer than the target (not the target)."""
+    ex, ey = eye
+    dx, dy = x - ex, y - ey
+    dd = dx * dx + dy * dy + 1e-9
+    for b in blockers:
+        if b.id == target_id:
+            continue
+        cx, cy = b.x - ex, b.y - ey
+        t = min(max((dx * cx + dy * cy) / dd, 0.0), 1.0)  # the blocker projected on the line
+        if (
+            0.05 < t < 0.95
+            and cx * cx + cy * cy < dd
+            and math.hypot(t * dx - cx, t * dy - cy) < b.width_m / 2.0
+        ):
+            return True
+    return False
 
 
 class Oracle:
@@ -150,7 +157,7 @@ class Oracle:
                 if a.id not in self._touching:
                     events.append(Event(COLLISION_KINDS[kind], tick, f"{kind.value} {a.id}", a.id))
         self._touching = touching
-        building = bool(self.network.buildings.occupied(np.asarray(box)).any())
+        building = any(self.network.buildings.contains(x, y) for x, y in box)
         if building and not self._static_contact:
             events.append(Event(EventKind.COLLISION_STATIC, tick, "building"))
         self._static_contact = building

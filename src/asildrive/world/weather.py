@@ -63,12 +63,18 @@ class Weather:
     fog_distance: float = 0.0  # m, where the fog starts
     wetness: float = 0.0  # [0, 100] (in CARLA: the camera's wet look only)
     name: str = CUSTOM_NAME
+    _hash: int = dataclasses.field(default=0, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for field, (low, high) in FIELD_RANGES.items():
             value = getattr(self, field)
             if not (isinstance(value, (int, float)) and low <= value <= high):
                 raise ValueError(f"weather {self.name!r}: {field}={value!r} not in [{low}, {high}]")
+        fields = tuple(getattr(self, f) for f in (*NUMERIC_FIELDS, "name"))
+        object.__setattr__(self, "_hash", hash(fields))
+
+    def __hash__(self) -> int:  # the effect functions are cached per weather, called every tick
+        return self._hash
 
     @property
     def is_night(self) -> bool:
@@ -307,12 +313,19 @@ def detection_probability(
     ``base * 1/(1 + (d / (half_range * camera_range))**n) * (1 - rain - fog - night penalties)``;
     non-increasing in distance, precipitation, near fog and darkness.
     """
-    d50 = cfg.detection_half_range * camera_range_m(w, cfg)
+    d50, clear = _detection_terms(w, cfg)
     falloff = 1.0 / (1.0 + (max(distance_m, 0.0) / d50) ** cfg.detection_exponent)
+    return _clamp01(base * falloff * clear)
+
+
+@functools.lru_cache(maxsize=256)
+def _detection_terms(w: Weather, cfg: WeatherEffectsConfig) -> tuple[float, float]:
+    """(half-probability distance, 1 - weather penalties) of :func:`detection_probability`."""
+    d50 = cfg.detection_half_range * camera_range_m(w, cfg)
     penalty = cfg.detection_rain_penalty * w.precipitation / 100.0
     penalty += cfg.detection_fog_penalty * _near_fog(w, cfg.camera_max_m)
     penalty += cfg.detection_night_penalty * (1.0 - daylight(w, cfg))
-    return _clamp01(base * falloff * (1.0 - penalty))
+    return d50, 1.0 - penalty
 
 
 @functools.lru_cache(maxsize=256)  # called every tick with the same few weathers

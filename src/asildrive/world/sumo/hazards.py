@@ -197,7 +197,7 @@ class RedLight(Hazard):
         ex = world.route.exit
         if ex is None or not ex.tls_id or getattr(self, "_forced", False):
             return
-        s = float(world.route.path.s[world._s_index])
+        s = world.route.path.s_list[world._s_index]
         if world.route.distance_to_junction(s) <= self.params["trigger_m"]:
             self._force_red(ex.tls_id, ex.link_index)
 
@@ -248,7 +248,7 @@ class PedestrianCrossing(Hazard):
         world = self.world
         if self.crossing is None:
             return
-        s = float(world.route.path.s[world._s_index])
+        s = world.route.path.s_list[world._s_index]
         if self.walk_s is None and world.route.distance_to_junction(s) <= self.params["trigger_m"]:
             self.walk_s = 0.0
         if self.walk_s is not None:

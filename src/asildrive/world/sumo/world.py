@@ -34,7 +34,6 @@ from asildrive.messages import (
     Turn,
 )
 from asildrive.world import oracles
-from asildrive.world.actors import columns
 from asildrive.world.base import ActorState, EgoState, Event, Observation, SignalState, WorldError
 from asildrive.world.ego import EgoVehicle
 from asildrive.world.geometry import Point, point_along, point_from_end, wrap_angle
@@ -123,6 +122,7 @@ class SumoWorld:
         self._respawns = 0
         self._sight: dict[tuple[str, str], np.ndarray] = {}  # per episode: parked cars differ
         self._s_index = 0
+        self._projection: tuple = (None, None, None)
         return self._observe(())
 
     def respawn(self, scenario: Scenario, seed: int) -> Observation:
@@ -160,6 +160,7 @@ class SumoWorld:
         self._oracle = oracles.Oracle(self.network)
         self._ego_lost = False
         self._s_index = 0
+        self._projection: tuple = (None, None, None)
         return self._observe(())
 
     def _free_start(self) -> str:
@@ -253,7 +254,7 @@ class SumoWorld:
             for tl in ls.trafficlight.getIDList()
             for index, (x, y) in _stop_lines(ls, tl)
         ]
-        self._stop_xy = np.array([(x, y) for _, _, x, y in self._stop_lines]).reshape(-1, 2)
+        self._signals: dict[tuple[str, int, str], SignalState] = {}
         self._crossings_cache: tuple[object, tuple[float, ...]] = (None, ())
 
     # --- one tick --------------------------------------------------------------------------
@@ -277,12 +278,12 @@ class SumoWorld:
 
     def _sync_ego(self) -> None:
         ls = self.ls
-        if not self._ego_in_sumo():
+        if self._ego_lost:  # checked after the last SUMO step; nothing has changed since
             return
-        s_index, _ = self.route.path.project(*self.ego.center, hint=self._s_index)
+        s_index, _ = self._project(hint=self._s_index)
         self._s_index = s_index
-        if self.route.update(float(self.route.path.s[s_index])):
-            self._s_index, _ = self.route.path.project(*self.ego.center, hint=0, window=10_000)
+        if self.route.update(self.route.path.s_list[s_index]):
+            self._s_index, _ = self._project(hint=0, window=10_000)
             self.route.changed = True
         if self.route.changed:
             try:
@@ -298,6 +299,17 @@ class SumoWorld:
         except ls.TraCIException:
             pass  # far off its route: our model keeps the truth, the oracles end the episode
 
+    def _project(self, hint: int, window: int = 60) -> tuple[int, float]:
+        """The ego's centre on its path: (index, lateral offset). The world asks twice a tick
+        for the same pose (to update the route, then to observe); the second answer is reused."""
+        path, centre = self.route.path, self.ego.center
+        last_path, last_centre, last = self._projection
+        if last_path is path and last_centre == centre:
+            return last
+        result = path.project(*centre, hint=hint, window=window)
+        self._projection = (path, centre, result)
+        return result
+
     def _ego_in_sumo(self) -> bool:
         """Whether SUMO still has the ego (it drops a vehicle that it cannot place any more,
         e.g. far off the road); our model keeps driving and the oracles judge it."""
@@ -309,9 +321,9 @@ class SumoWorld:
 
     def _observe(self, events: tuple[Event, ...]) -> Observation:
         path = self.route.path
-        i, offset = path.project(*self.ego.center, hint=self._s_index)
+        i, offset = self._project(hint=self._s_index)
         self._s_index = i
-        s = float(path.s[i])
+        s = path.s_list[i]
         actors = self._actors()
         w = self.weather.at(self.time_s)
         lane = self._lane_geometry(i, offset, s)
@@ -397,9 +409,9 @@ class SumoWorld:
 
     def _lane_geometry(self, i: int, offset: float, s: float) -> LaneGeometry:
         path = self.route.path
-        heading_error = wrap_angle(self.ego.yaw - float(path.heading[i]))
+        heading_error = wrap_angle(self.ego.yaw - path.heading_list[i])
         j = int(min(i + self.config.curvature_lookahead_m, len(path.s) - 1))
-        curvature = float(path.curvature[i : j + 1].mean())
+        curvature = path.mean_curvature(i, j)
         piece = self.route.piece_at(s)
         width = self.network.lane_width(piece.lane_id) if piece.edge_id else 3.5
         return LaneGeometry(
@@ -445,7 +457,7 @@ class SumoWorld:
         for crossing in self.network.crossings_at(self.network.junction_of(self.route.current)):
             i, lateral = path.project(*_midpoint(crossing.shape), hint=0, window=10_000)
             if abs(lateral) < 4.0:
-                found.append(float(path.s[i]))
+                found.append(path.s_list[i])
         self._crossings_cache = (path, tuple(found))
         return self._crossings_cache[1]
 
@@ -463,22 +475,28 @@ class SumoWorld:
         )
 
     def _lights(self) -> tuple[SignalState, ...]:
-        """Signals within the sensing radius, for the replay."""
+        """Signals within the sensing radius, for the replay (one SignalState per signal and
+        state, reused while it holds)."""
         if not self._stop_lines:
             return ()
         tc = self.ls.constants
         cx, cy = self.ego.center
-        d2 = (self._stop_xy[:, 0] - cx) ** 2 + (self._stop_xy[:, 1] - cy) ** 2
+        r2 = self.config.sensing_radius_m**2
         states: dict[str, str] = {}
         out = []
-        for k in np.nonzero(d2 <= self.config.sensing_radius_m**2)[0]:
-            tl, index, x, y = self._stop_lines[k]
+        for tl, index, x, y in self._stop_lines:
+            if (x - cx) ** 2 + (y - cy) ** 2 > r2:
+                continue
             if tl not in states:
                 states[tl] = self.ls.trafficlight.getSubscriptionResults(tl).get(
                     tc.TL_RED_YELLOW_GREEN_STATE, ""
                 )
             if index < len(states[tl]):
-                out.append(SignalState(f"{tl}:{index}", x, y, states[tl][index].lower()))
+                key = (tl, index, states[tl][index])
+                signal = self._signals.get(key)
+                if signal is None:
+                    signal = self._signals[key] = SignalState(f"{tl}:{index}", x, y, key[2].lower())
+                out.append(signal)
         return tuple(out)
 
     def _cross_traffic_observable(self, junction: IntersectionInfo) -> bool:
@@ -532,25 +550,26 @@ class SumoWorld:
     def _occluded(self, actors: tuple[ActorState, ...]) -> frozenset[str]:
         """Actors in the camera's field of view whose centre is out of sight: behind a building
         or a standing vehicle (actors outside the field of view are not judged)."""
-        if not actors:
-            return frozenset()
-        cols = columns(actors)
-        eye = self.ego.front
-        dx, dy = cols.x - eye[0], cols.y - eye[1]
-        d = np.hypot(dx, dy)
+        eye = ex, ey = self.ego.front
         c, s = math.cos(self.ego.yaw), math.sin(self.ego.yaw)
         limit = math.cos(math.radians(self.config.camera_fov_half_deg))
-        judged = np.flatnonzero((d > 1e-6) & (c * dx + s * dy >= limit * d))
-        if not len(judged):
+        judged = []
+        for a in actors:
+            dx, dy = a.x - ex, a.y - ey
+            d = math.hypot(dx, dy)
+            if d > 1e-6 and c * dx + s * dy >= limit * d:
+                judged.append(a)
+        if not judged:
             return frozenset()
-        targets = np.column_stack((cols.x[judged], cols.y[judged]))
-        seen = self.network.buildings.visible(eye, targets)
-        blockers = np.flatnonzero(cols.standing_vehicle)
-        if len(blockers):
-            centres = np.column_stack((cols.x[blockers], cols.y[blockers]))
-            same = judged[:, None] == blockers[None, :]
-            seen &= ~oracles.shadowed_by(eye, targets, centres, cols.width[blockers] / 2.0, same)
-        return frozenset(actors[i].id for i in judged[~seen])
+        clear = self.network.buildings.visible(eye, np.array([(a.x, a.y) for a in judged]))
+        blockers = [
+            a for a in actors if a.kind is ObjectClass.VEHICLE and (a.parked or a.speed_mps < 0.5)
+        ]
+        return frozenset(
+            a.id
+            for a, ok in zip(judged, clear.tolist(), strict=True)
+            if not ok or oracles.body_hides(eye, a.x, a.y, a.id, blockers)
+        )
 
     def _faults(self) -> tuple:
         return tuple(f.fault for f in self.scenario.faults if f.active(self.time_s))
