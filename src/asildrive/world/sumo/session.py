@@ -38,8 +38,10 @@ def sumo_args(net: Path, seed: int, additional: Path | None = None) -> list[str]
         "warn",
         "--time-to-teleport",
         "-1",
+        # SUMO's own collision checks only warn (the oracles judge collisions on the ego's true
+        # pose); inside junctions they cost a quarter of its step (callgrind), so lanes only
         "--collision.check-junctions",
-        "true",
+        "false",
         "--no-step-log",
         "true",
         "--no-warnings",
