@@ -23,6 +23,8 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from asildrive.frozen import frozen
+
 
 @enum.unique
 class Asil(enum.Enum):
@@ -195,7 +197,7 @@ class Turn(enum.Enum):
 
 
 def _frozen(cls: type) -> type:
-    return dataclasses.dataclass(frozen=True, slots=True)(cls)
+    return frozen(cls)
 
 
 @_frozen

@@ -23,6 +23,7 @@ import dataclasses
 import math
 from typing import Any
 
+from asildrive.frozen import frozen
 from asildrive.knowledge.engine import RuleEngine, RuleEvaluation
 from asildrive.messages import (
     AgentName,
@@ -80,7 +81,7 @@ class SafetyConfig:
     perception_confidence_loss: float = 0.3  # confidence *= 1 - loss * L_perception
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class SafetyAssessment:
     """Everything the Safety agent computed this tick (the orchestrator reads it)."""
 

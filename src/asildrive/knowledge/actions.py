@@ -16,6 +16,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from asildrive.agents.following import time_gap_speed_kmh
+from asildrive.frozen import frozen
 from asildrive.knowledge.fields import FIELDS, NUMBER
 from asildrive.messages import DrivingMode
 
@@ -24,7 +25,7 @@ UNKNOWN_GAP_FACTOR = 0.5  # time-gap action with an unknown gap: half the limit
 STOP_BELOW_KMH = 1.0  # a graded stop whose profile speed falls below this is a stop
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class Effect:
     target_speed_kmh: float
     stop: bool = False

@@ -17,6 +17,7 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
+from asildrive.frozen import frozen
 from asildrive.knowledge.actions import Effect, compile_action
 from asildrive.knowledge.expr import compile_rule_base
 from asildrive.knowledge.fields import BOOL, FIELDS, NUMBER, scene_facts
@@ -24,7 +25,7 @@ from asildrive.knowledge.rules import Rule, Severity, load_rules
 from asildrive.messages import DrivingMode, PerceptionState
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class Triggered:
     """One rule that fired this tick."""
 
@@ -39,7 +40,7 @@ class Triggered:
         return (e.emergency, e.stop, self.severity.rank, -e.target_speed_kmh, -self.rule_id)
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class RuleEvaluation:
     triggered: tuple[Triggered, ...]
     governing: Triggered | None

@@ -24,6 +24,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from asildrive.agents.safety import SafetyAssessment
+from asildrive.frozen import frozen
 from asildrive.messages import (
     AgentName,
     AgentWeight,
@@ -68,7 +69,7 @@ class ArbiterConfig:
     vru_clearance_m: float = 2.0  # [m] a pedestrian/cyclist this close to the front: hold
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class Emergency:
     reason: str
     mode: DrivingMode  # EMERGENCY = full brake, otherwise a controlled stop
@@ -216,7 +217,7 @@ def fusion_weights(
     return [AgentWeight(*w, share=w[-1] / total if total > 0 else 0.0) for w in raw]
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class Fused:
     target_speed_kmh: float
     steering_offset_m: float

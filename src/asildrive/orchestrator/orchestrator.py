@@ -13,6 +13,7 @@ import dataclasses
 import math
 import time
 from collections.abc import Callable
+from typing import Any
 
 from asildrive.agents.behavior import BehaviorAgent
 from asildrive.agents.planning import PlanningAgent
@@ -117,7 +118,8 @@ class Orchestrator:
         recs: tuple[Recommendation, ...],
         emergencies: list[Emergency],
         status: str,
-    ) -> Decision:
+    ) -> dict[str, Any]:
+        """The Decision's fields (it is built once, in :meth:`_timed`)."""
         fused = fuse(recs, self.config.arbiter)
         veto = find_veto(recs, self.config.arbiter)
         base = self._base(state, safety, recs, fused, status)
@@ -128,7 +130,7 @@ class Orchestrator:
             return _stopped(base, DrivingMode.MINIMAL_RISK, "watchdog")
         if veto is not None:
             vetoing = next(r for r in recs if r.agent is veto.agent)
-            return dataclasses.replace(_stopped(base, vetoing.mode, "veto"), veto=veto)
+            return _stopped(base, vetoing.mode, "veto", veto=veto)
         return base
 
     def _base(
@@ -138,7 +140,7 @@ class Orchestrator:
         recs: tuple[Recommendation, ...],
         fused: Fused,
         status: str,
-    ) -> Decision:
+    ) -> dict[str, Any]:
         safety_rec, situation_rec, planning_rec, _ = recs
         envelope = (
             safety.rules.speed_envelope_kmh if safety_rec.stop else safety_rec.target_speed_kmh
@@ -148,7 +150,7 @@ class Orchestrator:
             target = min(target, self.config.watchdog_speed_factor * state.road.speed_limit_kmh)
         self.tick_count += 1
         governing = safety.rules.governing
-        return Decision(
+        return dict(
             tick=self.tick_count,
             timestamp_s=state.timestamp_s,
             target_speed_kmh=max(target, 0.0),
@@ -167,13 +169,13 @@ class Orchestrator:
             watchdog=status,
         )
 
-    def _timed(self, decision: Decision, start: float, problems: tuple[str, ...]) -> Decision:
+    def _timed(self, fields: dict[str, Any], start: float, problems: tuple[str, ...]) -> Decision:
         latency = self.clock() - start
         overrun = latency > self.config.deadline_s
         self.overruns_total += overrun
         self._overrun_pending = overrun
-        return dataclasses.replace(
-            decision,
+        return Decision(
+            **fields,
             input_problems=problems,
             latency_ms=latency * 1e3,
             deadline_overrun=overrun,
@@ -188,7 +190,5 @@ def _safe_state(safety: SafetyAssessment, status: str) -> SafeState:
     return max(safety.safe_state, floor, key=lambda s: s.rank)
 
 
-def _stopped(base: Decision, mode: DrivingMode, by: str, **extra: object) -> Decision:
-    return dataclasses.replace(
-        base, target_speed_kmh=0.0, stop=True, mode=mode, decided_by=by, **extra
-    )
+def _stopped(base: dict[str, Any], mode: DrivingMode, by: str, **extra: Any) -> dict[str, Any]:
+    return {**base, "target_speed_kmh": 0.0, "stop": True, "mode": mode, "decided_by": by, **extra}

@@ -34,6 +34,7 @@ from typing import NamedTuple
 
 from asildrive.messages import (
     DetectedObject,
+    LaneGeometry,
     LaneRelation,
     ObjectClass,
     PerceptionState,
@@ -100,9 +101,14 @@ class PrivilegedPerception:
         lidar_ok = not any(f in faults for f in LIDAR_FAULTS)
         front = self._free_space(obs, lidar_ok or camera_ok, 1.0 if lidar_ok else 3.0)
         limitation = self._limitation(obs)
-        lane = dataclasses.replace(
-            obs.lane,
-            confidence=obs.lane.confidence * (1.0 if camera_ok else 0.5) * (1.0 - 0.5 * limitation),
+        true_lane = obs.lane
+        lane = LaneGeometry(
+            true_lane.center_offset_m,
+            true_lane.curvature_1pm,
+            true_lane.heading_error_rad,
+            true_lane.lane_width_m,
+            true_lane.is_curve,
+            true_lane.confidence * (1.0 if camera_ok else 0.5) * (1.0 - 0.5 * limitation),
         )
         light = (
             obs.traffic_light

@@ -14,6 +14,7 @@ import math
 from collections.abc import Mapping
 from typing import Protocol
 
+from asildrive.frozen import frozen
 from asildrive.messages import (
     ControlCommand,
     Decision,
@@ -46,7 +47,7 @@ class EventKind(enum.Enum):
     CROSSWALK_YIELD = "crosswalk_yield"
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class Event:
     kind: EventKind
     tick: int
@@ -54,7 +55,7 @@ class Event:
     other: str = ""  # id of the other actor, if any
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class ActorState:
     """A road user or parked vehicle as the world knows it (not as perceived)."""
 
@@ -70,7 +71,7 @@ class ActorState:
     parked: bool = False
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class EgoState:
     x: float
     y: float
@@ -89,7 +90,7 @@ class EgoState:
         return self.x + half * math.cos(self.yaw), self.y + half * math.sin(self.yaw)
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class SignalState:
     """One signal the replay can draw: its stop-line position and state."""
 
@@ -99,7 +100,7 @@ class SignalState:
     state: str  # "r", "y", "g" as SUMO's link states, lower-cased
 
 
-@dataclasses.dataclass(frozen=True, slots=True)
+@frozen
 class Observation:
     """Ground truth of one tick, everything perception and the oracles need."""
 
