@@ -295,3 +295,39 @@ def test_empty_obstacles_see_everything() -> None:
     np.testing.assert_array_equal(empty.occupied(targets), [False, False, False])
     assert not empty.blocks((0.0, 0.0), (100.0, 100.0))
     assert empty.visible((0.0, 0.0), np.zeros((0, 2))).shape == (0,)
+
+
+def _every_sample_clear(block: Obstacles, eye: tuple[float, float], targets: list) -> list[bool]:
+    """The reference: test every sample of every sight line (the march may skip some)."""
+    from asildrive.world.geometry import GRID_M, SIGHT_STEP_M
+
+    ox, oy = block.origin
+    h, w = block.grid.shape
+    sx, sy = (eye[0] - ox) / GRID_M, (eye[1] - oy) / GRID_M
+    deltas = [((x - ox) / GRID_M - sx, (y - oy) / GRID_M - sy) for x, y in targets]
+    steps = int(math.sqrt(max(dx * dx + dy * dy for dx, dy in deltas)) * GRID_M / SIGHT_STEP_M) + 2
+    out = []
+    for dx, dy in deltas:
+        cells = [
+            (int(sx + dx * f), int(sy + dy * f)) for f in np.linspace(0.0, 1.0, steps).tolist()
+        ]
+        out.append(not any(0 <= ix < w and 0 <= iy < h and block.grid[iy, ix] for ix, iy in cells))
+    return out
+
+
+def test_sight_march_agrees_with_testing_every_sample() -> None:
+    rng = np.random.default_rng(5)
+    seen = []
+    for _ in range(20):
+        boxes = []
+        for _ in range(6):
+            x, y = rng.uniform(0, 80, 2)
+            bw, bh = rng.uniform(1, 15, 2)
+            boxes.append([(x, y), (x + bw, y), (x + bw, y + bh), (x, y + bh)])
+        block = Obstacles.of(boxes)
+        eye = tuple(rng.uniform(-5, 95, 2))
+        targets = [tuple(p) for p in rng.uniform(-5, 95, (15, 2))]
+        clear = block.sight_clear(eye, targets)
+        assert clear == _every_sample_clear(block, eye, targets)
+        seen += clear
+    assert 0.2 < sum(seen) / len(seen) < 0.9  # both blocked and clear lines were drawn

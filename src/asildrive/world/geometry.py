@@ -168,6 +168,7 @@ def point_in_polygon(x: float, y: float, poly: Sequence[Point]) -> bool:
 
 GRID_M = 0.5  # [m] resolution of the occlusion raster
 SIGHT_STEP_M = 2.0  # [m] sample spacing along a sight line (buildings are >= 10 m deep)
+CLEARANCE_CAP = 40  # [cells] the clearance raster counts up to this (20 m)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -206,16 +207,60 @@ class Obstacles:
 
     def visible(self, eye: Point, targets: np.ndarray) -> np.ndarray:
         """Bool per target (N, 2): True when no building lies on the sight line."""
-        n = len(targets)
-        if not self.polygons or n == 0:
-            return np.ones(n, dtype=bool)
+        points = [(float(x), float(y)) for x, y in np.asarray(targets, dtype=float).reshape(-1, 2)]
+        return np.array(self.sight_clear(eye, points), dtype=bool)
+
+    def sight_clear(self, eye: Point, targets: Sequence[Point]) -> list[bool]:
+        """Per target: no building cell on the sight line from ``eye``.
+
+        The line is sampled at ``steps`` evenly spaced points (every ``SIGHT_STEP_M`` or closer
+        over the longest line of the call). Samples whose cell lies farther from every building
+        than the march to them are skipped, using the raster's Chebyshev clearance, so open
+        street costs a few lookups; the answer is the same as testing every sample."""
+        if not self.polygons or not targets:
+            return [True] * len(targets)
+        ox, oy = self.origin
+        sx, sy = (eye[0] - ox) / GRID_M, (eye[1] - oy) / GRID_M  # in cells
+        deltas = [((x - ox) / GRID_M - sx, (y - oy) / GRID_M - sy) for x, y in targets]
+        longest = max(dx * dx + dy * dy for dx, dy in deltas)
+        steps = int(math.sqrt(longest) * GRID_M / SIGHT_STEP_M) + 2
+        fractions = _fraction_list(steps)
+        return [self._clear(sx, sy, dx, dy, fractions) for dx, dy in deltas]
+
+    def _clear(self, sx: float, sy: float, dx: float, dy: float, fractions: list[float]) -> bool:
         h, w = self.grid.shape
-        start = (np.asarray(eye, dtype=float) - self.origin) / GRID_M  # in cells
-        d = (targets - self.origin) / GRID_M - start
-        steps = int(math.sqrt(float((d * d).sum(axis=1).max())) * GRID_M / SIGHT_STEP_M) + 2
-        cells = (start + d[:, None, :] * _fractions(steps)[None, :, None]).astype(np.intp)
-        np.clip(cells, 0, (w - 1, h - 1), out=cells)
-        return ~self._flat[cells[:, :, 1] * w + cells[:, :, 0]].any(axis=1)  # border cells empty
+        clearance = self._clearance
+        spacing = math.hypot(dx, dy) / (len(fractions) - 1)  # cells between samples
+        k, steps = 0, len(fractions)
+        while k < steps:
+            f = fractions[k]
+            ix, iy = int(sx + dx * f), int(sy + dy * f)
+            if 0 <= ix < w and 0 <= iy < h:
+                c = clearance[iy * w + ix]
+                if c == 0:
+                    return False
+                # a sample L cells on lands within floor(L) + 1 cells per axis: clear if < c
+                k += max(1, int((c - 1.5) / spacing) + 1) if spacing > 0.0 else steps
+            else:
+                k += 1  # outside the raster (its border is empty): clear
+        return True
+
+    @functools.cached_property
+    def _clearance(self) -> list[int]:
+        """Per cell (row-major), the Chebyshev distance in cells to the nearest building cell,
+        capped at ``CLEARANCE_CAP`` (0 inside a building)."""
+        reached = self.grid.copy()
+        distance = np.where(reached, 0, CLEARANCE_CAP).astype(np.int32)
+        for r in range(1, CLEARANCE_CAP):
+            grown = reached.copy()
+            grown[1:, :] |= reached[:-1, :]
+            grown[:-1, :] |= reached[1:, :]
+            wide = grown.copy()
+            wide[:, 1:] |= grown[:, :-1]
+            wide[:, :-1] |= grown[:, 1:]
+            distance[wide & ~reached] = r
+            reached = wide
+        return distance.ravel().tolist()
 
     def occupied(self, points: np.ndarray) -> np.ndarray:
         """Bool per point (N, 2): inside a building."""
@@ -247,8 +292,8 @@ class Obstacles:
 
 
 @functools.cache
-def _fractions(steps: int) -> np.ndarray:
-    return np.linspace(0.0, 1.0, steps)
+def _fraction_list(steps: int) -> list[float]:
+    return np.linspace(0.0, 1.0, steps).tolist()
 
 
 def _inside(gx: np.ndarray, gy: np.ndarray, poly: np.ndarray) -> np.ndarray:

@@ -561,13 +561,13 @@ class SumoWorld:
                 judged.append(a)
         if not judged:
             return frozenset()
-        clear = self.network.buildings.visible(eye, np.array([(a.x, a.y) for a in judged]))
+        clear = self.network.buildings.sight_clear(eye, [(a.x, a.y) for a in judged])
         blockers = [
             a for a in actors if a.kind is ObjectClass.VEHICLE and (a.parked or a.speed_mps < 0.5)
         ]
         return frozenset(
             a.id
-            for a, ok in zip(judged, clear.tolist(), strict=True)
+            for a, ok in zip(judged, clear, strict=True)
             if not ok or oracles.body_hides(eye, a.x, a.y, a.id, blockers)
         )
 
