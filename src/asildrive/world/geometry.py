@@ -67,9 +67,19 @@ class Path:
     def project(self, x: float, y: float, hint: int = 0, window: int = 60) -> tuple[int, float]:
         """Index of the nearest point near ``hint`` and the signed lateral offset (> 0 left)."""
         lo, hi = max(hint - window, 0), min(hint + window, len(self.s))
-        d = self.xy[lo:hi] - (x, y)
-        i = lo + int(np.argmin(np.einsum("ij,ij->i", d, d)))
-        px, py = self.points[i]
+        pts = self.points
+        if hi - lo > 256:  # a whole-path search (a new route): vectorised
+            d = self.xy[lo:hi] - (x, y)
+            i = lo + int(np.argmin(np.einsum("ij,ij->i", d, d)))
+        else:  # the tracking window, every tick: in the tick loop a plain scan is faster
+            i, best = lo, math.inf
+            for k in range(lo, hi):
+                px, py = pts[k]
+                dx, dy = px - x, py - y
+                d2 = dx * dx + dy * dy
+                if d2 < best:
+                    i, best = k, d2
+        px, py = pts[i]
         h = self.heading_list[i]
         return i, -math.sin(h) * (x - px) + math.cos(h) * (y - py)
 
