@@ -32,6 +32,8 @@ import math
 import random
 from typing import NamedTuple
 
+import numpy as np
+
 from asildrive.messages import (
     DetectedObject,
     LaneGeometry,
@@ -78,12 +80,35 @@ class PrivilegedConfig:
     camera_fov_half_deg: float = 100.0  # objects beyond this bearing are not reported
 
 
+class GaussianStream:
+    """Seeded normal draws, taken from blocks of numpy's generator: ``g(mu, sigma)``.
+
+    Drawn a block at a time because the per-object noise needs some forty draws a tick, and one
+    numpy call per 4,096 draws costs far less than forty calls of ``random.gauss``."""
+
+    BLOCK = 4096
+
+    def __init__(self, seed: int) -> None:
+        self._generator = np.random.default_rng([seed, 0x6E6F697365])  # "noise"
+        self._block: list[float] = []
+        self._next = 0
+
+    def __call__(self, mu: float, sigma: float) -> float:
+        if self._next == len(self._block):
+            self._block = self._generator.standard_normal(self.BLOCK).tolist()
+            self._next = 0
+        z = self._block[self._next]
+        self._next += 1
+        return mu + sigma * z
+
+
 class PrivilegedPerception:
     """Seeded: the same observation sequence and seed give the same states."""
 
     def __init__(self, seed: int, config: PrivilegedConfig | None = None) -> None:
         self.config = config or PrivilegedConfig()
-        self.rng = random.Random(f"perception-{seed}")
+        self.rng = random.Random(f"perception-{seed}")  # detection draws
+        self.gauss = GaussianStream(seed)  # measurement noise
         self._frozen: tuple[DetectedObject, ...] = ()
         self._tracks: dict[str, int] = {}  # actor id -> tick it was (re)acquired
         self.seen_ids: tuple[str, ...] = ()  # ground-truth ids behind the last detections
@@ -163,7 +188,7 @@ class PrivilegedPerception:
         gain: float,
         obs: Observation,
     ) -> DetectedObject:
-        c, g = self.config, self.rng.gauss
+        c, g = self.config, self.gauss
         distance, bearing, closing = rel.distance, rel.bearing, rel.closing
         sigma = (c.distance_noise_frac * distance + c.distance_noise_floor_m) * gain
         lane = obs.relations.get(actor.id, LaneRelation.UNKNOWN)
@@ -189,7 +214,7 @@ class PrivilegedPerception:
         front, left, right = sector_distances(obs, self.config, reach)
         sigma = 0.03 * noise
         return tuple(
-            clamp(v + self.rng.gauss(0.0, sigma), 0.0, reach) if v < reach else reach
+            clamp(v + self.gauss(0.0, sigma), 0.0, reach) if v < reach else reach
             for v in (front, left, right)
         )  # type: ignore[return-value]
 
