@@ -1,4 +1,5 @@
-"""``@frozen``: an immutable, slotted dataclass whose ``__init__`` is cheap.
+"""``@frozen``: an immutable, slotted dataclass whose ``__init__`` is cheap; ``Label``: an Enum
+that hashes by identity.
 
 The messages and world records of every tick are frozen dataclasses. The ``__init__`` that
 ``dataclasses`` writes for a frozen class sets each field through ``object.__setattr__`` (a
@@ -12,6 +13,7 @@ signature that writes each slot through its descriptor, about 0.7 us. Classes wi
 from __future__ import annotations
 
 import dataclasses
+import enum
 from typing import Any, TypeVar
 
 T = TypeVar("T")
@@ -51,3 +53,11 @@ def _init_for(cls: type, fields: tuple[dataclasses.Field, ...]) -> Any:
     init.__qualname__ = f"{cls.__qualname__}.__init__"
     init.__module__ = cls.__module__
     return init
+
+
+class Label(enum.Enum):
+    """An Enum whose members hash by identity. Members are singletons and compare by identity,
+    so this is the same equality; ``Enum.__hash__`` is a Python-level call on every dict or set
+    lookup (ranks, weights per agent, per object kind: some fifty a tick)."""
+
+    __hash__ = object.__hash__

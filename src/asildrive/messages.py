@@ -23,11 +23,11 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from asildrive.frozen import frozen
+from asildrive.frozen import Label, frozen
 
 
 @enum.unique
-class Asil(enum.Enum):
+class Asil(Label):
     """The paper's priority levels (named after ISO 26262 ASILs; no certification is implied)."""
 
     A = "A"
@@ -42,7 +42,7 @@ class Asil(enum.Enum):
 
 
 @enum.unique
-class AgentName(enum.Enum):
+class AgentName(Label):
     SAFETY = "safety"
     SITUATION = "situation"
     PLANNING = "planning"
@@ -50,7 +50,7 @@ class AgentName(enum.Enum):
 
 
 @enum.unique
-class SafeState(enum.Enum):
+class SafeState(Label):
     """Safety agent states (paper, section 3.2): thresholds on the holistic risk."""
 
     NORMAL = "normal"
@@ -64,7 +64,7 @@ class SafeState(enum.Enum):
 
 
 @enum.unique
-class DrivingMode(enum.Enum):
+class DrivingMode(Label):
     NORMAL = "normal"
     COMFORT = "comfort"
     CAUTIOUS = "cautious"
@@ -86,7 +86,7 @@ _RANKS: dict[enum.Enum, int] = {
 
 
 @enum.unique
-class OddStatus(enum.Enum):
+class OddStatus(Label):
     """Situation agent classes by number of ODD violations: 0, 1, 2, 3 or more."""
 
     NORMAL = "normal"
@@ -96,7 +96,7 @@ class OddStatus(enum.Enum):
 
 
 @enum.unique
-class Outcome(enum.Enum):
+class Outcome(Label):
     """How an episode ended (thresholds live with the world backend)."""
 
     COLLISION = "collision"
@@ -108,7 +108,7 @@ class Outcome(enum.Enum):
 
 
 @enum.unique
-class ObjectClass(enum.Enum):
+class ObjectClass(Label):
     VEHICLE = "vehicle"
     PEDESTRIAN = "pedestrian"
     CYCLIST = "cyclist"
@@ -117,7 +117,7 @@ class ObjectClass(enum.Enum):
 
 
 @enum.unique
-class LaneRelation(enum.Enum):
+class LaneRelation(Label):
     """Where a detected object is relative to the ego's lane."""
 
     EGO_LANE = "ego_lane"
@@ -130,7 +130,7 @@ class LaneRelation(enum.Enum):
 
 
 @enum.unique
-class TrafficLightState(enum.Enum):
+class TrafficLightState(Label):
     NONE = "none"
     RED = "red"
     YELLOW = "yellow"
@@ -139,7 +139,7 @@ class TrafficLightState(enum.Enum):
 
 
 @enum.unique
-class JunctionControl(enum.Enum):
+class JunctionControl(Label):
     NONE = "none"
     TRAFFIC_LIGHT = "traffic_light"
     STOP = "stop"
@@ -148,7 +148,7 @@ class JunctionControl(enum.Enum):
 
 
 @enum.unique
-class WeatherTrend(enum.Enum):
+class WeatherTrend(Label):
     """Direction of the weather: WORSENING is e.g. precipitation rising (a storm rolling in)."""
 
     STABLE = "stable"
@@ -157,7 +157,7 @@ class WeatherTrend(enum.Enum):
 
 
 @enum.unique
-class RoadType(enum.Enum):
+class RoadType(Label):
     URBAN = "urban"
     RESIDENTIAL = "residential"
     RURAL = "rural"
@@ -166,7 +166,7 @@ class RoadType(enum.Enum):
 
 
 @enum.unique
-class ScenarioCategory(enum.Enum):
+class ScenarioCategory(Label):
     NOMINAL = "nominal"
     INTERSECTION = "intersection"
     ADVERSE_WEATHER = "adverse_weather"
@@ -177,7 +177,7 @@ class ScenarioCategory(enum.Enum):
 
 
 @enum.unique
-class SensorFault(enum.Enum):
+class SensorFault(Label):
     CAMERA_DROPOUT = "camera_dropout"
     LIDAR_DROPOUT = "lidar_dropout"
     CAMERA_FROZEN = "camera_frozen"
@@ -187,7 +187,7 @@ class SensorFault(enum.Enum):
 
 
 @enum.unique
-class Turn(enum.Enum):
+class Turn(Label):
     """The manoeuvre at the next junction."""
 
     STRAIGHT = "straight"

@@ -30,6 +30,7 @@ from collections.abc import Callable, Sequence
 
 from asildrive.agents.base import speed_limit_kmh
 from asildrive.agents.following import time_gap_speed_kmh
+from asildrive.frozen import Label
 from asildrive.messages import (
     AgentName,
     Asil,
@@ -47,7 +48,7 @@ TurnPolicy = Callable[[PerceptionState, tuple[JunctionExit, ...]], Turn]
 
 
 @enum.unique
-class JunctionPhase(enum.Enum):
+class JunctionPhase(Label):
     CRUISE = "cruise"
     APPROACHING = "approaching"
     IN_JUNCTION = "in_junction"

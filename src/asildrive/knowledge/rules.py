@@ -31,13 +31,14 @@ from typing import Any
 
 import yaml
 
+from asildrive.frozen import Label
 from asildrive.knowledge.actions import Action, parse_action
 from asildrive.knowledge.expr import ConditionError, Node, parse_condition
 from asildrive.knowledge.fields import BOOL, ENUM, FIELDS, NUMBER, valid_choices
 
 
 @enum.unique
-class Category(enum.Enum):
+class Category(Label):
     TRAFFIC_SIGNALS = "traffic_signals"
     PEDESTRIANS = "pedestrians"
     CYCLISTS = "cyclists"
@@ -50,7 +51,7 @@ class Category(enum.Enum):
 
 
 @enum.unique
-class Severity(enum.Enum):
+class Severity(Label):
     LOW = "low"
     MEDIUM = "medium"
     HIGH = "high"

@@ -14,7 +14,7 @@ import math
 from collections.abc import Mapping
 from typing import Protocol
 
-from asildrive.frozen import frozen
+from asildrive.frozen import Label, frozen
 from asildrive.messages import (
     ControlCommand,
     Decision,
@@ -35,7 +35,7 @@ class WorldError(ValueError):
 
 
 @enum.unique
-class EventKind(enum.Enum):
+class EventKind(Label):
     COLLISION_VEHICLE = "collision_vehicle"
     COLLISION_PEDESTRIAN = "collision_pedestrian"
     COLLISION_CYCLIST = "collision_cyclist"

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import operator
 import random
 from pathlib import Path
 from typing import Any
@@ -404,7 +405,7 @@ class SumoWorld:
         r2 = self.config.sensing_radius_m**2
         actors += [p for p in self.traffic.parked if (p.x - cx) ** 2 + (p.y - cy) ** 2 <= r2]
         actors += self.hazard.extra_actors()
-        actors.sort(key=lambda a: a.id)
+        actors.sort(key=_actor_id)
         return tuple(actors)
 
     def _lane_geometry(self, i: int, offset: float, s: float) -> LaneGeometry:
@@ -595,6 +596,9 @@ def _relation(
     if lane in crossing or lane.startswith(junction_prefix):
         return LaneRelation.CROSSING
     return LaneRelation.UNKNOWN
+
+
+_actor_id = operator.attrgetter("id")
 
 
 def _actor(aid: str, values: dict, tc: Any) -> ActorState:
