@@ -35,7 +35,8 @@ from asildrive.world.base import Event, EventKind, Observation, Simulator
 from asildrive.world.scenario import Scenario
 
 TRACE_SCHEMA = 1
-_OPTS = orjson.OPT_SERIALIZE_NUMPY
+
+_LINE = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE
 
 
 @dataclasses.dataclass
@@ -45,13 +46,15 @@ class EpisodeResult:
 
 
 class TraceWriter:
+    """``trace.jsonl``, one line per tick, through a 256 KiB buffer (a system call every ~60
+    ticks rather than every other one); :meth:`close` flushes it."""
+
     def __init__(self, path: Path) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
-        self._file = path.open("wb")
+        self._file = path.open("wb", buffering=1 << 18)
 
     def write(self, record: dict[str, Any]) -> None:
-        self._file.write(orjson.dumps(record, option=_OPTS))
-        self._file.write(b"\n")
+        self._file.write(orjson.dumps(record, option=_LINE))
 
     def close(self) -> None:
         self._file.close()

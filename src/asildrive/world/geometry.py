@@ -240,8 +240,10 @@ class Obstacles:
     def _clear(self, sx: float, sy: float, dx: float, dy: float, fractions: list[float]) -> bool:
         h, w = self.grid.shape
         clearance = self._clearance
-        spacing = math.hypot(dx, dy) / (len(fractions) - 1)  # cells between samples
-        k, steps = 0, len(fractions)
+        steps = len(fractions)
+        spacing = math.hypot(dx, dy) / (steps - 1)  # cells between samples
+        per_cell = 1.0 / spacing if spacing > 0.0 else 0.0
+        k = 0
         while k < steps:
             f = fractions[k]
             ix, iy = int(sx + dx * f), int(sy + dy * f)
@@ -250,7 +252,8 @@ class Obstacles:
                 if c == 0:
                     return False
                 # a sample L cells on lands within floor(L) + 1 cells per axis: clear if < c
-                k += max(1, int((c - 1.5) / spacing) + 1) if spacing > 0.0 else steps
+                jump = int((c - 1.5) * per_cell) + 1 if per_cell else steps
+                k += jump if jump > 1 else 1
             else:
                 k += 1  # outside the raster (its border is empty): clear
         return True
