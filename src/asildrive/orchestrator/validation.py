@@ -2,8 +2,8 @@
 
 A bad value is replaced by the last valid state's value (or the default state's), so the agents'
 arithmetic always runs on finite numbers; the problems are reported to the watchdog and the
-trace. Objects with a bad number are dropped. The check is a flat list of attribute getters,
-cheap enough to run every tick.
+trace. Objects with a bad number are dropped. The check is a flat list of attribute getters;
+the all-clear case runs as one function generated from that list, every tick.
 """
 
 from __future__ import annotations
@@ -67,8 +67,44 @@ def _bad_object(obj: DetectedObject) -> str | None:
     return None
 
 
+def _compile_in_range() -> Callable[[PerceptionState], bool]:
+    """One generated function: every number of the state, its objects and its exits in range
+    (the common case, checked once a tick without building the report). Paths and bounds come
+    from the tables above only."""
+    bounds: dict[str, float] = {}
+
+    def bound(value: float) -> str:
+        name = f"_b{len(bounds)}"
+        bounds[name] = value
+        return name
+
+    state_terms = [f"{bound(lo)} <= s.{path} <= {bound(hi)}" for path, lo, hi in RANGES]
+    object_terms = [f"{bound(lo)} <= o.{name} <= {bound(hi)}" for name, lo, hi in OBJECT_RANGES]
+    source = (
+        "def in_range(s):\n"
+        f"    if not ({' and '.join(state_terms)}):\n        return False\n"
+        "    for o in s.objects:\n"
+        f"        if not ({' and '.join(object_terms)}):\n            return False\n"
+        "    for e in s.intersection.exits:\n"
+        f"        if not ({bound(0.0)} <= e.free_length_m <= {bound(1e7)}):\n"
+        "            return False\n"
+        "    return True\n"
+    )
+    namespace: dict = {"__builtins__": {}, **bounds}
+    exec(compile(source, "<validation>", "exec"), namespace)  # tables only, no input text
+    return namespace["in_range"]
+
+
+_in_range = _compile_in_range()
+
+
 def problems_of(state: PerceptionState) -> list[str]:
     """Every out-of-range or non-finite number of ``state``, as ``path=value`` strings."""
+    try:
+        if _in_range(state):
+            return []
+    except TypeError:
+        pass  # a value that does not compare (None, a string): the report below names it
     problems = [
         f"{path}={get(state)!r}" for path, get, lo, hi in _CHECKS if _bad(get(state), lo, hi)
     ]

@@ -293,15 +293,15 @@ def _relative(obs: Observation) -> list[_Relative]:
         rel_yaw = a.yaw - e.yaw
         ac, as_ = abs(math.cos(rel_yaw)), abs(math.sin(rel_yaw))
         out.append(
-            _Relative(
-                distance=max(rng - a.length_m / 2.0, 0.0),
-                centre_range=rng,
-                bearing=bearing,
-                closing=closing,
-                occluded=a.id in hidden,
-                x_near=c * dx + s * dy - (ac * a.length_m + as_ * a.width_m) / 2,
-                y=-s * dx + c * dy,
-                half_width=(as_ * a.length_m + ac * a.width_m) / 2,
+            _Relative(  # positional: distance, centre_range, bearing, closing, occluded, ...
+                max(rng - a.length_m / 2.0, 0.0),
+                rng,
+                bearing,
+                closing,
+                a.id in hidden,
+                c * dx + s * dy - (ac * a.length_m + as_ * a.width_m) / 2,
+                -s * dx + c * dy,
+                (as_ * a.length_m + ac * a.width_m) / 2,
             )
         )
     _relative_cache[0], _relative_cache[1] = obs, out

@@ -256,6 +256,7 @@ class SumoWorld:
             for index, (x, y) in _stop_lines(ls, tl)
         ]
         self._signals: dict[tuple[str, int, str], SignalState] = {}
+        self._signal_groups = _group_stop_lines(self._stop_lines)
         self._crossings_cache: tuple[object, tuple[float, ...]] = (None, ())
 
     # --- one tick --------------------------------------------------------------------------
@@ -482,22 +483,27 @@ class SumoWorld:
             return ()
         tc = self.ls.constants
         cx, cy = self.ego.center
-        r2 = self.config.sensing_radius_m**2
-        states: dict[str, str] = {}
+        radius = self.config.sensing_radius_m
+        r2 = radius**2
         out = []
-        for tl, index, x, y in self._stop_lines:
-            if (x - cx) ** 2 + (y - cy) ** 2 > r2:
-                continue
-            if tl not in states:
-                states[tl] = self.ls.trafficlight.getSubscriptionResults(tl).get(
-                    tc.TL_RED_YELLOW_GREEN_STATE, ""
-                )
-            if index < len(states[tl]):
-                key = (tl, index, states[tl][index])
-                signal = self._signals.get(key)
-                if signal is None:
-                    signal = self._signals[key] = SignalState(f"{tl}:{index}", x, y, key[2].lower())
-                out.append(signal)
+        for tl, (mx, my, spread), lines in self._signal_groups:
+            if math.hypot(mx - cx, my - cy) > radius + spread:
+                continue  # every stop line of this junction is out of range
+            state = ""
+            for index, x, y in lines:
+                if (x - cx) ** 2 + (y - cy) ** 2 > r2:
+                    continue
+                if not state:
+                    state = self.ls.trafficlight.getSubscriptionResults(tl).get(
+                        tc.TL_RED_YELLOW_GREEN_STATE, ""
+                    )
+                if index < len(state):
+                    key = (tl, index, state[index])
+                    signal = self._signals.get(key)
+                    if signal is None:
+                        signal = SignalState(f"{tl}:{index}", x, y, key[2].lower())
+                        self._signals[key] = signal
+                    out.append(signal)
         return tuple(out)
 
     def _cross_traffic_observable(self, junction: IntersectionInfo) -> bool:
@@ -623,6 +629,23 @@ def _stop_lines(ls: Any, tl: str) -> list[tuple[int, Point]]:
             shape = ls.lane.getShape(links[0][0])
             lines.append((index, (float(shape[-1][0]), float(shape[-1][1]))))
     return lines
+
+
+def _group_stop_lines(
+    stop_lines: list[tuple[str, int, float, float]],
+) -> list[tuple[str, tuple[float, float, float], list[tuple[int, float, float]]]]:
+    """Stop lines per signal, in their order, with the group's centre and spread (the farthest
+    line from it), so a whole junction out of range is skipped with one distance."""
+    groups: dict[str, list[tuple[int, float, float]]] = {}
+    for tl, index, x, y in stop_lines:
+        groups.setdefault(tl, []).append((index, x, y))
+    out = []
+    for tl, lines in groups.items():
+        mx = sum(x for _, x, _ in lines) / len(lines)
+        my = sum(y for _, _, y in lines) / len(lines)
+        spread = max(math.hypot(x - mx, y - my) for _, x, y in lines)
+        out.append((tl, (mx, my, spread + 1e-6), lines))
+    return out
 
 
 def _midpoint(shape: tuple[Point, ...]) -> Point:
