@@ -58,3 +58,19 @@ def test_post_init_classes_keep_the_generated_init() -> None:
     with pytest.raises(ValueError):
         Checked(-1.0)
     assert Checked(1.0).x == 1.0
+
+
+def test_labels_keep_enum_behaviour() -> None:
+    import orjson
+
+    from asildrive.frozen import Label
+
+    class Light(Label):
+        RED = "red"
+        GREEN = "green"
+
+    assert Light("red") is Light.RED and Light["GREEN"] is Light.GREEN
+    assert Light.RED.value == "red" and Light.RED.name == "RED"
+    assert {Light.RED: 1}[Light.RED] == 1 and Light.RED != "red"
+    assert orjson.dumps([Light.RED, Light.GREEN]) == b'["red","green"]'
+    assert list(Light) == [Light.RED, Light.GREEN]

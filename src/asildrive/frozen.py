@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import operator
 from typing import Any, TypeVar
 
 T = TypeVar("T")
@@ -56,8 +57,12 @@ def _init_for(cls: type, fields: tuple[dataclasses.Field, ...]) -> Any:
 
 
 class Label(enum.Enum):
-    """An Enum whose members hash by identity. Members are singletons and compare by identity,
-    so this is the same equality; ``Enum.__hash__`` is a Python-level call on every dict or set
-    lookup (ranks, weights per agent, per object kind: some fifty a tick)."""
+    """An Enum whose members hash by identity and read ``value`` / ``name`` without a Python
+    call. Members are singletons compared by identity, so identity hashing keeps the same
+    equality. In Python 3.11 ``Enum.__hash__`` and the ``value`` property are Python-level calls,
+    made on every dict or set lookup keyed by a member and for every member orjson writes (over
+    a hundred a tick in the trace)."""
 
     __hash__ = object.__hash__
+    value = property(operator.attrgetter("_value_"))  # type: ignore[assignment]
+    name = property(operator.attrgetter("_name_"))  # type: ignore[assignment]

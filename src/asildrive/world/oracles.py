@@ -94,15 +94,11 @@ def body_hides(
     dx, dy = x - ex, y - ey
     dd = dx * dx + dy * dy + 1e-9
     for b in blockers:
-        if b.id == target_id:
-            continue
         cx, cy = b.x - ex, b.y - ey
-        t = min(max((dx * cx + dy * cy) / dd, 0.0), 1.0)  # the blocker projected on the line
-        if (
-            0.05 < t < 0.95
-            and cx * cx + cy * cy < dd
-            and math.hypot(t * dx - cx, t * dy - cy) < b.width_m / 2.0
-        ):
+        if cx * cx + cy * cy >= dd or b.id == target_id:
+            continue  # not nearer than the target, or the target itself
+        t = (dx * cx + dy * cy) / dd  # the blocker projected on the line
+        if 0.05 < t < 0.95 and math.hypot(t * dx - cx, t * dy - cy) < b.width_m / 2.0:
             return True
     return False
 
