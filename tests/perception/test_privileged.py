@@ -307,6 +307,17 @@ def test_vehicles_beside_and_behind_are_not_in_front() -> None:
     assert state.front_right_distance_m == pytest.approx(math.hypot(20.0, 3.5), abs=0.3)
 
 
+def test_a_body_across_the_front_corner_reads_as_zero_free_space() -> None:
+    """A car turning across the ego's front-left corner, its centre behind the bumper line but
+    its body over the corridor there (random seed 1035), is at distance 0; a car alongside in
+    the next lane is not in front at all."""
+    across = ActorState("across", ObjectClass.VEHICLE, 2.0, 2.2, -2.55, 1.0, 4.5, 1.8)
+    alongside = ActorState("alongside", ObjectClass.VEHICLE, 2.0, 3.5, 0.0, 5.0, 4.5, 1.8)
+    assert PrivilegedPerception(0).perceive(_obs((across,))).front_distance_m < 0.1
+    state = PrivilegedPerception(0).perceive(_obs((alongside,)))
+    assert state.front_distance_m == lidar_range_m(CLEAR)
+
+
 def test_an_occluded_moving_vehicle_is_not_in_free_space_but_a_parked_one_is() -> None:
     moving = PrivilegedPerception(0).perceive(
         _obs((_car_at_gap(20.0),), occluded=frozenset({"lead"}))

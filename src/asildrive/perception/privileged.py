@@ -16,7 +16,8 @@ Model (numbers in :class:`PrivilegedConfig`):
 - Free space ahead (front / front-left / front-right) is LiDAR-like: the nearest actor body in
   each sector of the ego frame (the sectors bent along the lane's curvature ahead), parked cars
   always and moving actors when in line of sight, within the LiDAR range of the weather;
-  nothing there reads as that range.
+  nothing there reads as that range. A body that reaches past the front-bumper line over the
+  front corridor (a car turning across the ego's front corner) reads as front distance 0.
 - Faults: camera dropout or a frozen camera removes object detections, reads the light as
   unknown and halves lane confidence; LiDAR dropout leaves free space to the camera (3x noise);
   delayed data ages the timestamp by ``delay_s``. Each active fault adds to the perception
@@ -242,7 +243,11 @@ def sector_distances(
     corridor, width = c.corridor_half_width_m, c.side_sector_width_m + 1.3
     for actor, rel in zip(obs.actors, _relative(obs), strict=True):
         x, half_w = rel.x_near, rel.half_width
-        if x <= 0.0 or (rel.occluded and not actor.parked):
+        if rel.x_far <= 0.0 or (rel.occluded and not actor.parked):
+            continue
+        if x <= 0.0:  # the body reaches past the front-bumper line, beside the front corner
+            if abs(rel.y) <= corridor + half_w:
+                front = 0.0  # it overlaps the ego's corridor there: contact is imminent
             continue
         y = rel.y - bend * x * x
         if abs(y) <= corridor + half_w:
@@ -264,6 +269,7 @@ class _Relative(NamedTuple):
     closing: float  # [m/s], > 0 approaching
     occluded: bool  # not in line of sight
     x_near: float  # the actor's nearest x ahead of the front bumper, in the ego frame
+    x_far: float  # its farthest x ahead of the front bumper
     y: float  # its lateral position in the ego frame, > 0 left
     half_width: float  # its half extent across the ego's heading
 
@@ -292,14 +298,16 @@ def _relative(obs: Observation) -> list[_Relative]:
             closing = -(dx * rvx + dy * rvy) / rng
         rel_yaw = a.yaw - e.yaw
         ac, as_ = abs(math.cos(rel_yaw)), abs(math.sin(rel_yaw))
+        along, half_length = c * dx + s * dy, (ac * a.length_m + as_ * a.width_m) / 2
         out.append(
-            _Relative(  # positional: distance, centre_range, bearing, closing, occluded, ...
+            _Relative(  # positional, in field order
                 max(rng - a.length_m / 2.0, 0.0),
                 rng,
                 bearing,
                 closing,
                 a.id in hidden,
-                c * dx + s * dy - (ac * a.length_m + as_ * a.width_m) / 2,
+                along - half_length,
+                along + half_length,
                 -s * dx + c * dy,
                 (as_ * a.length_m + ac * a.width_m) / 2,
             )
