@@ -212,6 +212,8 @@ class DetectedObject:
     lane: LaneRelation = LaneRelation.UNKNOWN
     on_crosswalk: bool = False
     speed_mps: float = 0.0  # the object's own speed over ground
+    heading_deg: float | None = None  # its direction of travel relative to the ego's, > 0
+    # left; None when unknown (standing, or no track yet)
 
 
 @_frozen

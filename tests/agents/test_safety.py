@@ -13,6 +13,7 @@ from asildrive.agents.safety import (
     emergency_brake_distance_m,
     friction,
     holistic_risk,
+    path_conflict_s,
     safe_state,
     ttc_tier,
 )
@@ -189,3 +190,55 @@ def test_a_jump_in_front_distance_is_a_new_object_not_a_closing_rate() -> None:
     a = agent.assess(PerceptionState(timestamp_s=0.05, ego_speed_kmh=18.0, front_distance_m=30))
     assert a.ttc_source == "ego_speed"  # 1,400 m/s "closing" would be an absurd estimate
     assert a.ttc_s == pytest.approx(6.0)  # 30 m at 5 m/s
+
+
+# --- path conflicts ---------------------------------------------------------------------------
+
+
+def _mover(
+    distance: float,
+    bearing: float,
+    heading: float | None,
+    speed: float,
+    kind: ObjectClass = ObjectClass.VEHICLE,
+    lane: LaneRelation = LaneRelation.UNKNOWN,
+) -> DetectedObject:
+    return DetectedObject(
+        kind, 0.9, distance, 0.0, bearing, lane, speed_mps=speed, heading_deg=heading
+    )
+
+
+def _conflict(*objects: DetectedObject, ego_kmh: float = 18.0) -> float:
+    return path_conflict_s(PerceptionState(ego_speed_kmh=ego_kmh, objects=objects), CFG)
+
+
+def test_a_car_crossing_ahead_from_the_left_is_a_path_conflict() -> None:
+    # centre 12 m ahead, 8 m to the left, driving right across the ego's path at 4 m/s
+    car = _mover(math.hypot(12.0, 8.0) - 2.3, math.degrees(math.atan2(8.0, 12.0)), -90.0, 4.0)
+    t = _conflict(car)
+    assert 0.5 < t < 3.0
+    assert _conflict(car, ego_kmh=0.0) == math.inf  # standing still, the car passes in front
+
+
+def test_the_car_turning_across_the_front_corner_is_an_emergency() -> None:
+    """Random seed 1035, 0.8 s before the contact: centre 4.95 m ahead, 4.5 m left, heading
+    -139 deg at 1.2 m/s, the ego at 15 km/h."""
+    car = _mover(math.hypot(4.95, 4.5) - 2.3, math.degrees(math.atan2(4.5, 4.95)), -139.0, 1.2)
+    assert _conflict(car, ego_kmh=15.0) < CFG.ttc_emergency_s
+
+
+def test_traffic_that_does_not_cross_the_ego_box_is_no_conflict() -> None:
+    oncoming = _mover(20.0, math.degrees(math.atan2(3.5, 22.0)), 180.0, 8.0)
+    walker = _mover(6.0, math.degrees(math.atan2(-4.0, 6.0)), 0.0, 1.4, ObjectClass.PEDESTRIAN)
+    unknown = _mover(5.0, 30.0, None, 4.0)  # no direction of travel: left to the TTC ahead
+    lead = _mover(8.0, 0.0, 0.0, 2.0, lane=LaneRelation.EGO_LANE)  # the front TTC's job
+    far = _mover(40.0, 10.0, -90.0, 8.0)
+    assert _conflict(oncoming, walker, unknown, lead, far) == math.inf
+
+
+def test_a_path_conflict_sets_the_ttc_when_it_is_sooner() -> None:
+    car = _mover(math.hypot(4.95, 4.5) - 2.3, math.degrees(math.atan2(4.5, 4.95)), -139.0, 1.2)
+    state = PerceptionState(ego_speed_kmh=15.0, objects=(car,))
+    a = SafetyAgent(engine=NO_RULES).assess(state)
+    assert a.ttc_source == "path_conflict" and a.ttc_tier == "emergency"
+    assert a.safe_state is SafeState.SAFE_STOP

@@ -18,12 +18,15 @@ from asildrive.messages import (
 )
 from asildrive.orchestrator.validation import (
     OBJECT_RANGES,
+    OPTIONAL_OBJECT_RANGES,
     RANGES,
     _replace_path,
     problems_of,
 )
 
-CAR = DetectedObject(ObjectClass.VEHICLE, 0.9, 12.0, 1.0, 3.0, LaneRelation.EGO_LANE)
+CAR = DetectedObject(
+    ObjectClass.VEHICLE, 0.9, 12.0, 1.0, 3.0, LaneRelation.EGO_LANE, heading_deg=-90.0
+)
 GOOD = PerceptionState(
     objects=(CAR,),
     intersection=IntersectionInfo(exits=(JunctionExit(Turn.LEFT, 40.0),)),
@@ -52,6 +55,18 @@ def test_every_object_number_out_of_range_is_reported(name: str, lo: float, hi: 
         bad = dataclasses.replace(CAR, **{name: value})
         state = dataclasses.replace(GOOD, objects=(CAR, bad))
         assert [p.split("=")[0] for p in problems_of(state)] == [f"objects[1].{name}"], value
+
+
+@pytest.mark.parametrize(("name", "lo", "hi"), OPTIONAL_OBJECT_RANGES)
+def test_optional_object_numbers_may_be_unknown_but_not_bad(
+    name: str, lo: float, hi: float
+) -> None:
+    unknown = dataclasses.replace(CAR, **{name: None})
+    assert problems_of(dataclasses.replace(GOOD, objects=(unknown,))) == []
+    for value in [math.nan, math.inf, lo - 1.0, hi + 1.0, "1"]:  # None means unknown
+        bad = dataclasses.replace(CAR, **{name: value})
+        state = dataclasses.replace(GOOD, objects=(bad,))
+        assert [p.split("=")[0] for p in problems_of(state)] == [f"objects[0].{name}"], value
 
 
 def test_a_bad_exit_length_is_reported() -> None:

@@ -5,7 +5,9 @@ Paper, section 3.2. Formulas as pure functions (tested with the paper's numbers)
 - TTC = front distance / closing speed, the closing speed being the relative velocity of the
   object detected ahead in the ego lane, else the rate of consecutive front-distance
   measurements (unless it jumps faster than 30 m/s: a new object entered the sector), else the
-  ego speed (static-obstacle estimate). Not closing: TTC = inf.
+  ego speed (static-obstacle estimate). Not closing: TTC = inf. A moving object outside the
+  ego lane whose box would meet the ego's within 5 s (both at constant velocity, typical sizes
+  per class) gives its time to that conflict when it is sooner (``path_conflict``).
 - Tiers: emergency < 1.5 s, warning < 3.0 s, caution < 5.0 s, else low; R_collision 1.0 / 0.7 /
   0.4 / 0.1 (the per-tier risks are a design assumption the paper leaves open).
 - Distance risk: ``R_collision = max(R_collision, 0.9)`` when the front distance is below the
@@ -72,6 +74,12 @@ class SafetyConfig:
     max_rate_dt_s: float = 0.5  # [s] consecutive distances older than this are not differenced
     lead_match_m: float = 2.0  # [m] a lead this close to the front distance is what it measures
     max_closing_mps: float = 30.0  # [m/s] a faster distance rate is a jump to a new object
+    # path conflict: a moving object whose box meets the ego's, both at constant velocity
+    path_horizon_s: float = 5.0  # [s] how far ahead the paths are followed
+    path_range_m: float = 30.0  # [m] objects beyond this are left to the TTC ahead
+    path_margin_m: float = 0.2  # [m] added around the ego's box
+    ego_length_m: float = 4.7  # [m] the ego's box (the perception state does not carry it)
+    ego_width_m: float = 2.1
     # recommendations
     caution_speed_factor: float = 0.8  # of the speed limit
     warning_speed_factor: float = 0.5
@@ -86,7 +94,7 @@ class SafetyAssessment:
     """Everything the Safety agent computed this tick (the orchestrator reads it)."""
 
     ttc_s: float
-    ttc_source: str  # "relative_velocity", "distance_rate", "ego_speed"
+    ttc_source: str  # "relative_velocity", "distance_rate", "ego_speed", "path_conflict"
     closing_speed_mps: float
     ttc_tier: str  # "emergency", "warning", "caution", "low"
     emergency_brake_distance_m: float
@@ -156,6 +164,58 @@ def safe_state(holistic: float, r_collision: float, config: SafetyConfig) -> Saf
     return SafeState.NORMAL
 
 
+# typical (length, width) per class [m]: the perception message has no object size
+TYPICAL_SIZE_M = {
+    ObjectClass.VEHICLE: (4.6, 1.9),
+    ObjectClass.CYCLIST: (1.8, 0.7),
+    ObjectClass.PEDESTRIAN: (0.6, 0.6),
+}
+
+
+def path_conflict_s(state: PerceptionState, config: SafetyConfig) -> float:
+    """Earliest time at which a moving object's box meets the ego's box, both driving straight
+    at constant velocity (inf: none within the horizon). The ego is the rectangle behind its
+    front bumper; objects in the ego lane are left to the TTC ahead. This is what sees a car
+    turning across the ego's front corner, which the front sector reaches only at contact."""
+    c = config
+    v = max(kmh_to_mps(finite_or(state.ego_speed_kmh, 0.0)), 0.0)
+    best = math.inf
+    for obj in state.objects:
+        size = TYPICAL_SIZE_M.get(obj.kind)
+        h = obj.heading_deg
+        if size is None or h is None or obj.lane is LaneRelation.EGO_LANE:
+            continue
+        if not math.isfinite(h):
+            continue
+        if not obj.distance_m <= c.path_range_m:
+            continue
+        length, width = size
+        b, r = math.radians(obj.bearing_deg), obj.distance_m + length / 2.0
+        x, y = r * math.cos(b), r * math.sin(b)  # its centre, from the front bumper
+        if x < -c.ego_length_m / 2.0:
+            continue  # beside or behind the ego's rear half: braking would not help
+        ch, sh = math.cos(math.radians(h)), math.sin(math.radians(h))
+        half_x = (abs(ch) * length + abs(sh) * width) / 2.0  # its extent along the ego's axes
+        half_y = (abs(sh) * length + abs(ch) * width) / 2.0
+        reach_y = c.ego_width_m / 2.0 + half_y + c.path_margin_m
+        lo_y, hi_y = _inside(y, obj.speed_mps * sh, -reach_y, reach_y)
+        lo_x, hi_x = _inside(
+            x, obj.speed_mps * ch - v, -c.ego_length_m - half_x, half_x + c.path_margin_m
+        )
+        start, end = max(lo_y, lo_x, 0.0), min(hi_y, hi_x, c.path_horizon_s)
+        if start <= end:
+            best = min(best, start)
+    return best
+
+
+def _inside(p: float, rate: float, lo: float, hi: float) -> tuple[float, float]:
+    """The times at which ``p + rate t`` lies in [lo, hi] (an empty interval: start > end)."""
+    if abs(rate) < 1e-9:
+        return (-math.inf, math.inf) if lo <= p <= hi else (math.inf, -math.inf)
+    a, b = (lo - p) / rate, (hi - p) / rate
+    return (a, b) if a <= b else (b, a)
+
+
 def _lead_closing_speed(state: PerceptionState, match_m: float) -> float | None:
     """Closing speed of the object ahead in the ego lane that the front distance measures."""
     best_d, closing = math.inf, None
@@ -208,6 +268,9 @@ class SafetyAgent:
         closing, source = self.closing_speed(state)
         front = state.front_distance_m
         ttc = front / closing if closing > c.min_closing_mps else math.inf
+        conflict = path_conflict_s(state, c)
+        if conflict < ttc:
+            ttc, source = conflict, "path_conflict"
         self._previous = (state.timestamp_s, front)
         brake = emergency_brake_distance_m(
             kmh_to_mps(state.ego_speed_kmh), state.environment.wetness, c

@@ -46,6 +46,7 @@ def _object(rng: random.Random) -> DetectedObject:
         lane=rng.choice(list(LaneRelation)),
         on_crosswalk=rng.random() < 0.1,
         speed_mps=rng.uniform(0.0, 12.0),
+        heading_deg=rng.uniform(-180.0, 180.0) if rng.random() < 0.7 else None,
     )
 
 

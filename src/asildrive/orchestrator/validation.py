@@ -47,6 +47,8 @@ OBJECT_RANGES: tuple[tuple[str, float, float], ...] = (
     ("bearing_deg", -180.0, 180.0),
     ("speed_mps", 0.0, 200.0),
 )
+# numbers an object may leave unknown (None); when given they must be in range
+OPTIONAL_OBJECT_RANGES: tuple[tuple[str, float, float], ...] = (("heading_deg", -180.0, 180.0),)
 
 _CHECKS: tuple[tuple[str, Callable, float, float], ...] = tuple(
     (path, attrgetter(path), lo, hi) for path, lo, hi in RANGES
@@ -64,6 +66,10 @@ def _bad_object(obj: DetectedObject) -> str | None:
     for name, lo, hi in OBJECT_RANGES:
         if _bad(getattr(obj, name), lo, hi):
             return name
+    for name, lo, hi in OPTIONAL_OBJECT_RANGES:
+        value = getattr(obj, name)
+        if value is not None and _bad(value, lo, hi):
+            return name
     return None
 
 
@@ -80,6 +86,10 @@ def _compile_in_range() -> Callable[[PerceptionState], bool]:
 
     state_terms = [f"{bound(lo)} <= s.{path} <= {bound(hi)}" for path, lo, hi in RANGES]
     object_terms = [f"{bound(lo)} <= o.{name} <= {bound(hi)}" for name, lo, hi in OBJECT_RANGES]
+    object_terms += [
+        f"(o.{name} is None or {bound(lo)} <= o.{name} <= {bound(hi)})"
+        for name, lo, hi in OPTIONAL_OBJECT_RANGES
+    ]
     source = (
         "def in_range(s):\n"
         f"    if not ({' and '.join(state_terms)}):\n        return False\n"
@@ -90,7 +100,7 @@ def _compile_in_range() -> Callable[[PerceptionState], bool]:
         "            return False\n"
         "    return True\n"
     )
-    namespace: dict = {"__builtins__": {}, **bounds}
+    namespace: dict = {"__builtins__": {}, **bounds}  # "is None" needs no builtins
     exec(compile(source, "<validation>", "exec"), namespace)  # tables only, no input text
     return namespace["in_range"]
 

@@ -12,7 +12,8 @@ Model (numbers in :class:`PrivilegedConfig`):
   tracker behind a detector would hold it.
 - A seen object's range, bearing and closing speed get Gaussian noise whose size grows with
   distance and with the perception limitation of the weather; its confidence is the detection
-  probability, jittered.
+  probability, jittered. A moving object's direction of travel (relative to the ego) is
+  reported with 3 deg noise; a standing one's is unknown (None).
 - Free space ahead (front / front-left / front-right) is LiDAR-like: the nearest actor body in
   each sector of the ego frame (the sectors bent along the lane's curvature ahead), parked cars
   always and moving actors when in line of sight, within the LiDAR range of the weather;
@@ -69,6 +70,8 @@ class PrivilegedConfig:
     noise_limitation_gain: float = 3.0  # sigma *= 1 + gain * L_perception
     bearing_noise_deg: float = 0.5
     speed_noise_mps: float = 0.15
+    heading_noise_deg: float = 3.0  # on the direction of travel of a moving object ...
+    moving_mps: float = 0.3  # ... reported when it moves faster than this (else None)
     confidence_jitter: float = 0.03
     corridor_half_width_m: float = 1.3  # |y| of the front sector (ego half width + margin)
     side_sector_width_m: float = 3.5  # lateral extent of the front-left / front-right sectors
@@ -202,7 +205,18 @@ class PrivilegedPerception:
             lane=lane,
             on_crosswalk=lane is LaneRelation.CROSSING and actor.kind is ObjectClass.PEDESTRIAN,
             speed_mps=max(actor.speed_mps + g(0.0, c.speed_noise_mps), 0.0),
+            heading_deg=self._heading(actor, obs, gain),
         )
+
+    def _heading(self, actor: ActorState, obs: Observation, gain: float) -> float | None:
+        """Direction of travel relative to the ego (noisy), None for a standing actor."""
+        c = self.config
+        if actor.parked or actor.speed_mps < c.moving_mps:
+            return None
+        relative = math.degrees(actor.yaw - obs.ego.yaw) + self.gauss(
+            0.0, c.heading_noise_deg * gain
+        )
+        return (relative + 180.0) % 360.0 - 180.0
 
     # --- free space ------------------------------------------------------------------------
 

@@ -274,6 +274,7 @@ class ObjectFusion:
             lane=relation,
             on_crosswalk=on_crosswalk,
             speed_mps=math.hypot(track.vx, track.vy) if track.age else 0.0,
+            heading_deg=_travel_heading(track, obs.ego.yaw, self.config.crossing_min_mps),
         )
         return FusedObject(obj, det.actor_id, source, x, y)
 
@@ -312,3 +313,12 @@ class ObjectFusion:
 def _lane_centre(lane: LaneGeometry, x: float) -> float:
     """Lateral position (ego frame, > 0 left) of the lane centre line x metres ahead."""
     return -lane.center_offset_m - lane.heading_error_rad * x + 0.5 * lane.curvature_1pm * x * x
+
+
+def _travel_heading(track: _Track, ego_yaw: float, min_speed_mps: float) -> float | None:
+    """The track's direction of travel relative to the ego [deg], None while it is too new or
+    too slow for its velocity to mean a direction."""
+    if not track.age or math.hypot(track.vx, track.vy) < min_speed_mps:
+        return None
+    relative = math.degrees(math.atan2(track.vy, track.vx) - ego_yaw)
+    return (relative + 180.0) % 360.0 - 180.0
