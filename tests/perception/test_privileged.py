@@ -318,6 +318,16 @@ def test_a_body_across_the_front_corner_reads_as_zero_free_space() -> None:
     assert state.front_distance_m == lidar_range_m(CLEAR)
 
 
+def test_a_walker_passing_the_front_corner_reads_as_zero_free_space() -> None:
+    """Random seed 1015: a pedestrian walking past the standing ego's front-right corner, just
+    behind the bumper line and outside the camera's field of view; the ego must not start."""
+    at_corner = ActorState("p", ObjectClass.PEDESTRIAN, 2.0, -1.4, -2.97, 1.2, 0.5, 0.5)
+    further_back = ActorState("q", ObjectClass.PEDESTRIAN, 0.6, -1.4, -2.97, 1.2, 0.5, 0.5)
+    assert PrivilegedPerception(0).perceive(_obs((at_corner,))).front_distance_m < 0.1
+    state = PrivilegedPerception(0).perceive(_obs((further_back,)))
+    assert state.front_distance_m == lidar_range_m(CLEAR)
+
+
 def test_an_occluded_moving_vehicle_is_not_in_free_space_but_a_parked_one_is() -> None:
     moving = PrivilegedPerception(0).perceive(
         _obs((_car_at_gap(20.0),), occluded=frozenset({"lead"}))

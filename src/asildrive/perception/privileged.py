@@ -17,8 +17,9 @@ Model (numbers in :class:`PrivilegedConfig`):
 - Free space ahead (front / front-left / front-right) is LiDAR-like: the nearest actor body in
   each sector of the ego frame (the sectors bent along the lane's curvature ahead), parked cars
   always and moving actors when in line of sight, within the LiDAR range of the weather;
-  nothing there reads as that range. A body that reaches past the front-bumper line over the
-  front corridor (a car turning across the ego's front corner) reads as front distance 0.
+  nothing there reads as that range. A body over the front corridor at the front corner (past
+  the bumper line, or within ``corner_band_m`` behind it: a car turning across the corner, a
+  walker passing beside it) reads as front distance 0.
 - Faults: camera dropout or a frozen camera removes object detections, reads the light as
   unknown and halves lane confidence; LiDAR dropout leaves free space to the camera (3x noise);
   delayed data ages the timestamp by ``delay_s``. Each active fault adds to the perception
@@ -76,6 +77,7 @@ class PrivilegedConfig:
     corridor_half_width_m: float = 1.3  # |y| of the front sector (ego half width + margin)
     side_sector_width_m: float = 3.5  # lateral extent of the front-left / front-right sectors
     side_sector_range_m: float = 30.0
+    corner_band_m: float = 1.0  # a body over the corridor this close behind the bumper line: 0 m
     occlusion_weight: float = 0.3  # L_perception added at 100 % of nearby actors hidden
     fault_limitation: float = 0.35  # L_perception added per active fault
     delay_s: float = 0.2  # delayed-data fault: age of the data
@@ -257,11 +259,11 @@ def sector_distances(
     corridor, width = c.corridor_half_width_m, c.side_sector_width_m + 1.3
     for actor, rel in zip(obs.actors, _relative(obs), strict=True):
         x, half_w = rel.x_near, rel.half_width
-        if rel.x_far <= 0.0 or (rel.occluded and not actor.parked):
+        if rel.x_far <= -c.corner_band_m or (rel.occluded and not actor.parked):
             continue
-        if x <= 0.0:  # the body reaches past the front-bumper line, beside the front corner
+        if x <= 0.0:  # the body is at the front corner: past the bumper line or just behind it
             if abs(rel.y) <= corridor + half_w:
-                front = 0.0  # it overlaps the ego's corridor there: contact is imminent
+                front = 0.0  # over the ego's corridor there: contact is imminent
             continue
         y = rel.y - bend * x * x
         if abs(y) <= corridor + half_w:
