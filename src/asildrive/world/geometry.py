@@ -186,16 +186,13 @@ class Obstacles:
     """Static occluders (building footprints), rasterised once for fast line-of-sight tests.
 
     A sight line is blocked when any sample along it (every ``SIGHT_STEP_M``) falls in a building
-    cell; all targets of a tick are tested in one vectorised call.
+    cell; :meth:`sight_clear` marches the samples, skipping those the clearance raster proves
+    empty.
     """
 
     polygons: tuple[tuple[Point, ...], ...]
     origin: tuple[float, float]
     grid: np.ndarray  # (H, W) bool, True inside a building
-
-    @functools.cached_property
-    def _flat(self) -> np.ndarray:
-        return self.grid.ravel()
 
     @classmethod
     def of(cls, polygons: Sequence[Sequence[Point]]) -> Obstacles:
@@ -277,15 +274,8 @@ class Obstacles:
 
     def occupied(self, points: np.ndarray) -> np.ndarray:
         """Bool per point (N, 2): inside a building."""
-        if not self.polygons or len(points) == 0:
-            return np.zeros(len(points), dtype=bool)
-        ix = ((points[:, 0] - self.origin[0]) / GRID_M).astype(int)
-        iy = ((points[:, 1] - self.origin[1]) / GRID_M).astype(int)
-        h, w = self.grid.shape
-        inside = (ix >= 0) & (ix < w) & (iy >= 0) & (iy < h)
-        out = np.zeros(len(points), dtype=bool)
-        out[inside] = self.grid[iy[inside], ix[inside]]
-        return out
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        return np.array([self.contains(float(x), float(y)) for x, y in pts], dtype=bool)
 
     def contains(self, x: float, y: float) -> bool:
         """Whether the point lies inside a building (one point of :meth:`occupied`)."""
