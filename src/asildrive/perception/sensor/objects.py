@@ -42,6 +42,12 @@ class ObjectFusionConfig:
     crosswalk_half_depth_m: float = 3.0  # a walker this close to a detected crosswalk is on it
     lidar_only_range_m: float = 30.0  # unexplained road-user clusters reported this close
     lidar_only_confidence: float = 0.5
+    heading_min_age: int = 10  # a track's direction of travel is reported from this age ...
+    heading_speed_mps: tuple[tuple[ObjectClass, float, float], ...] = (  # ... within these
+        (ObjectClass.PEDESTRIAN, 0.8, 3.0),  # speeds: slower is centroid jitter (a parked car
+        (ObjectClass.CYCLIST, 1.5, 10.0),  # seen from a moving ego), faster an association
+        (ObjectClass.VEHICLE, 1.5, 20.0),  # jump
+    )
 
 
 @dataclasses.dataclass
@@ -265,6 +271,7 @@ class ObjectFusion:
             and abs(y - _lane_centre(lane, x)) <= 1.5 * lane.lane_width_m
         )
         relation = self._relation(det.kind, x, y, track, lane, obs, on_crosswalk)
+        crossing = relation is LaneRelation.CROSSING
         obj = DetectedObject(
             kind=det.kind,
             confidence=det.confidence,
@@ -274,9 +281,22 @@ class ObjectFusion:
             lane=relation,
             on_crosswalk=on_crosswalk,
             speed_mps=math.hypot(track.vx, track.vy) if track.age else 0.0,
-            heading_deg=_travel_heading(track, obs.ego.yaw, self.config.crossing_min_mps),
+            heading_deg=self._heading(track, obs.ego.yaw) if crossing else None,
         )
         return FusedObject(obj, det.actor_id, source, x, y)
+
+    def _heading(self, track: _Track, ego_yaw: float) -> float | None:
+        """The track's direction of travel relative to the ego [deg]; None while the track is
+        young, or its speed is outside its class's band. Reported for crossing movers only:
+        the tracks' headings are 10-25 deg off for oncoming cars and walkers along the kerb,
+        enough to make the Safety agent's path check see conflicts that are not there."""
+        c = self.config
+        speed = math.hypot(track.vx, track.vy)
+        low, high = next(((lo, hi) for k, lo, hi in c.heading_speed_mps if k is track.kind), (1, 0))
+        if track.age < c.heading_min_age or not low <= speed <= high:
+            return None
+        relative = math.degrees(math.atan2(track.vy, track.vx) - ego_yaw)
+        return (relative + 180.0) % 360.0 - 180.0
 
     def _relation(
         self,
@@ -313,12 +333,3 @@ class ObjectFusion:
 def _lane_centre(lane: LaneGeometry, x: float) -> float:
     """Lateral position (ego frame, > 0 left) of the lane centre line x metres ahead."""
     return -lane.center_offset_m - lane.heading_error_rad * x + 0.5 * lane.curvature_1pm * x * x
-
-
-def _travel_heading(track: _Track, ego_yaw: float, min_speed_mps: float) -> float | None:
-    """The track's direction of travel relative to the ego [deg], None while it is too new or
-    too slow for its velocity to mean a direction."""
-    if not track.age or math.hypot(track.vx, track.vy) < min_speed_mps:
-        return None
-    relative = math.degrees(math.atan2(track.vy, track.vx) - ego_yaw)
-    return (relative + 180.0) % 360.0 - 180.0
