@@ -52,6 +52,7 @@ from asildrive.messages import (
 )
 from asildrive.numeric import clamp
 from asildrive.world.base import ActorState, Observation
+from asildrive.world.geometry import wrap_degrees
 from asildrive.world.weather import (
     camera_range_m,
     detection_probability,
@@ -306,7 +307,7 @@ def _relative(obs: Observation) -> list[_Relative]:
     for a in obs.actors:
         dx, dy = a.x - fx, a.y - fy
         rng = math.hypot(dx, dy)
-        bearing = (math.degrees(math.atan2(dy, dx) - e.yaw) + 180.0) % 360.0 - 180.0
+        bearing = wrap_degrees(math.degrees(math.atan2(dy, dx) - e.yaw))
         closing = 0.0
         if rng > 1e-6:
             rvx = a.speed_mps * math.cos(a.yaw) - evx

@@ -106,6 +106,11 @@ def wrap_angle(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
+def wrap_degrees(angle: float) -> float:
+    """``angle`` [deg] in [-180, 180)."""
+    return (angle + 180.0) % 360.0 - 180.0
+
+
 def point_along(shape: Sequence[Point], along: float) -> tuple[float, float, float]:
     """(x, y, heading) ``along`` metres along a polyline (its end beyond its length)."""
     for (x1, y1), (x2, y2) in itertools.pairwise(shape):

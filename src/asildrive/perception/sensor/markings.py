@@ -338,29 +338,31 @@ def _best_run(hit: np.ndarray, weight: np.ndarray) -> tuple[int, int] | None:
     return best
 
 
-def _hysteresis(core: np.ndarray, loose: np.ndarray) -> np.ndarray:
-    """The runs of ``loose`` rows that hold at least one ``core`` row."""
-    out = np.zeros(len(core), dtype=bool)
-    start = None
-    for i, b in enumerate(np.append(loose | core, False)):
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """(start, stop) of each run of True rows."""
+    runs, start = [], None
+    for i, b in enumerate(np.append(mask, False)):
         if b and start is None:
             start = i
         elif not b and start is not None:
-            out[start:i] = core[start:i].any()
+            runs.append((start, i))
             start = None
+    return runs
+
+
+def _hysteresis(core: np.ndarray, loose: np.ndarray) -> np.ndarray:
+    """The runs of ``loose`` rows that hold at least one ``core`` row."""
+    out = np.zeros(len(core), dtype=bool)
+    for start, stop in _runs(loose | core):
+        out[start:stop] = core[start:stop].any()
     return out
 
 
 def _band_floor(floor: np.ndarray, band: np.ndarray) -> np.ndarray:
     """Per row of each run of ``band`` rows, the run's lowest floor (elsewhere the floor)."""
     out = floor.copy()
-    start = None
-    for i, b in enumerate(np.append(band, False)):
-        if b and start is None:
-            start = i
-        elif not b and start is not None:
-            out[start:i] = floor[start:i].min()
-            start = None
+    for start, stop in _runs(band):
+        out[start:stop] = floor[start:stop].min()
     return out
 
 

@@ -28,6 +28,7 @@ from asildrive.messages import DetectedObject, LaneGeometry, LaneRelation, Objec
 from asildrive.perception.sensor.detector import Detection
 from asildrive.perception.sensor.lidar import LidarCluster
 from asildrive.world.base import Observation
+from asildrive.world.geometry import wrap_degrees
 from asildrive.world.sensors.spec import CameraSpec
 
 
@@ -291,12 +292,12 @@ class ObjectFusion:
         the tracks' headings are 10-25 deg off for oncoming cars and walkers along the kerb,
         enough to make the Safety agent's path check see conflicts that are not there."""
         c = self.config
-        speed = math.hypot(track.vx, track.vy)
-        low, high = next(((lo, hi) for k, lo, hi in c.heading_speed_mps if k is track.kind), (1, 0))
-        if track.age < c.heading_min_age or not low <= speed <= high:
+        band = {kind: (lo, hi) for kind, lo, hi in c.heading_speed_mps}.get(track.kind)
+        if band is None or track.age < c.heading_min_age:
             return None
-        relative = math.degrees(math.atan2(track.vy, track.vx) - ego_yaw)
-        return (relative + 180.0) % 360.0 - 180.0
+        if not band[0] <= math.hypot(track.vx, track.vy) <= band[1]:
+            return None
+        return wrap_degrees(math.degrees(math.atan2(track.vy, track.vx) - ego_yaw))
 
     def _relation(
         self,

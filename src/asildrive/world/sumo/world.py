@@ -489,11 +489,11 @@ class SumoWorld:
         for tl, (mx, my, spread), lines in self._signal_groups:
             if math.hypot(mx - cx, my - cy) > radius + spread:
                 continue  # every stop line of this junction is out of range
-            state = ""
+            state = None  # read once per signal, when one of its lines is in range
             for index, x, y in lines:
                 if (x - cx) ** 2 + (y - cy) ** 2 > r2:
                     continue
-                if not state:
+                if state is None:
                     state = self.ls.trafficlight.getSubscriptionResults(tl).get(
                         tc.TL_RED_YELLOW_GREEN_STATE, ""
                     )
