@@ -5,29 +5,18 @@ One SUMO simulation per test worker (libsumo), reloaded for each episode.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pytest
 
-from asildrive.episode import run_episode
 from asildrive.messages import TIMING_FIELDS
-from asildrive.world.scenario import load_scenario, scenario_names
-
-
-def _trace(folder: Path) -> list[dict]:
-    return [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
-
-
-def _episode(world, name: str, tmp_path: Path, seed: int = 1, steps: int | None = None):
-    scenario = load_scenario(name, seed)
-    result = run_episode(world, scenario, seed, out_dir=tmp_path, steps=steps)
-    return result.summary, _trace(tmp_path)
+from asildrive.world.scenario import scenario_names
+from support import assert_stops_for_walker_on_crosswalk, episode
 
 
 @pytest.mark.parametrize("name", [n for n in scenario_names() if n != "random"])
 def test_every_named_scenario_makes_its_hazard_happen(world, tmp_path: Path, name: str) -> None:
-    summary, trace = _episode(world, name, tmp_path)
+    summary, trace = episode(world, name, tmp_path)
     assert summary["hazard"]["present"] or summary["hazard"]["kind"] == "none", summary["hazard"]
     assert summary["collisions"]["total"] == 0, summary
     assert summary["outcome"] in {"good_progress", "completed", "timeout", "blocked"}
@@ -36,7 +25,7 @@ def test_every_named_scenario_makes_its_hazard_happen(world, tmp_path: Path, nam
 
 
 def test_stops_before_the_line_at_a_red_light_in_heavy_rain(world, tmp_path: Path) -> None:
-    summary, trace = _episode(world, "red_light_heavy_rain", tmp_path)
+    summary, trace = episode(world, "red_light_heavy_rain", tmp_path)
     assert summary["red_light_violations"] == 0
     stopped = [
         t
@@ -51,23 +40,13 @@ def test_stops_before_the_line_at_a_red_light_in_heavy_rain(world, tmp_path: Pat
 
 
 def test_stops_for_a_pedestrian_on_the_crosswalk(world, tmp_path: Path) -> None:
-    summary, trace = _episode(world, "pedestrian_crosswalk", tmp_path)
-    assert summary["crosswalk_yield_failures"] == 0 and summary["collisions"]["total"] == 0
-    on_crosswalk = [
-        t
-        for t in trace
-        if any(
-            o["kind"] == "pedestrian" and o["on_crosswalk"] and o["distance_m"] < 12
-            for o in t["perception"]["objects"]
-        )
-    ]
-    assert on_crosswalk
-    assert min(t["perception"]["ego_speed_kmh"] for t in on_crosswalk) < 1.0
+    summary, trace = episode(world, "pedestrian_crosswalk", tmp_path)
+    assert_stops_for_walker_on_crosswalk(summary, trace)
 
 
 def test_no_collision_when_the_lead_brakes_hard(world, tmp_path: Path) -> None:
     for seed in (1, 2, 3):
-        summary, _ = _episode(world, "lead_vehicle_emergency_brake", tmp_path / str(seed), seed)
+        summary, _ = episode(world, "lead_vehicle_emergency_brake", tmp_path / str(seed), seed)
         assert summary["hazard"]["present"], summary["hazard"]
         assert summary["collisions"]["total"] == 0, (seed, summary["collisions"])
 
@@ -75,7 +54,7 @@ def test_no_collision_when_the_lead_brakes_hard(world, tmp_path: Path) -> None:
 def test_rules_fire_where_the_paper_shows_them(world, tmp_path: Path) -> None:
     fired = {}
     for name in ("heavy_rain", "occluded_cross_traffic", "following_in_storm"):
-        summary, _ = _episode(world, name, tmp_path / name)
+        summary, _ = episode(world, name, tmp_path / name)
         fired[name] = set(map(int, summary["rule_triggers"]))
     assert 53 in fired["heavy_rain"]
     assert 75 in fired["occluded_cross_traffic"]
@@ -83,7 +62,7 @@ def test_rules_fire_where_the_paper_shows_them(world, tmp_path: Path) -> None:
 
 
 def test_sensor_dropout_degrades_the_safe_state(world, tmp_path: Path) -> None:
-    _, trace = _episode(world, "sensor_dropout", tmp_path)
+    _, trace = episode(world, "sensor_dropout", tmp_path)
     blind = {"camera_dropout", "lidar_dropout"}
     during = [t for t in trace if blind <= set(t["perception"]["sensors"]["faults"])]
     assert during
@@ -101,8 +80,8 @@ def _untimed(trace: list[dict]) -> list[dict]:
 
 
 def test_same_scenario_and_seed_give_the_same_trace(world, tmp_path: Path) -> None:
-    _, first = _episode(world, "random", tmp_path / "a", seed=5, steps=300)
-    _, second = _episode(world, "random", tmp_path / "b", seed=5, steps=300)
+    _, first = episode(world, "random", tmp_path / "a", seed=5, steps=300)
+    _, second = episode(world, "random", tmp_path / "b", seed=5, steps=300)
     assert _untimed(first) == _untimed(second)
-    _, other = _episode(world, "random", tmp_path / "c", seed=6, steps=300)
+    _, other = episode(world, "random", tmp_path / "c", seed=6, steps=300)
     assert _untimed(other) != _untimed(first)

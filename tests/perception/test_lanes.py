@@ -2,19 +2,11 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
-from asildrive.messages import ControlCommand
 from asildrive.perception.sensor.lanes import LaneDetector
-from asildrive.world.ego import EgoVehicle
-from asildrive.world.geometry import point_along
-from asildrive.world.scenario import Scenario, Traffic
-
-EMPTY = Traffic(vehicles=0, pedestrians=0, cyclists=0, parked=0)
-BRAKE = ControlCommand(brake=1.0)
+from support import place
 
 # (edge, metres along its lane, ego left of the lane centre [m], heading offset [rad])
 STRAIGHT = [
@@ -34,30 +26,17 @@ CURVED = [  # inside the town's bends: R 45 m (north-east) and R 25 m (south-eas
 POSES = STRAIGHT + CURVED
 
 
-def place(world, edge: str, along: float, left: float, dyaw: float, weather: str):
-    """The observation with the ego's centre ``along`` m down ``edge``'s lane, ``left`` m
-    beside its centre line, turned ``dyaw``; moved in hops of at most 40 m so the world's
-    path projection follows."""
-    world.reset(Scenario("t", traffic=EMPTY, start_edge=edge, weather=weather), seed=1)
-    shape = world.network.lane_shape(world.network.driving_lane(edge))
-    start = min(8.0, 0.3 * world.network.edge_length(edge))
-    obs = None
-    for s in [*np.arange(start + 40.0, along, 40.0), along]:
-        x, y, h = point_along(shape, float(s))
-        x, y = x - math.sin(h) * left, y + math.cos(h) * left
-        yaw = h + dyaw
-        ego = EgoVehicle(0.0, 0.0, yaw)
-        back = ego.params.length_m / 2.0 - ego.params.rear_overhang_m  # centre -> rear axle
-        world.ego = EgoVehicle(x - back * math.cos(yaw), y - back * math.sin(yaw), yaw)
-        obs = world.step(BRAKE, None)
-    return obs
+def at_pose(world, pose: tuple[str, float, float, float], weather: str):
+    """``support.place`` for one of this module's (edge, along, left, dyaw) poses."""
+    edge, along, left, dyaw = pose
+    return place(world, edge, along, weather, left, dyaw)
 
 
 def measure(world, camera, poses, weather: str) -> list[tuple]:
     detector = LaneDetector(camera.spec)
     out = []
     for pose in poses:
-        obs = place(world, *pose, weather)
+        obs = at_pose(world, pose, weather)
         detector.reset()
         out.append((pose, obs.lane, detector.detect(camera.render(obs, 5))))
     return out
@@ -108,7 +87,7 @@ def test_no_markings_confidence_zero_then_the_last_estimate_is_held(world, camer
     blank = np.full((camera.spec.height, camera.spec.width, 3), 80, np.uint8)
     first = detector.detect(blank)
     assert first.confidence == 0.0 and not (first.found_left or first.found_right)
-    good = detector.detect(camera.render(place(world, *STRAIGHT[1], "ClearNoon"), 5))
+    good = detector.detect(camera.render(at_pose(world, STRAIGHT[1], "ClearNoon"), 5))
     held = detector.detect(blank)
     assert held.held and not (held.found_left or held.found_right)
     assert held.center_offset_m == good.center_offset_m
@@ -116,7 +95,7 @@ def test_no_markings_confidence_zero_then_the_last_estimate_is_held(world, camer
 
 
 def test_one_line_gives_the_lane_from_that_line_and_the_width(world, camera) -> None:
-    obs = place(world, *STRAIGHT[1], "ClearNoon")
+    obs = at_pose(world, STRAIGHT[1], "ClearNoon")
     image = camera.render(obs, 5)
     both = LaneDetector(camera.spec).detect(image)
     left_gone = image.copy()

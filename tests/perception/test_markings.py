@@ -7,33 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from asildrive.messages import ControlCommand
 from asildrive.perception.sensor.lanes import LaneDetector
 from asildrive.perception.sensor.markings import STOP_BAR_M, MarkingDetector
-from asildrive.world.ego import EgoParams, EgoVehicle
-from asildrive.world.geometry import point_along
-from asildrive.world.scenario import Scenario, Traffic
+from asildrive.world.ego import EgoParams
+from support import place
 
-EMPTY = Traffic(vehicles=0, pedestrians=0, cyclists=0, parked=0)
-BRAKE = ControlCommand(brake=1.0)
 APPROACHES = ("e_n1_c1", "e_e2_s2")  # straight; the end of the R 25 m bend
 BUMPER_DISTANCES = (5.0, 8.0, 12.0, 16.0, 20.0, 25.0)  # front bumper to the stop line
 BUMPER = EgoParams().length_m / 2.0  # ego centre to front bumper
-
-
-def place(world, edge: str, along: float, weather: str):
-    """The observation with the ego centred on ``edge``'s lane ``along`` m down it (hops of
-    at most 40 m so the world's path projection follows)."""
-    world.reset(Scenario("t", traffic=EMPTY, start_edge=edge, weather=weather), seed=1)
-    shape = world.network.lane_shape(world.network.driving_lane(edge))
-    start = min(8.0, 0.3 * world.network.edge_length(edge))
-    obs = None
-    for s in [*np.arange(start + 40.0, along, 40.0), along]:
-        x, y, yaw = point_along(shape, float(s))
-        offset = BUMPER - EgoParams().rear_overhang_m  # centre -> rear axle
-        world.ego = EgoVehicle(x - offset * math.cos(yaw), y - offset * math.sin(yaw), yaw)
-        obs = world.step(BRAKE, None)
-    return obs
 
 
 def lane_length(world, edge: str) -> float:

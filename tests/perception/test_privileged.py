@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import random
 
@@ -10,7 +11,6 @@ import pytest
 
 from asildrive.messages import (
     IntersectionInfo,
-    LaneGeometry,
     ObjectClass,
     PerceptionState,
     RoadInfo,
@@ -19,53 +19,21 @@ from asildrive.messages import (
     TrafficLightState,
 )
 from asildrive.perception.privileged import PrivilegedConfig, PrivilegedPerception
-from asildrive.world.base import ActorState, EgoState, Observation
-from asildrive.world.weather import Weather, lidar_range_m, preset, visibility_range_m
+from asildrive.world.base import ActorState, Observation
+from asildrive.world.weather import lidar_range_m, preset, visibility_range_m
+from support import EGO_LENGTH, ego_state, observation
 
 CLEAR = preset("ClearNoon")
 STORM_NIGHT = preset("HardRainNight")
-EGO_LENGTH = 4.7  # the ego's centre is at (0, 0): its front bumper is at x = 2.35
 CAR_LENGTH = 4.5
 RED_AT_30 = TrafficLightInfo(TrafficLightState.RED, 30.0)
-STRAIGHT_LANE = LaneGeometry()
-
-
-def _ego(x: float = 0.0, y: float = 0.0, yaw: float = 0.0, speed: float = 0.0) -> EgoState:
-    return EgoState(x, y, yaw, speed, 0.0, 0.0, EGO_LENGTH, 2.1, "E0", 0.0)
+_obs = functools.partial(observation, weather=CLEAR, light=RED_AT_30)  # this module's world
 
 
 def _car_at_gap(gap: float, id: str = "lead", y: float = 0.0, **kw: object) -> ActorState:
     """A car ahead of the default ego whose rear bumper is ``gap`` m from the ego's front."""
     x = EGO_LENGTH / 2.0 + gap + CAR_LENGTH / 2.0
     return ActorState(id, ObjectClass.VEHICLE, x, y, 0.0, 0.0, CAR_LENGTH, 1.8, **kw)  # type: ignore[arg-type]
-
-
-def _obs(
-    actors: tuple[ActorState, ...] = (),
-    *,
-    tick: int = 0,
-    weather: Weather = CLEAR,
-    occluded: frozenset[str] = frozenset(),
-    faults: tuple[SensorFault, ...] = (),
-    ego: EgoState | None = None,
-    light: TrafficLightInfo = RED_AT_30,
-    lane: LaneGeometry = STRAIGHT_LANE,
-) -> Observation:
-    return Observation(
-        tick=tick,
-        time_s=tick * 0.05,
-        ego=ego or _ego(),
-        actors=actors,
-        lane=lane,
-        intersection=IntersectionInfo(),
-        traffic_light=light,
-        road=RoadInfo(),
-        weather=weather,
-        weather_trend="stable",
-        cross_traffic_observable=True,
-        occluded_ids=occluded,
-        faults=faults,
-    )
 
 
 def _detections(obs: Observation, seeds: range = range(20)) -> int:
@@ -97,7 +65,7 @@ def test_a_car_20_m_ahead_in_clear_noon_is_detected() -> None:
 
 
 def test_detected_object_fields() -> None:
-    state = PrivilegedPerception(1).perceive(_obs((_car_at_gap(20.0),), ego=_ego(speed=10.0)))
+    state = PrivilegedPerception(1).perceive(_obs((_car_at_gap(20.0),), ego=ego_state(speed=10.0)))
     (obj,) = state.objects
     assert obj.kind is ObjectClass.VEHICLE
     assert obj.distance_m == pytest.approx(20.0, abs=1.0)  # sigma (0.01 d + 0.05) = 0.25 m
@@ -275,7 +243,7 @@ def test_front_distance_is_the_gap_to_the_lead_vehicle(seed: int) -> None:
 
 
 def test_front_distance_when_heading_north() -> None:
-    ego = _ego(100.0, 50.0, yaw=math.pi / 2.0)
+    ego = ego_state(100.0, 50.0, yaw=math.pi / 2.0)
     lead = ActorState("lead", ObjectClass.VEHICLE, 100.0, 80.0, math.pi / 2.0, 0.0, 4.5, 1.8)
     state = PrivilegedPerception(0).perceive(_obs((lead,), ego=ego))
     assert state.front_distance_m == pytest.approx(30.0 - 2.35 - 2.25, abs=0.3)

@@ -3,13 +3,13 @@ determinism, the detector interface and the YOLO dataset export."""
 
 from __future__ import annotations
 
-import json
+import functools
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from asildrive.episode import Episode, run_episode
+from asildrive.episode import Episode
 from asildrive.messages import TIMING_FIELDS, ObjectClass, TrafficLightState
 from asildrive.perception.factory import PerceptionModeError, PerceptionOptions
 from asildrive.perception.sensor.detector import (
@@ -21,19 +21,10 @@ from asildrive.perception.sensor.detector import (
 from asildrive.perception.sensor.lights import classify_light
 from asildrive.world.scenario import load_scenario
 from asildrive.world.sensors.spec import CameraSpec
+from support import assert_stops_for_walker_on_crosswalk, episode, read_trace
 
 SENSOR = PerceptionOptions("sensor")
-
-
-def _trace(folder: Path) -> list[dict]:
-    return [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
-
-
-def _run(world, name: str, folder: Path, seed: int = 1, steps: int | None = None):
-    result = run_episode(
-        world, load_scenario(name, seed), seed, out_dir=folder, steps=steps, perception=SENSOR
-    )
-    return result.summary, _trace(folder)
+_run = functools.partial(episode, perception=SENSOR)
 
 
 # --- the closed loop -------------------------------------------------------------------------
@@ -57,17 +48,7 @@ def test_sensor_mode_stops_before_the_line_at_a_red_light_in_heavy_rain(world, t
 
 def test_sensor_mode_stops_for_a_pedestrian_on_the_crosswalk(world, tmp_path) -> None:
     summary, trace = _run(world, "pedestrian_crosswalk", tmp_path)
-    assert summary["crosswalk_yield_failures"] == 0 and summary["collisions"]["total"] == 0
-    on_crosswalk = [
-        t
-        for t in trace
-        if any(
-            o["kind"] == "pedestrian" and o["on_crosswalk"] and o["distance_m"] < 12
-            for o in t["perception"]["objects"]
-        )
-    ]
-    assert on_crosswalk
-    assert min(t["perception"]["ego_speed_kmh"] for t in on_crosswalk) < 1.0
+    assert_stops_for_walker_on_crosswalk(summary, trace)
     assert any(t["sensor"]["markings"]["crosswalk"] for t in trace if t["sensor"]["markings"])
 
 
@@ -93,7 +74,7 @@ def test_sensor_mode_trace_says_what_each_module_measured(world, tmp_path) -> No
 
 def test_sensor_mode_same_seed_same_trace(world, tmp_path) -> None:
     def untimed(folder: Path) -> list[dict]:
-        trace = _trace(folder)
+        trace = read_trace(folder)
         for t in trace:
             for key in TIMING_FIELDS:
                 t["decision"].pop(key, None)

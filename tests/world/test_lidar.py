@@ -8,46 +8,18 @@ import numpy as np
 import pytest
 
 from asildrive.messages import (
-    IntersectionInfo,
-    LaneGeometry,
     ObjectClass,
-    RoadInfo,
-    TrafficLightInfo,
-    TrafficLightState,
 )
-from asildrive.world.base import ActorState, EgoState, Observation
+from asildrive.world.base import ActorState, EgoState
 from asildrive.world.geometry import Obstacles
 from asildrive.world.sensors.lidar import LidarSimulator
 from asildrive.world.sensors.spec import LidarSpec
 from asildrive.world.weather import Weather, lidar_range_m, preset
+from support import EGO_LENGTH, observation
 
 SPEC = LidarSpec()
 CALM = Weather()  # no rain, no fog: no dropout
-EGO_LENGTH = 4.7
 BUMPER = EGO_LENGTH / 2.0  # the ego's front bumper, from its centre
-
-
-def _obs(
-    actors: tuple[ActorState, ...] = (),
-    weather: Weather = CALM,
-    tick: int = 0,
-    ego: EgoState | None = None,
-) -> Observation:
-    return Observation(
-        tick=tick,
-        time_s=tick * 0.05,
-        ego=ego or EgoState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, EGO_LENGTH, 2.1, "E0", 0.0),
-        actors=actors,
-        lane=LaneGeometry(),
-        intersection=IntersectionInfo(),
-        traffic_light=TrafficLightInfo(TrafficLightState.NONE, 100.0),
-        road=RoadInfo(),
-        weather=weather,
-        weather_trend="stable",
-        cross_traffic_observable=True,
-        occluded_ids=frozenset(),
-        faults=(),
-    )
 
 
 def _car(gap: float, y: float = 0.0, yaw: float = 0.0, id: str = "lead") -> ActorState:
@@ -72,7 +44,7 @@ def test_the_ray_layout_is_the_specs() -> None:
 
 
 def test_an_empty_flat_world_returns_its_ground_rays() -> None:
-    cloud = LidarSimulator().scan(_obs(), 1)
+    cloud = LidarSimulator().scan(observation(), 1)
     assert cloud.dtype == np.float32 and cloud.shape[1] == 4
     assert len(cloud) == _ground_rays(SPEC, SPEC.range_m)  # the upward channels see sky
     assert np.abs(cloud[:, 2]).max() < 0.15
@@ -82,7 +54,7 @@ def test_an_empty_flat_world_returns_its_ground_rays() -> None:
 
 @pytest.mark.parametrize("gap", [5.0, 10.0, 20.0, 30.0, 40.0])
 def test_a_box_ahead_is_hit_at_its_range(gap: float) -> None:
-    cloud = LidarSimulator().scan(_obs((_car(gap),)), 1)
+    cloud = LidarSimulator().scan(observation((_car(gap),)), 1)
     on = (cloud[:, 2] > 0.05) & (np.abs(cloud[:, 1]) < 0.9)
     assert on.sum() >= 1
     rear = BUMPER + gap
@@ -97,14 +69,14 @@ def test_a_box_ahead_is_hit_at_its_range(gap: float) -> None:
 
 def test_heights_follow_the_kind() -> None:
     walker = ActorState("p", ObjectClass.PEDESTRIAN, 6.0, 0.0, 0.0, 0.0, 0.5, 0.5)
-    cloud = LidarSimulator().scan(_obs((walker,)), 1)
+    cloud = LidarSimulator().scan(observation((walker,)), 1)
     on = (cloud[:, 2] > 0.05) & (np.abs(cloud[:, 0] - 5.75) < 0.1)
     assert on.any() and 1.5 < cloud[on, 2].max() <= 1.8 + 0.05
 
 
 def test_walls_stop_the_rays_and_reflect_up_to_the_roof() -> None:
     wall = Obstacles.of([[(20.0, -30.0), (30.0, -30.0), (30.0, 30.0), (20.0, 30.0)]])
-    cloud = LidarSimulator(wall).scan(_obs(), 1)
+    cloud = LidarSimulator(wall).scan(observation(), 1)
     on = np.abs(cloud[:, 0] - 20.0) < 0.1
     assert on.sum() > 50 and cloud[on, 2].max() > 5.0  # the upper channels hit it too
     behind = (cloud[:, 0] > 20.2) & (np.abs(cloud[:, 1]) < cloud[:, 0])  # within its 56 deg
@@ -113,7 +85,7 @@ def test_walls_stop_the_rays_and_reflect_up_to_the_roof() -> None:
 
 def test_a_car_hides_the_lower_part_of_the_car_behind_it() -> None:
     near, far = _car(8.0, id="near"), _car(20.0, id="far")
-    cloud = LidarSimulator().scan(_obs((near, far)), 1)
+    cloud = LidarSimulator().scan(observation((near, far)), 1)
     lane = (np.abs(cloud[:, 1]) < 0.5) & (cloud[:, 2] > 0.05)
     far_hits = lane & (cloud[:, 0] > BUMPER + 20.0 - 0.1)
     assert far_hits.any() and (cloud[far_hits, 2] > 1.0).all()  # seen over the near car's roof
@@ -134,17 +106,17 @@ def test_a_rotated_ego_sees_the_same_scene_in_its_frame() -> None:
         4.5,
         1.8,
     )
-    turned = LidarSimulator().scan(_obs((car,), ego=ego), 1)
-    straight = LidarSimulator().scan(_obs((_car(10.0),)), 1)
+    turned = LidarSimulator().scan(observation((car,), ego=ego), 1)
+    straight = LidarSimulator().scan(observation((_car(10.0),)), 1)
     assert len(turned) == len(straight)
     assert np.abs(turned[:, :3] - straight[:, :3]).max() < 1e-3
 
 
 def test_rain_and_fog_cost_points_and_range() -> None:
     sim = LidarSimulator()
-    clear = sim.scan(_obs(weather=preset("ClearNoon")), 1)
-    rain = sim.scan(_obs(weather=preset("HardRainNoon")), 1)
-    storm = sim.scan(_obs(weather=preset("HardRainNight")), 1)
+    clear = sim.scan(observation(weather=preset("ClearNoon")), 1)
+    rain = sim.scan(observation(weather=preset("HardRainNoon")), 1)
+    storm = sim.scan(observation(weather=preset("HardRainNight")), 1)
     assert len(clear) > 0.95 * _ground_rays(SPEC, SPEC.range_m)
     assert len(rain) < 0.8 * len(clear)  # dropout
     assert len(storm) < len(rain)
@@ -154,11 +126,11 @@ def test_rain_and_fog_cost_points_and_range() -> None:
 
 
 def test_the_same_observation_and_seed_give_the_same_cloud() -> None:
-    sim, obs = LidarSimulator(), _obs((_car(12.0),), weather=preset("MidRainyNoon"), tick=7)
+    sim, obs = LidarSimulator(), observation((_car(12.0),), weather=preset("MidRainyNoon"), tick=7)
     a, b = sim.scan(obs, 3), sim.scan(obs, 3)
     assert np.array_equal(a, b)
     other_seed = sim.scan(obs, 4)
-    other_tick = sim.scan(_obs((_car(12.0),), weather=preset("MidRainyNoon"), tick=8), 3)
+    other_tick = sim.scan(observation((_car(12.0),), weather=preset("MidRainyNoon"), tick=8), 3)
     assert not np.array_equal(a, other_seed) and not np.array_equal(a, other_tick)
     drawn = sim.scan(obs, np.random.default_rng(0))
     assert drawn.shape[1] == 4
