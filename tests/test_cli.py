@@ -139,6 +139,15 @@ def test_decide_bad_state_file(tmp_path: Path) -> None:
     assert result.exit_code == 2 and "malformed YAML" in result.output
 
 
+@pytest.mark.parametrize("command", [("decide",), ("run", "--out", "o", "--scenario")])
+def test_a_binary_file_is_named_not_a_traceback(command: tuple[str, ...], tmp_path: Path) -> None:
+    path = tmp_path / "garbage.yaml"
+    path.write_bytes(bytes(range(128, 256)) * 2)
+    result = _run(*command, str(path))
+    assert result.exit_code == 2, result.output
+    assert path.name in result.output and "utf-8" in result.output.lower()
+
+
 # --- the world commands (SUMO in-process, one simulation per worker) ---------------------------
 
 
