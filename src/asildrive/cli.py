@@ -18,6 +18,8 @@ import typer
 from rich.console import Console
 from rich.table import Column, Table
 
+from asildrive.defaults import EPISODE_TICKS
+
 app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
@@ -299,7 +301,9 @@ def train(
     ] = "v0",
     episodes: Annotated[int, typer.Option(min=1, help="Training episodes.")] = 1000,
     seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
-    steps: Annotated[int, typer.Option(min=10, max=600, help="Ticks per episode.")] = 600,
+    steps: Annotated[
+        int, typer.Option(min=10, max=EPISODE_TICKS, help="Ticks per episode.")
+    ] = EPISODE_TICKS,
     envs: Annotated[
         int, typer.Option(min=1, max=16, help="Parallel environments (processes).")
     ] = 1,
@@ -349,7 +353,9 @@ def experiment_curve_rewards(
     versions: Annotated[str, typer.Option(help="Comma-separated versions.")] = "v0,v1,v2,v3",
     seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
     jobs: Annotated[int, typer.Option(min=1, max=8, help="Versions trained at once.")] = 2,
-    steps: Annotated[int, typer.Option(min=10, max=600, help="Ticks per episode.")] = 600,
+    steps: Annotated[
+        int, typer.Option(min=10, max=EPISODE_TICKS, help="Ticks per episode.")
+    ] = EPISODE_TICKS,
     plot_only: Annotated[bool, typer.Option("--plot-only", help="Figures from the CSVs.")] = (
         False
     ),
@@ -383,7 +389,9 @@ def experiment_strategies(
     ] = None,
     episodes: Annotated[int, typer.Option(min=1, help="Seeds per strategy.")] = 50,
     seed: Annotated[int, typer.Option(help="First seed.")] = 1000,
-    steps: Annotated[int, typer.Option(min=10, max=600, help="Ticks per episode.")] = 600,
+    steps: Annotated[
+        int, typer.Option(min=10, max=EPISODE_TICKS, help="Ticks per episode.")
+    ] = EPISODE_TICKS,
 ) -> None:
     """Base, Curve, Speed, Hybrid and the stack without rules, on the same seeds by weather."""
     from asildrive.evaluation.strategies import run_strategies
@@ -602,7 +610,9 @@ def refine_loop(
     episodes: Annotated[
         int | None, typer.Option(min=1, help="Episodes per retraining (default: TRAIN_DIR's).")
     ] = None,
-    steps: Annotated[int, typer.Option(min=10, max=600, help="Ticks per episode.")] = 600,
+    steps: Annotated[
+        int, typer.Option(min=10, max=EPISODE_TICKS, help="Ticks per episode.")
+    ] = EPISODE_TICKS,
     reviewer: ReviewerOpt = None,
     versions_dir: VersionsDir = Path("reward_versions"),
     timeout: TimeoutOpt = 120.0,

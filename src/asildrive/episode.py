@@ -27,6 +27,7 @@ from typing import Any
 import orjson
 
 from asildrive.bench.decision import percentile
+from asildrive.defaults import TICK_S
 from asildrive.messages import ControlCommand, Decision, PerceptionState
 from asildrive.perception.factory import PerceptionOptions, make_perception
 from asildrive.stack import DecisionStack
@@ -216,7 +217,7 @@ class Episode:
                 record["sensor"] = sensor  # sensor mode: what each perception module measured
             self.writer.write(record)
         ended = bool({e.kind for e in obs.events} & oracles.ENDING) or self.tally.blocked(
-            obs.tick, 0.05
+            obs.tick, TICK_S
         )
         if ended or self.ticks >= self.limit:
             self.done = True
@@ -300,7 +301,7 @@ def summarize(
     }
     collisions["total"] = sum(collisions.values())
     distance = obs.ego.distance_m
-    blocked = tally.blocked(obs.tick, 0.05)
+    blocked = tally.blocked(obs.tick, TICK_S)
     completed = distance >= scenario.reference_distance_m(planned)
     outcome = oracles.outcome(events, distance, completed, blocked)
     score, completion, penalty = oracles.driving_score(

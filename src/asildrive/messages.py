@@ -23,6 +23,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.frozen import Label, frozen
 
 
@@ -272,7 +273,7 @@ class Visibility:
 @_frozen
 class RoadInfo:
     road_type: RoadType = RoadType.URBAN
-    speed_limit_kmh: float = 30.0
+    speed_limit_kmh: float = UNKNOWN_SPEED_LIMIT_KMH
     traffic_density: float = 0.2  # [0, 1]: 0 empty, 1 jammed
     scenario: ScenarioCategory = ScenarioCategory.NOMINAL
 

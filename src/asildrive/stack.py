@@ -8,10 +8,9 @@ from __future__ import annotations
 
 from asildrive.control.clamp import safety_clamp
 from asildrive.control.strategy import ControlStrategy, make_strategy
+from asildrive.defaults import TICK_S
 from asildrive.messages import ControlCommand, Decision, PerceptionState
 from asildrive.orchestrator.orchestrator import Orchestrator
-
-TICK_S = 0.05  # [s] 20 Hz, the paper's fixed deadline
 
 
 class DecisionStack:

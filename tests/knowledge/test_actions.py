@@ -7,9 +7,9 @@ from typing import Any
 
 import pytest
 
+from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.knowledge.actions import (
     ACTIONS,
-    DEFAULT_LIMIT_KMH,
     Action,
     Effect,
     compile_action,
@@ -207,7 +207,7 @@ def test_speed_factor_times_the_limit() -> None:
 @pytest.mark.parametrize("limit", [None, math.inf])
 def test_unknown_limit_uses_the_default(limit: Any) -> None:
     e = effect({"type": "speed_factor", "factor": 0.5}, speed_limit_kmh=limit)
-    assert e.target_speed_kmh == pytest.approx(0.5 * DEFAULT_LIMIT_KMH)
+    assert e.target_speed_kmh == pytest.approx(0.5 * UNKNOWN_SPEED_LIMIT_KMH)
 
 
 @pytest.mark.parametrize(("kmh", "limit", "target"), [(50, 30, 30), (20, 30, 20), (20, 10, 10)])

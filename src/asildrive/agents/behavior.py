@@ -20,6 +20,7 @@ from collections.abc import Iterable
 
 from asildrive.agents.base import speed_limit_kmh
 from asildrive.agents.planning import curve_speed_kmh
+from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.messages import AgentName, Asil, DrivingMode, PerceptionState, Recommendation
 from asildrive.numeric import clamp, finite_or
 
@@ -34,7 +35,7 @@ class BehaviorConfig:
     normal_confidence: float = 0.6  # [0, 1], advice otherwise
     max_abs_offset_m: float = 5.0  # m, offsets clipped to +- this before entering the sums
     a_lat_comfort_mps2: float = 1.5  # m/s^2, comfortable lateral acceleration in curves
-    fallback_speed_limit_kmh: float = 30.0  # km/h assumed when the limit is unknown
+    fallback_speed_limit_kmh: float = UNKNOWN_SPEED_LIMIT_KMH
     max_speed_limit_kmh: float = 130.0  # km/h, ceiling on any reported limit
 
     def __post_init__(self) -> None:

@@ -30,6 +30,7 @@ from collections.abc import Callable, Sequence
 
 from asildrive.agents.base import speed_limit_kmh
 from asildrive.agents.following import time_gap_speed_kmh
+from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.frozen import Label
 from asildrive.messages import (
     AgentName,
@@ -74,7 +75,7 @@ class PlanningConfig:
     max_lane_index: int = 4  # lanes tracked either side of the start lane
     confidence_gain: float = 0.8  # confidence per unit lane confidence
     confidence_floor: float = 0.3  # [0, 1], lowest confidence
-    fallback_speed_limit_kmh: float = 30.0  # km/h assumed when the limit is unknown
+    fallback_speed_limit_kmh: float = UNKNOWN_SPEED_LIMIT_KMH
     max_speed_limit_kmh: float = 130.0  # km/h, ceiling on any reported limit
     learning_mode: bool = False  # use the learned turn policy (off: deterministic rules)
 

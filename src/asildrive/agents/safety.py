@@ -25,6 +25,7 @@ import dataclasses
 import math
 from typing import Any
 
+from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
 from asildrive.frozen import frozen
 from asildrive.knowledge.engine import RuleEngine, RuleEvaluation
 from asildrive.messages import (
@@ -78,8 +79,8 @@ class SafetyConfig:
     path_horizon_s: float = 5.0  # [s] how far ahead the paths are followed
     path_range_m: float = 30.0  # [m] objects beyond this are left to the TTC ahead
     path_margin_m: float = 0.2  # [m] added around the ego's box
-    ego_length_m: float = 4.7  # [m] the ego's box (the perception state does not carry it)
-    ego_width_m: float = 2.1
+    ego_length_m: float = EGO_LENGTH_M  # [m] the ego's box (the perception state does not carry it)
+    ego_width_m: float = EGO_WIDTH_M
     # recommendations
     caution_speed_factor: float = 0.8  # of the speed limit
     warning_speed_factor: float = 0.5

@@ -24,6 +24,7 @@ from types import MappingProxyType
 from typing import NamedTuple
 
 from asildrive.agents.base import speed_limit_kmh
+from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.messages import (
     AgentName,
     Asil,
@@ -88,7 +89,7 @@ class SituationConfig:
     degraded_speed_factor: float = 0.6  # fraction of the limit
     confidence: float = 0.85  # [0, 1] of an in-ODD assessment
     out_of_odd_confidence: float = 0.95  # [0, 1], above the veto threshold (0.8)
-    fallback_speed_limit_kmh: float = 30.0  # km/h assumed when the limit is unknown
+    fallback_speed_limit_kmh: float = UNKNOWN_SPEED_LIMIT_KMH
     max_speed_limit_kmh: float = 130.0  # km/h, ceiling on any reported limit
 
     def __post_init__(self) -> None:

@@ -7,7 +7,8 @@ import statistics
 import time
 
 from asildrive.bench.states import random_state
-from asildrive.stack import TICK_S, DecisionStack
+from asildrive.defaults import TICK_S
+from asildrive.stack import DecisionStack
 
 WARMUP_TICKS = 200
 

@@ -9,6 +9,7 @@ from typing import Any
 
 import orjson
 
+from asildrive.defaults import EPISODE_TICKS
 from asildrive.episode import Episode
 from asildrive.world.scenario import random_scenario
 from asildrive.world.weather import preset
@@ -47,7 +48,11 @@ def _episode(
 
 
 def run_strategies(
-    out: Path, policies: Path | None, episodes: int = 50, first_seed: int = 1000, steps: int = 600
+    out: Path,
+    policies: Path | None,
+    episodes: int = 50,
+    first_seed: int = 1000,
+    steps: int = EPISODE_TICKS,
 ) -> dict[str, Any]:
     from asildrive.world.sumo.world import SumoWorld
 

@@ -16,11 +16,11 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from asildrive.agents.following import time_gap_speed_kmh
+from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.frozen import frozen
 from asildrive.knowledge.fields import FIELDS, NUMBER
 from asildrive.messages import DrivingMode
 
-DEFAULT_LIMIT_KMH = 30.0  # used when the speed limit is unknown (urban default)
 UNKNOWN_GAP_FACTOR = 0.5  # time-gap action with an unknown gap: half the limit
 STOP_BELOW_KMH = 1.0  # a graded stop whose profile speed falls below this is a stop
 
@@ -208,7 +208,7 @@ def compile_action(action: Action, index: Mapping[str, int]) -> EffectFn:
 
     def limit(facts: Sequence[Any]) -> float:
         value = facts[limit_slot]
-        return DEFAULT_LIMIT_KMH if value is None or not math.isfinite(value) else value
+        return UNKNOWN_SPEED_LIMIT_KMH if value is None or not math.isfinite(value) else value
 
     if action.type == "emergency_stop":
         effect = Effect(0.0, stop=True, emergency=True, mode=mode)

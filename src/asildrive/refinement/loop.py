@@ -14,6 +14,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+from asildrive.defaults import EPISODE_TICKS
 from asildrive.refinement.errors import RefineError
 from asildrive.refinement.propose import propose
 from asildrive.refinement.providers.base import Provider
@@ -42,7 +43,7 @@ class LoopSettings:
     versions_dir: Path
     reviewer: str
     episodes: int | None = None  # default: the first train folder's
-    steps: int = 600
+    steps: int = EPISODE_TICKS
     last: int = 200
 
 

@@ -8,6 +8,7 @@ from typing import Any
 
 import orjson
 
+from asildrive.defaults import TICK_S
 from asildrive.world.base import WorldError
 
 
@@ -24,7 +25,7 @@ class Run:
 
     @property
     def dt(self) -> float:
-        return 0.05
+        return TICK_S
 
     def index_of_tick(self, tick: int) -> int:
         """Position in ``ticks`` of trace tick ``tick``; one-line error when out of range."""

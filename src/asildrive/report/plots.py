@@ -8,9 +8,9 @@ from typing import Any
 
 import numpy as np
 
+from asildrive.defaults import TICK_S
 from asildrive.report.series import AGENTS, ODD_STATUSES, SAFE_STATES, TTC_CLIP_S, Series, runs
 
-DT_S = 0.05
 WIDTH_IN = 10.5
 DPI = 100
 _AGENT_COLORS = {
@@ -62,7 +62,7 @@ def _legend(ax: Any, *args: Any) -> None:
 def _time_axis(ax: Any, s: Series) -> None:
     ax.set_xlabel("time [s]")
     if len(s.t):
-        ax.set_xlim(float(np.nanmin(s.t)), float(np.nanmax(s.t)) + DT_S)
+        ax.set_xlim(float(np.nanmin(s.t)), float(np.nanmax(s.t)) + TICK_S)
     ax.grid(alpha=0.3)
 
 
@@ -73,7 +73,7 @@ def speed_plot(s: Series) -> bytes:
     for n, (a, length) in enumerate(runs(s.stop)):
         ax.axvspan(
             s.t[a],
-            s.t[a] + length * DT_S,
+            s.t[a] + length * TICK_S,
             color="#ffcdd2",
             alpha=0.7,
             lw=0,
@@ -165,7 +165,7 @@ def rules_plot(s: Series, ids: Sequence[int]) -> bytes:
             if rid in row:
                 masks[row[rid], i] = True
     for n, mask in enumerate(masks):
-        spans = [(s.t[a], length * DT_S) for a, length in runs(mask)]
+        spans = [(s.t[a], length * TICK_S) for a, length in runs(mask)]
         ax.broken_barh(spans, (n - 0.35, 0.7), color="#37474f")
     _events(ax, s)
     ax.set_yticks(range(len(ids)), [str(r) for r in ids], fontsize=7)

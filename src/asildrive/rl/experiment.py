@@ -21,6 +21,8 @@ from typing import Any
 
 import numpy as np
 
+from asildrive.defaults import EPISODE_TICKS
+
 VERSIONS = ("v0", "v1", "v2", "v3")
 TRAILING = 50
 FINAL = 200
@@ -71,7 +73,7 @@ def run_curve_rewards(
     versions: tuple[str, ...] = VERSIONS,
     seed: int = 0,
     jobs: int = 2,
-    steps: int = 600,
+    steps: int = EPISODE_TICKS,
 ) -> list[dict[str, Any]]:
     """Train each version (a process each; libsumo allows one simulation per process)."""
     out.mkdir(parents=True, exist_ok=True)

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from asildrive.defaults import EPISODE_TICKS
 from asildrive.world.base import WorldError
 
 CONTROLLERS = ("curve", "speed")
@@ -171,7 +172,7 @@ def train(
     out_dir: Path,
     *,
     seed: int = 0,
-    steps_per_episode: int = 600,
+    steps_per_episode: int = EPISODE_TICKS,
     config: PPOConfig | None = None,
     envs: int = 1,
     versions: Sequence[Path] = (),

@@ -14,6 +14,7 @@ import dataclasses
 import math
 
 from asildrive.control.vehicle import MAX_STEER_ANGLE_RAD, WHEELBASE_M
+from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
 from asildrive.messages import ControlCommand
 from asildrive.numeric import GRAVITY_MPS2, clamp, finite_or
 from asildrive.world.geometry import wrap_angle
@@ -21,8 +22,8 @@ from asildrive.world.geometry import wrap_angle
 
 @dataclasses.dataclass(frozen=True, slots=True)
 class EgoParams:
-    length_m: float = 4.7  # Tesla Model 3 class car, as CARLA's vehicle.tesla.model3
-    width_m: float = 2.1  # with mirrors
+    length_m: float = EGO_LENGTH_M
+    width_m: float = EGO_WIDTH_M
     wheelbase_m: float = WHEELBASE_M
     rear_overhang_m: float = 0.9  # rear axle to rear bumper
     max_steer_angle_rad: float = MAX_STEER_ANGLE_RAD

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from asildrive.defaults import EPISODE_TICKS
 from asildrive.messages import LaneGeometry, ObjectClass, Outcome, TrafficLightInfo
 from asildrive.messages import TrafficLightState as Light
 from asildrive.world.base import ActorState, EgoState, Event, EventKind
@@ -25,7 +26,7 @@ from asildrive.world.geometry import Point, box_corners, convex_overlap
 class OutcomeThresholds:
     """Every threshold that decides how an episode ends (the documented protocol)."""
 
-    max_ticks: int = 600  # 30 s at 20 Hz, the RL protocol's episode length
+    max_ticks: int = EPISODE_TICKS  # the RL protocol's episode length
     good_progress_m: float = 100.0  # distance that counts as good progress
     off_road_offset_m: float = 2.5  # |centre offset| beyond this is off the road
     is_curve_1pm: float = 0.01  # |curvature| above this is a curve (radius < 100 m)

@@ -28,6 +28,7 @@ from typing import Any
 
 import yaml
 
+from asildrive.defaults import EPISODE_TICKS, TICK_S
 from asildrive.messages import ScenarioCategory, SensorFault
 from asildrive.world.base import WorldError
 from asildrive.world.weather import UnknownPresetError, preset, preset_names
@@ -101,7 +102,7 @@ class Scenario:
     ego_speed_kmh: float = 0.0
     start_edge: str | None = None
     route: tuple[str, ...] = ()
-    steps: int = 600
+    steps: int = EPISODE_TICKS
     hazard: str = "none"
     hazard_params: Mapping[str, float] = dataclasses.field(default_factory=dict)
     faults: tuple[FaultWindow, ...] = ()
@@ -113,7 +114,7 @@ class Scenario:
         """Route-completion reference: the explicit target, else half the limit x duration."""
         if self.target_distance_m:
             return self.target_distance_m
-        return REFERENCE_SPEED_MPS * (steps or self.steps) * 0.05
+        return REFERENCE_SPEED_MPS * (steps or self.steps) * TICK_S
 
     def with_overrides(self, *, weather: str | None = None, steps: int | None = None) -> Scenario:
         changes: dict[str, Any] = {}
@@ -192,7 +193,7 @@ def _scenario(d: Mapping[str, Any], source: str) -> Scenario:
         ego_speed_kmh=_number(ego, "speed_kmh", 0.0, 0.0, 60.0),
         start_edge=None if ego.get("start_edge") is None else str(ego["start_edge"]),
         route=tuple(route),
-        steps=_integer(d, "steps", 600, 1, 100_000),
+        steps=_integer(d, "steps", EPISODE_TICKS, 1, 100_000),
         hazard=kind,
         hazard_params=params,
         faults=tuple(_fault(f) for f in _section(d, "faults", list, [])),
@@ -318,7 +319,7 @@ def random_scenario(seed: int) -> Scenario:
         storm=storm,
         traffic=traffic,
         ego_speed_kmh=rng.choice((0.0, 10.0, 20.0)),
-        steps=600,
+        steps=EPISODE_TICKS,
         faults=_random_faults(rng),
         category=ScenarioCategory.NOMINAL,
         source="random",

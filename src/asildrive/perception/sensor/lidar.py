@@ -40,6 +40,7 @@ import math
 import cv2
 import numpy as np
 
+from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
 from asildrive.perception.privileged import PrivilegedConfig
 from asildrive.world.sensors.spec import LidarSpec
 
@@ -48,8 +49,8 @@ from asildrive.world.sensors.spec import LidarSpec
 class LidarProcessorConfig:
     """Every number of the processing (the sector shapes are the privileged model's)."""
 
-    ego_length_m: float = 4.7  # the ego car (asildrive.world.ego), for the front bumper ...
-    ego_width_m: float = 2.1  # ... and the own-body filter
+    ego_length_m: float = EGO_LENGTH_M  # the ego car, for the front bumper ...
+    ego_width_m: float = EGO_WIDTH_M  # ... and the own-body filter
     self_margin_m: float = 0.2  # returns this close around the footprint are the ego's own
     ground_band_m: float = 0.4  # plane-fit candidates: |z| below this ...
     ground_fit_range_m: float = 30.0  # ... and this close (horizontally)

@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from asildrive.defaults import TICK_S
 from asildrive.messages import DetectedObject, LaneGeometry, LaneRelation, ObjectClass
 from asildrive.perception.sensor.detector import Detection
 from asildrive.perception.sensor.lidar import LidarCluster
@@ -92,7 +93,7 @@ class ObjectFusion:
         lane: LaneGeometry,
         obs: Observation,
         crosswalk_m: float | None,
-        dt: float = 0.05,
+        dt: float = TICK_S,
     ) -> tuple[FusedObject, ...]:
         spans = self._cluster_spans(clusters) if clusters else []
         fused, tracks = [], []

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from asildrive.defaults import TICK_S
 from asildrive.messages import ObjectClass, Turn
 from asildrive.world.base import ActorState, Observation
 from asildrive.world.geometry import point_along
@@ -152,7 +153,7 @@ class LeadBrake(_Lead):
         previous = getattr(self, "_v_prev", None)
         self._v_prev = lead.speed_mps
         if previous is not None:
-            decel = (previous - lead.speed_mps) / 0.05
+            decel = (previous - lead.speed_mps) / TICK_S
             if decel >= 6.0:
                 self.mark(f"lead braking at {decel:.1f} m/s^2")
 
@@ -252,7 +253,7 @@ class PedestrianCrossing(Hazard):
         if self.walk_s is None and world.route.distance_to_junction(s) <= self.params["trigger_m"]:
             self.walk_s = 0.0
         if self.walk_s is not None:
-            self.walk_s += WALK_SPEED_MPS * 0.05
+            self.walk_s += WALK_SPEED_MPS * TICK_S
 
     def extra_actors(self) -> list[ActorState]:
         if self.crossing is None or self.walk_s is None:

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from asildrive.defaults import TICK_S
 from asildrive.world.base import WorldError
-
-STEP_S = 0.05  # [s] 20 Hz, the paper's tick
 
 _started = False
 
@@ -31,7 +30,7 @@ def sumo_args(net: Path, seed: int, additional: Path | None = None) -> list[str]
         "-n",
         str(net),
         "--step-length",
-        str(STEP_S),
+        str(TICK_S),
         "--seed",
         str(seed),
         "--collision.action",
@@ -49,7 +48,7 @@ def sumo_args(net: Path, seed: int, additional: Path | None = None) -> list[str]
         "--pedestrian.model",
         "striping",
         "--default.action-step-length",
-        str(STEP_S),
+        str(TICK_S),
         "--ignore-route-errors",
         "true",
     ]

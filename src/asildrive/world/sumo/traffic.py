@@ -11,6 +11,7 @@ import math
 import random
 from typing import Any
 
+from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
 from asildrive.messages import ObjectClass
 from asildrive.world.base import ActorState
 from asildrive.world.geometry import point_along
@@ -30,8 +31,8 @@ def define_types(ls: Any) -> None:
     ls.vehicletype.copy("DEFAULT_BIKETYPE", BIKE_TYPE)
     ls.vehicletype.setMaxSpeed(BIKE_TYPE, 5.5)
     ls.vehicletype.copy("DEFAULT_VEHTYPE", EGO_TYPE)
-    ls.vehicletype.setLength(EGO_TYPE, 4.7)
-    ls.vehicletype.setWidth(EGO_TYPE, 2.1)
+    ls.vehicletype.setLength(EGO_TYPE, EGO_LENGTH_M)
+    ls.vehicletype.setWidth(EGO_TYPE, EGO_WIDTH_M)
     ls.vehicletype.setMinGap(EGO_TYPE, 1.0)
 
 

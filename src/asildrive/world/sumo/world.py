@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from asildrive.defaults import TICK_S
 from asildrive.messages import (
     ControlCommand,
     Decision,
@@ -266,13 +267,13 @@ class SumoWorld:
         if decision is not None:
             self.route.choose(decision.turn)
         w = self.weather.at(self.time_s)
-        self.ego.step(command, session.STEP_S, road_friction(w))
+        self.ego.step(command, TICK_S, road_friction(w))
         self._sync_ego()
         self.hazard.tick()
         ls.simulationStep()
         self._ego_in_sumo()
         self.tick += 1
-        self.time_s = self.tick * session.STEP_S
+        self.time_s = self.tick * TICK_S
         self.traffic.replenish(
             ls, ls.simulation.getArrivedNumber(), ls.simulation.getArrivedPersonNumber()
         )
