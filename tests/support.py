@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from asildrive.drivers import StackDriver
 from asildrive.episode import run_episode
 from asildrive.messages import (
     ControlCommand,
@@ -101,7 +102,8 @@ def episode(
 ) -> tuple[dict, list[dict]]:
     """Run a shipped scenario into ``folder``: its summary and its trace lines."""
     scenario = load_scenario(name, seed)
-    result = run_episode(world, scenario, seed, out_dir=folder, steps=steps, perception=perception)
+    driver = StackDriver()
+    result = run_episode(world, driver, perception, scenario, seed, out_dir=folder, steps=steps)
     return result.summary, read_trace(folder)
 
 

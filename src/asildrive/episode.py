@@ -1,4 +1,4 @@
-"""The one tick loop: world -> perception -> decision stack -> command -> world, with the trace.
+"""The one tick loop: world -> perception -> driver -> command -> world, with the trace.
 
 ``asildrive run``, campaigns, benchmarks and (later) the RL environments all drive episodes
 through :func:`run_episode`, so there is exactly one tick path to test and time.
@@ -22,18 +22,27 @@ import dataclasses
 import statistics
 from collections import Counter
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import orjson
 
-from asildrive.bench.decision import percentile
 from asildrive.defaults import TICK_S
-from asildrive.messages import ControlCommand, Decision, PerceptionState
+from asildrive.messages import (
+    ControlCommand,
+    Decision,
+    PerceptionState,
+    RouteTurn,
+    RouteView,
+    Turn,
+)
+from asildrive.numeric import percentile
 from asildrive.perception.factory import PerceptionOptions, make_perception
-from asildrive.stack import DecisionStack
 from asildrive.world import oracles
 from asildrive.world.base import Event, EventKind, Observation, Simulator
 from asildrive.world.scenario import Scenario
+
+if TYPE_CHECKING:
+    from asildrive.drivers.base import Driver
 
 TRACE_SCHEMA = 1
 
@@ -64,8 +73,8 @@ class TraceWriter:
 RUN_SCHEMA = "asildrive.run/1"
 
 
-def write_meta(out_dir: Path, world: Any, scenario: Scenario, seed: int, strategy: str) -> None:
-    """``meta.json``: what a replay needs besides the trace (the map files)."""
+def write_meta(out_dir: Path, world: Any, scenario: Scenario, seed: int, driver: Driver) -> None:
+    """``meta.json``: what a replay needs besides the trace (the map files), and the driver."""
     files = {
         k: str(getattr(world, k)) if getattr(world, k, None) else None
         for k in ("net_file", "poly_file", "add_file")
@@ -74,7 +83,9 @@ def write_meta(out_dir: Path, world: Any, scenario: Scenario, seed: int, strateg
         "schema": RUN_SCHEMA,
         "scenario": scenario.name,
         "seed": seed,
-        "strategy": strategy,
+        "strategy": driver.config.get("strategy"),
+        "driver": driver.name,
+        "driver_config": driver.config,
         "weather": scenario.weather,
         "trace_schema": TRACE_SCHEMA,
         **files,
@@ -162,51 +173,49 @@ class Episode:
     """The tick loop as an object, so a caller can change the command between decide and act
     (the RL environments inject the policy's action there); ``run_episode`` drives it plainly.
 
-    Per tick: ``decide()`` (perception state -> Decision, ControlCommand), then
+    Any driver runs here (``drivers.base.Driver``: the stack or another policy). Per tick:
+    ``decide()`` (perception state and route -> Decision, ControlCommand), then
     ``act(command, decision)`` (trace line, oracles, world step, next perception state)."""
 
     def __init__(
         self,
         world: Simulator,
+        driver: Driver,
+        perception: PerceptionOptions | None,
         scenario: Scenario,
         seed: int,
         *,
-        strategy: str = "base",
         out_dir: Path | None = None,
         steps: int | None = None,
-        policies: Path | None = None,
         respawn: bool = False,
-        perception: PerceptionOptions | None = None,
     ) -> None:
-        from asildrive.control.strategy import make_strategy
-
         self.respawn = respawn and hasattr(world, "respawn")
-        self.world, self.scenario, self.seed = world, scenario, seed
-        self.strategy, self.out_dir = strategy, out_dir
+        self.world, self.driver, self.scenario, self.seed = world, driver, scenario, seed
+        self.out_dir = out_dir
         self.limit = steps or scenario.steps
         self.perception_options = perception or PerceptionOptions()
-        options = {} if strategy == "base" else {"policies": policies}
-        self.stack = DecisionStack(strategy=make_strategy(strategy, **options), seed=seed)
 
     def reset(self) -> PerceptionState:
         self.perception = make_perception(self.perception_options, self.world, self.seed)
-        self.stack.reset()
+        self.driver.reset(self.seed)
         self.tally = _Tally()
         self.ticks = 0
         self.done = False
         self.writer = TraceWriter(self.out_dir / "trace.jsonl") if self.out_dir else None
         if self.out_dir:
-            write_meta(self.out_dir, self.world, self.scenario, self.seed, self.strategy)
+            write_meta(self.out_dir, self.world, self.scenario, self.seed, self.driver)
         start = self.world.respawn if self.respawn else self.world.reset
         self.obs = start(self.scenario, self.seed)
         self.state = self.perception.perceive(self.obs)
         return self.state
 
     def decide(self) -> tuple[Decision, ControlCommand]:
-        return self.stack.step(self.state)
+        return self.driver.step(self.state, route_view(self.obs))
 
     def act(self, command: ControlCommand, decision: Decision) -> bool:
-        """Record this tick and advance the world; True when the episode is over."""
+        """Record this tick and advance the world; True when the episode is over. A command out
+        of range (a driver's bug) is replaced by a full stop before it reaches the world."""
+        command = guarded(command)
         obs = self.obs
         self.ticks += 1
         self.tally.add(obs, decision)
@@ -238,7 +247,7 @@ class Episode:
             self.tally,
             self.ticks,
             self.world,
-            self.strategy,
+            self.driver.config.get("strategy"),
             self.limit,
         )
         summary["perception"] = self.perception_options.mode
@@ -249,28 +258,38 @@ class Episode:
         return EpisodeResult(summary, self.ticks)
 
 
+def route_view(obs: Observation) -> RouteView:
+    """The route ahead as a driver sees it: the next junction's turn and the planned path."""
+    turns = ()
+    if obs.next_turn is not Turn.LANE_FOLLOW:
+        turns = (RouteTurn(obs.next_turn, obs.intersection.distance_m),)
+    return RouteView(turns, obs.path)
+
+
+_FULL_STOP = ControlCommand(throttle=0.0, brake=1.0, steer=0.0, source="guard")
+
+
+def guarded(command: ControlCommand) -> ControlCommand:
+    """The command itself when it is finite and in range, else a full stop that says why."""
+    if command.is_valid():
+        return command
+    return dataclasses.replace(
+        _FULL_STOP, notes=(f"invalid command from {command.source}: full stop",)
+    )
+
+
 def run_episode(
     world: Simulator,
+    driver: Driver,
+    perception: PerceptionOptions | None,
     scenario: Scenario,
     seed: int,
     *,
-    strategy: str = "base",
     out_dir: Path | None = None,
     steps: int | None = None,
-    policies: Path | None = None,
-    perception: PerceptionOptions | None = None,
 ) -> EpisodeResult:
     """Drive one episode; writes ``trace.jsonl`` and ``summary.json`` under ``out_dir``."""
-    episode = Episode(
-        world,
-        scenario,
-        seed,
-        strategy=strategy,
-        out_dir=out_dir,
-        steps=steps,
-        policies=policies,
-        perception=perception,
-    )
+    episode = Episode(world, driver, perception, scenario, seed, out_dir=out_dir, steps=steps)
     episode.reset()
     try:
         done = False
@@ -289,7 +308,7 @@ def summarize(
     tally: _Tally,
     ticks: int,
     world: Any,
-    strategy: str,
+    strategy: str | None,
     planned: int,
 ) -> dict[str, Any]:
     """The episode's summary (keys are a contract: see the README)."""

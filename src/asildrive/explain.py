@@ -25,33 +25,32 @@ def explain(decision: Decision, command: ControlCommand, console: Console) -> No
         title=f"tick {decision.tick} at t={decision.timestamp_s:.2f} s",
     )
     for r in decision.recommendations:
-        w = weights[r.agent]
+        w = weights.get(r.agent)
         table.add_row(
-            r.agent.value,
+            str(r.agent),
             r.asil.value,
             f"{r.target_speed_kmh:.1f}",
             "yes" if r.stop else "",
             f"{r.confidence:.2f}",
-            f"{w.weight:.2f}",
-            f"{w.share:.0%}",
+            "" if w is None else f"{w.weight:.2f}",
+            "" if w is None else f"{w.share:.0%}",
             r.mode.value,
             "\n".join(r.reasoning),
         )
     console.print(table)
     verdict = "STOP" if decision.stop else f"target {decision.target_speed_kmh:.1f} km/h"
     console.print(
-        f"decision: [bold]{verdict}[/bold] by {decision.decided_by}; "
+        f"decision: [bold]{verdict}[/bold] by {decision.decided_by.value}; "
         f"mode {decision.mode.value}; safe state {decision.safe_state.value}; "
         f"ODD {decision.odd_status.value}; turn {decision.turn.value}; "
-        f"watchdog {decision.watchdog}"
+        f"watchdog {decision.watchdog.value}"
     )
     for reason in decision.emergency:
         console.print(f"  emergency: {reason}", markup=False)
     if decision.veto is not None:
         v = decision.veto
         console.print(
-            f"  veto: {v.agent.value} (ASIL-{v.asil.value}, confidence "
-            f"{v.confidence:.2f}): {v.reason}",
+            f"  veto: {v.agent} (ASIL-{v.asil.value}, confidence {v.confidence:.2f}): {v.reason}",
             markup=False,
         )
     for conflict in decision.conflicts:

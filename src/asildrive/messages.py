@@ -29,8 +29,11 @@ from asildrive.frozen import Label, frozen
 
 @enum.unique
 class Asil(Label):
-    """The paper's priority levels (named after ISO 26262 ASILs; no certification is implied)."""
+    """The paper's priority levels (named after ISO 26262 ASILs; no certification is implied).
+    QM ("quality managed", ISO 26262's not-safety-rated level) marks the advice of a driver
+    that is not the decision stack."""
 
+    QM = "QM"
     A = "A"
     B = "B"
     C = "C"
@@ -38,12 +41,15 @@ class Asil(Label):
 
     @property
     def rank(self) -> int:
-        """A=1 ... D=4: higher is more safety-critical."""
+        """QM=0, A=1 ... D=4: higher is more safety-critical."""
         return _RANKS[self]
 
 
 @enum.unique
-class AgentName(Label):
+class AgentName(enum.StrEnum):
+    """The names of the four built-in agents. An agent's name is any string (a configured fifth
+    agent brings its own), so these are strings too."""
+
     SAFETY = "safety"
     SITUATION = "situation"
     PLANNING = "planning"
@@ -58,6 +64,7 @@ class SafeState(Label):
     DEGRADED = "degraded"
     MINIMAL_RISK = "minimal_risk"
     SAFE_STOP = "safe_stop"
+    NOT_ASSESSED = "not_assessed"  # a driver without a Safety agent: ranks as the worst
 
     @property
     def rank(self) -> int:
@@ -80,7 +87,7 @@ class DrivingMode(Label):
 
 
 _RANKS: dict[enum.Enum, int] = {
-    **{a: i + 1 for i, a in enumerate(Asil)},
+    **{a: i for i, a in enumerate(Asil)},
     **{s: i for i, s in enumerate(SafeState)},
     **{m: i for i, m in enumerate(DrivingMode)},
 }  # ranks are read on every tick: a dict, not a scan of the Enum
@@ -94,6 +101,47 @@ class OddStatus(Label):
     EDGE_CASE = "edge_case"
     DEGRADED = "degraded"
     OUT_OF_ODD = "out_of_odd"
+    NOT_ASSESSED = "not_assessed"  # a driver without a Situation agent
+
+
+@enum.unique
+class TtcTier(Label):
+    """The paper's TTC tiers (section 3.2): emergency < 1.5 s, warning < 3 s, caution < 5 s."""
+
+    EMERGENCY = "emergency"
+    WARNING = "warning"
+    CAUTION = "caution"
+    LOW = "low"
+
+
+@enum.unique
+class TtcSource(Label):
+    """Where the Safety agent's TTC came from."""
+
+    RELATIVE_VELOCITY = "relative_velocity"  # a tracked object ahead
+    DISTANCE_RATE = "distance_rate"  # consecutive front distances
+    EGO_SPEED = "ego_speed"  # nothing closing: the ego's own speed
+    PATH_CONFLICT = "path_conflict"  # a mover whose path crosses the ego's
+
+
+@enum.unique
+class DecidedBy(Label):
+    """Which step of the arbiter's cascade made the decision, or a driver that is not the stack."""
+
+    EMERGENCY = "emergency"
+    WATCHDOG = "watchdog"
+    VETO = "veto"
+    FUSION = "fusion"
+    DRIVER = "driver"
+
+
+@enum.unique
+class WatchdogState(Label):
+    """The watchdog after this tick's input checks (``orchestrator/watchdog.py``)."""
+
+    OK = "ok"
+    DEGRADED = "degraded"
+    MINIMAL_RISK = "minimal_risk"
 
 
 @enum.unique
@@ -311,7 +359,7 @@ class PerceptionState:
 class Recommendation:
     """One agent's advice for this tick, with its confidence and reasoning trace."""
 
-    agent: AgentName
+    agent: str  # the agent's name (AgentName for the built-in four)
     asil: Asil
     target_speed_kmh: float
     steering_offset_m: float = 0.0  # lateral offset from the lane centre to aim at, > 0 left
@@ -327,7 +375,7 @@ class Recommendation:
 class AgentWeight:
     """One term of the fusion ``w_i = w_base,i * m_ASIL,i * c_i * b_conflict,i``."""
 
-    agent: AgentName
+    agent: str
     base: float
     asil_multiplier: float
     confidence: float
@@ -338,7 +386,7 @@ class AgentWeight:
 
 @_frozen
 class Veto:
-    agent: AgentName
+    agent: str
     asil: Asil
     confidence: float
     reason: str
@@ -357,7 +405,7 @@ class Decision:
     turn: Turn
     safe_state: SafeState
     odd_status: OddStatus
-    decided_by: str  # "emergency", "veto", "watchdog" or "fusion"
+    decided_by: DecidedBy
     emergency: tuple[str, ...] = ()
     veto: Veto | None = None
     recommendations: tuple[Recommendation, ...] = ()
@@ -365,7 +413,7 @@ class Decision:
     conflicts: tuple[str, ...] = ()
     triggered_rules: tuple[int, ...] = ()
     governing_rule: int | None = None
-    watchdog: str = "ok"
+    watchdog: WatchdogState = WatchdogState.OK
     input_problems: tuple[str, ...] = ()
     latency_ms: float = 0.0  # timing field: excluded from determinism comparisons
     deadline_overrun: bool = False  # timing field
@@ -390,6 +438,24 @@ class ControlCommand:
             and 0.0 <= self.brake <= 1.0
             and -1.0 <= self.steer <= 1.0
         )
+
+
+@_frozen
+class RouteTurn:
+    """One junction of the route ahead: the manoeuvre there and how far away it is."""
+
+    turn: Turn
+    distance_m: float  # [m] along the route from the ego to the junction's entry
+
+
+@_frozen
+class RouteView:
+    """What a driver needs to follow its route: the remaining junction turns, nearest first,
+    and the planned path ahead in the map frame (x east, y north, metres), at least 50 m where
+    the route is that long. In a roaming episode the turns are the roaming route's known ones."""
+
+    turns: tuple[RouteTurn, ...] = ()
+    path: tuple[tuple[float, float], ...] = ()
 
 
 TIMING_FIELDS = frozenset({"latency_ms", "deadline_overrun", "overruns_total"})

@@ -29,3 +29,11 @@ def kmh_to_mps(speed_kmh: float) -> float:
 
 def mps_to_kmh(speed_mps: float) -> float:
     return speed_mps * KMH_PER_MPS
+
+
+def percentile(sorted_values: list[float], q: float) -> float:
+    """Nearest-rank percentile of an ascending list (q in [0, 100])."""
+    if not sorted_values:
+        return float("nan")
+    rank = max(1, min(len(sorted_values), round(q / 100.0 * len(sorted_values) + 0.5)))
+    return sorted_values[rank - 1]

@@ -28,6 +28,8 @@ from asildrive.messages import (
     SafeState,
     SensorFault,
     SensorHealth,
+    TtcSource,
+    TtcTier,
 )
 
 CFG = SafetyConfig()
@@ -52,7 +54,7 @@ def _lead(distance: float, closing: float) -> DetectedObject:
     ],
 )
 def test_ttc_tier_boundaries(ttc: float, tier: str, risk: float) -> None:
-    assert ttc_tier(ttc, CFG) == (tier, risk)
+    assert ttc_tier(ttc, CFG) == (TtcTier(tier), risk)
 
 
 def test_friction_and_emergency_brake_distance() -> None:
@@ -104,7 +106,7 @@ def test_distance_rule_alone_is_a_minimal_risk_condition_at_most() -> None:
         ego_speed_kmh=30.0, objects=(_lead(5.0, 0.0),), front_distance_m=5.0, sensors=faults
     )
     a = agent.assess(state)
-    assert a.ttc_tier == "low" and a.r_collision == 0.9
+    assert a.ttc_tier is TtcTier.LOW and a.r_collision == 0.9
     # 0.5 * 0.9 + 0.1 * 3 = 0.75 > 0.7
     assert a.holistic_risk == pytest.approx(0.75)
     assert a.safe_state is SafeState.MINIMAL_RISK
@@ -114,7 +116,7 @@ def test_emergency_ttc_gives_a_safe_stop() -> None:
     agent = SafetyAgent(engine=NO_RULES)
     state = PerceptionState(ego_speed_kmh=30.0, objects=(_lead(12.0, 10.0),), front_distance_m=12)
     a = agent.assess(state)
-    assert a.ttc_source == "relative_velocity"
+    assert a.ttc_source is TtcSource.RELATIVE_VELOCITY
     assert a.ttc_s == pytest.approx(1.2)
     assert a.r_collision == 1.0 and a.safe_state is SafeState.SAFE_STOP
     rec = agent.recommendation(state, a)
@@ -124,17 +126,17 @@ def test_emergency_ttc_gives_a_safe_stop() -> None:
 def test_ttc_from_consecutive_distances_then_ego_speed() -> None:
     agent = SafetyAgent(engine=NO_RULES)
     first = agent.assess(PerceptionState(timestamp_s=0.0, ego_speed_kmh=36.0, front_distance_m=40))
-    assert first.ttc_source == "ego_speed"
+    assert first.ttc_source is TtcSource.EGO_SPEED
     assert first.ttc_s == pytest.approx(4.0)  # 40 m at 10 m/s
     second = agent.assess(
         PerceptionState(timestamp_s=0.1, ego_speed_kmh=36.0, front_distance_m=39.5)
     )
-    assert second.ttc_source == "distance_rate"
+    assert second.ttc_source is TtcSource.DISTANCE_RATE
     assert second.closing_speed_mps == pytest.approx(5.0)
     assert second.ttc_s == pytest.approx(7.9)
     agent.reset()
-    assert agent.assess(PerceptionState(timestamp_s=0.2, front_distance_m=30)).ttc_source == (
-        "ego_speed"
+    assert agent.assess(PerceptionState(timestamp_s=0.2, front_distance_m=30)).ttc_source is (
+        TtcSource.EGO_SPEED
     )
 
 
@@ -188,7 +190,7 @@ def test_a_jump_in_front_distance_is_a_new_object_not_a_closing_rate() -> None:
     agent = SafetyAgent(engine=NO_RULES)
     agent.assess(PerceptionState(timestamp_s=0.0, ego_speed_kmh=18.0, front_distance_m=100.0))
     a = agent.assess(PerceptionState(timestamp_s=0.05, ego_speed_kmh=18.0, front_distance_m=30))
-    assert a.ttc_source == "ego_speed"  # 1,400 m/s "closing" would be an absurd estimate
+    assert a.ttc_source is TtcSource.EGO_SPEED  # 1,400 m/s "closing" would be an absurd estimate
     assert a.ttc_s == pytest.approx(6.0)  # 30 m at 5 m/s
 
 
@@ -240,5 +242,5 @@ def test_a_path_conflict_sets_the_ttc_when_it_is_sooner() -> None:
     car = _mover(math.hypot(4.95, 4.5) - 2.3, math.degrees(math.atan2(4.5, 4.95)), -139.0, 1.2)
     state = PerceptionState(ego_speed_kmh=15.0, objects=(car,))
     a = SafetyAgent(engine=NO_RULES).assess(state)
-    assert a.ttc_source == "path_conflict" and a.ttc_tier == "emergency"
+    assert a.ttc_source is TtcSource.PATH_CONFLICT and a.ttc_tier is TtcTier.EMERGENCY
     assert a.safe_state is SafeState.SAFE_STOP

@@ -6,6 +6,7 @@ import dataclasses
 import math
 
 from asildrive.messages import (
+    DecidedBy,
     DetectedObject,
     DrivingMode,
     LaneRelation,
@@ -16,6 +17,7 @@ from asildrive.messages import (
     SensorHealth,
     TrafficLightInfo,
     TrafficLightState,
+    WatchdogState,
 )
 from asildrive.orchestrator.orchestrator import Orchestrator, OrchestratorConfig
 from asildrive.orchestrator.validation import problems_of, sanitize
@@ -42,8 +44,8 @@ def _cruise(t: float, **changes) -> PerceptionState:
 
 def test_nominal_cruise_is_fused() -> None:
     d = Orchestrator().tick(_cruise(0.0))
-    assert d.decided_by == "fusion" and not d.stop
-    assert d.safe_state is SafeState.NORMAL and d.watchdog == "ok"
+    assert d.decided_by is DecidedBy.FUSION and not d.stop
+    assert d.safe_state is SafeState.NORMAL and d.watchdog is WatchdogState.OK
     assert 20.0 < d.target_speed_kmh <= 30.0
     assert len(d.recommendations) == 4 and len(d.weights) == 4
 
@@ -51,7 +53,7 @@ def test_nominal_cruise_is_fused() -> None:
 def test_emergency_precedes_veto() -> None:
     lead = DetectedObject(ObjectClass.VEHICLE, 0.9, 6.0, 9.0, 0.0, LaneRelation.EGO_LANE)
     d = Orchestrator().tick(_cruise(0.0, objects=(lead,), front_distance_m=6.0))
-    assert d.decided_by == "emergency" and d.stop and d.mode is DrivingMode.EMERGENCY
+    assert d.decided_by is DecidedBy.EMERGENCY and d.stop and d.mode is DrivingMode.EMERGENCY
     assert any("TTC" in e for e in d.emergency)
 
 
@@ -81,21 +83,21 @@ def test_watchdog_degrades_then_minimal_risk_stop() -> None:
     orch = Orchestrator(OrchestratorConfig(watchdog_ticks=5))
     good = orch.tick(_cruise(0.0))
     bad = [orch.tick(_cruise(0.05 * (i + 1), ego_speed_kmh=math.nan)) for i in range(5)]
-    assert good.watchdog == "ok"
-    assert [d.watchdog for d in bad] == ["degraded"] * 4 + ["minimal_risk"]
+    assert good.watchdog is WatchdogState.OK
+    assert [d.watchdog for d in bad] == [WatchdogState.DEGRADED] * 4 + [WatchdogState.MINIMAL_RISK]
     assert all(d.safe_state.rank >= SafeState.DEGRADED.rank for d in bad)
     assert all(d.target_speed_kmh <= 15.0 for d in bad)  # half the 30 km/h limit
-    assert bad[-1].stop and bad[-1].decided_by == "watchdog"
+    assert bad[-1].stop and bad[-1].decided_by is DecidedBy.WATCHDOG
     assert "ego_speed_kmh=nan" in bad[0].input_problems
     recovered = orch.tick(_cruise(1.0))
-    assert recovered.watchdog == "ok" and not recovered.stop
+    assert recovered.watchdog is WatchdogState.OK and not recovered.stop
 
 
 def test_stale_input_feeds_the_watchdog() -> None:
     orch = Orchestrator()
     orch.tick(_cruise(1.0))
     d = orch.tick(_cruise(1.0))
-    assert d.watchdog == "degraded" and any("stale" in p for p in d.input_problems)
+    assert d.watchdog is WatchdogState.DEGRADED and any("stale" in p for p in d.input_problems)
 
 
 def test_deadline_overrun_counted_but_not_watchdog_by_default() -> None:
@@ -105,7 +107,7 @@ def test_deadline_overrun_counted_but_not_watchdog_by_default() -> None:
     assert [d.deadline_overrun for d in ds] == [False, True, False]
     assert [round(d.latency_ms) for d in ds] == [10, 80, 20]
     assert ds[-1].overruns_total == 1
-    assert all(d.watchdog == "ok" for d in ds)
+    assert all(d.watchdog is WatchdogState.OK for d in ds)
 
 
 def test_deadline_overrun_triggers_watchdog_when_enabled() -> None:
@@ -114,7 +116,11 @@ def test_deadline_overrun_triggers_watchdog_when_enabled() -> None:
         OrchestratorConfig(overrun_triggers_watchdog=True, watchdog_ticks=2), clock=clock
     )
     ds = _ticks(orch, [_cruise(0.0), _cruise(0.05), _cruise(0.1)])
-    assert [d.watchdog for d in ds] == ["ok", "degraded", "minimal_risk"]
+    assert [d.watchdog for d in ds] == [
+        WatchdogState.OK,
+        WatchdogState.DEGRADED,
+        WatchdogState.MINIMAL_RISK,
+    ]
     assert "deadline overrun on the previous tick" in ds[1].input_problems
 
 
@@ -133,7 +139,7 @@ def test_sanitize_replaces_bad_values_from_the_last_good_state() -> None:
 
 def test_decision_carries_the_trace() -> None:
     d = Orchestrator().tick(_cruise(0.0))
-    assert {r.agent.value for r in d.recommendations} == {
+    assert {r.agent for r in d.recommendations} == {
         "safety",
         "situation",
         "planning",

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from asildrive.drivers import StackDriver
 from asildrive.episode import Episode
 from asildrive.messages import TIMING_FIELDS, ObjectClass, TrafficLightState
 from asildrive.perception.factory import PerceptionModeError, PerceptionOptions
@@ -108,7 +109,7 @@ def test_light_colour_is_right_in_95_percent_of_frames_10_to_50_m_ahead_in_clear
         scenario = load_scenario("red_light_heavy_rain", seed).with_overrides(
             weather="ClearNoon", steps=260
         )
-        episode = Episode(world, scenario, seed, perception=SENSOR)
+        episode = Episode(world, StackDriver(), SENSOR, scenario, seed)
         episode.reset()
         perception = episode.perception
         heads = {h.key: h for h in perception.rig.camera.scene.lights}
@@ -176,7 +177,8 @@ def test_light_classifier_on_synthetic_heads() -> None:
 
 
 def test_simulated_detector_finds_the_visible_road_users_and_never_the_hidden(world) -> None:
-    episode = Episode(world, load_scenario("lead_vehicle_emergency_brake", 1), 1)
+    scenario = load_scenario("lead_vehicle_emergency_brake", 1)
+    episode = Episode(world, StackDriver(), None, scenario, 1)
     episode.reset()
     for _ in range(20):
         decision, command = episode.decide()

@@ -9,6 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 from asildrive.cli import app
+from asildrive.drivers import StackDriver
 from asildrive.episode import run_episode
 from asildrive.replay.animate import animation_bytes, frame_indices
 from asildrive.replay.render import EGO, LIGHT, FrameRenderer, panel_lines
@@ -21,7 +22,8 @@ def run(tmp_path_factory):
     from asildrive.world.sumo.world import SumoWorld
 
     folder = tmp_path_factory.mktemp("red")
-    run_episode(SumoWorld(), load_scenario("red_light_heavy_rain", 1), 1, out_dir=folder, steps=220)
+    scenario = load_scenario("red_light_heavy_rain", 1)
+    run_episode(SumoWorld(), StackDriver(), None, scenario, 1, out_dir=folder, steps=220)
     return load_run(folder)
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import orjson
 import pytest
 
+from asildrive.drivers import StackDriver
 from asildrive.episode import run_episode
 from asildrive.evaluation.campaign import aggregate_summaries
 from asildrive.world.scenario import load_scenario
@@ -29,7 +30,8 @@ def recorded(world, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]
     """Pristine run folders by name; copy one (``run_copy``) before writing into it."""
     root = tmp_path_factory.mktemp("runs")
     for name, scenario, seed, steps in RUNS:
-        run_episode(world, load_scenario(scenario, seed), seed, out_dir=root / name, steps=steps)
+        sc = load_scenario(scenario, seed)
+        run_episode(world, StackDriver(), None, sc, seed, out_dir=root / name, steps=steps)
     return {name: root / name for name, *_ in RUNS}
 
 
@@ -41,7 +43,8 @@ def recorded_campaign(world, tmp_path_factory: pytest.TempPathFactory) -> Path:
     for k, (scenario, seed, steps) in enumerate(CAMPAIGN):
         folder = root / f"ep{k:03d}_seed{seed}"
         sc = load_scenario(scenario, seed)
-        summaries.append(run_episode(world, sc, seed, out_dir=folder, steps=steps).summary)
+        result = run_episode(world, StackDriver(), None, sc, seed, out_dir=folder, steps=steps)
+        summaries.append(result.summary)
     doc = {"aggregate": aggregate_summaries(summaries), "episodes": summaries}
     (root / "campaign.json").write_bytes(orjson.dumps(doc, option=orjson.OPT_INDENT_2))
     return root

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from asildrive.drivers import StackConfig, StackDriver
 from asildrive.episode import run_episode
 from asildrive.rl.train import PPOConfig, TrainError, train
 from asildrive.world.scenario import load_scenario
@@ -29,11 +30,11 @@ def test_smoke_training_saves_reloads_and_drives(tmp_path: Path, controller: str
     strategy = "curve" if controller == "curve" else "speed"
     summary = run_episode(
         SumoWorld(),
+        StackDriver(StackConfig(strategy=strategy, policies=tmp_path / "policies")),
+        None,
         load_scenario("heavy_rain", 1),
         1,
-        strategy=strategy,
         steps=80,
-        policies=tmp_path / "policies",
         out_dir=tmp_path / "drive",
     ).summary
     assert summary["steps"] > 0

@@ -1,17 +1,30 @@
-"""What every agent is: a pure function of (PerceptionState, its own memory, its config)."""
+"""What every agent is: a pure function of (PerceptionState, its own memory, its config), and
+the typed assessments the arbiter reads from the agents that hold a role in its cascade."""
 
 from __future__ import annotations
 
 from typing import Protocol
 
-from asildrive.messages import AgentName, Asil, PerceptionState, Recommendation
+from asildrive.frozen import frozen
+from asildrive.knowledge.engine import RuleEvaluation
+from asildrive.messages import (
+    Asil,
+    OddStatus,
+    PerceptionState,
+    Recommendation,
+    SafeState,
+    TtcSource,
+    TtcTier,
+)
 from asildrive.numeric import clamp, finite_or
 
 
 class Agent(Protocol):
-    """An agent owns its config and a small memory; ``recommend`` is called once per tick."""
+    """An agent owns its config and a small memory; ``recommend`` is called once per tick.
+    ``name`` is its key in the fusion weights and the trace; ``asil`` its level, which the
+    orchestrator sets from the agent's entry in its config."""
 
-    name: AgentName
+    name: str
     asil: Asil
 
     def recommend(self, state: PerceptionState) -> Recommendation:
@@ -21,6 +34,40 @@ class Agent(Protocol):
     def reset(self) -> None:
         """Forget the memory (new episode)."""
         ...
+
+
+@frozen
+class SafetyAssessment:
+    """What the Safety role computed this tick: the arbiter's emergency checks, the speed
+    envelope and the safe state read these typed fields."""
+
+    ttc_s: float
+    ttc_source: TtcSource
+    closing_speed_mps: float
+    ttc_tier: TtcTier
+    emergency_brake_distance_m: float
+    r_collision: float
+    holistic_risk: float
+    safe_state: SafeState
+    rules: RuleEvaluation
+
+
+class SafetyRole(Agent, Protocol):
+    """The agent whose assessment drives the emergency checks and the speed envelope (Safety).
+    ``rules_state`` is the raw input, so unknown values still reach the stop rules."""
+
+    def assess(
+        self, state: PerceptionState, rules_state: PerceptionState | None = None
+    ) -> SafetyAssessment: ...
+
+    def recommendation(self, state: PerceptionState, a: SafetyAssessment) -> Recommendation: ...
+
+
+class OddRole(Agent, Protocol):
+    """The agent whose ODD class the decision reports (Situation): valid after ``recommend``."""
+
+    @property
+    def odd_status(self) -> OddStatus: ...
 
 
 class LimitConfig(Protocol):

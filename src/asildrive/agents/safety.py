@@ -25,9 +25,9 @@ import dataclasses
 import math
 from typing import Any
 
+from asildrive.agents.base import SafetyAssessment
 from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
-from asildrive.frozen import frozen
-from asildrive.knowledge.engine import RuleEngine, RuleEvaluation
+from asildrive.knowledge.engine import RuleEngine
 from asildrive.messages import (
     AgentName,
     Asil,
@@ -38,6 +38,8 @@ from asildrive.messages import (
     Recommendation,
     SafeState,
     TrafficLightState,
+    TtcSource,
+    TtcTier,
 )
 from asildrive.numeric import GRAVITY_MPS2, clamp, finite_or, kmh_to_mps
 
@@ -90,21 +92,6 @@ class SafetyConfig:
     perception_confidence_loss: float = 0.3  # confidence *= 1 - loss * L_perception
 
 
-@frozen
-class SafetyAssessment:
-    """Everything the Safety agent computed this tick (the orchestrator reads it)."""
-
-    ttc_s: float
-    ttc_source: str  # "relative_velocity", "distance_rate", "ego_speed", "path_conflict"
-    closing_speed_mps: float
-    ttc_tier: str  # "emergency", "warning", "caution", "low"
-    emergency_brake_distance_m: float
-    r_collision: float
-    holistic_risk: float
-    safe_state: SafeState
-    rules: RuleEvaluation
-
-
 def friction(wetness: float, config: SafetyConfig) -> float:
     """Tyre-road friction, linear from dry to fully wet (wetness in [0, 100])."""
     share = clamp(finite_or(wetness, 100.0), 0.0, 100.0) / 100.0
@@ -118,15 +105,15 @@ def emergency_brake_distance_m(speed_mps: float, wetness: float, config: SafetyC
     return v * config.reaction_time_s + v * v / (2.0 * decel) + config.brake_margin_m
 
 
-def ttc_tier(ttc_s: float, config: SafetyConfig) -> tuple[str, float]:
+def ttc_tier(ttc_s: float, config: SafetyConfig) -> tuple[TtcTier, float]:
     """The paper's TTC tier and its R_collision."""
     if ttc_s < config.ttc_emergency_s:
-        return "emergency", config.risk_emergency
+        return TtcTier.EMERGENCY, config.risk_emergency
     if ttc_s < config.ttc_warning_s:
-        return "warning", config.risk_warning
+        return TtcTier.WARNING, config.risk_warning
     if ttc_s < config.ttc_caution_s:
-        return "caution", config.risk_caution
-    return "low", config.risk_low
+        return TtcTier.CAUTION, config.risk_caution
+    return TtcTier.LOW, config.risk_low
 
 
 def collision_risk(ttc_s: float, front_m: float, brake_m: float, config: SafetyConfig) -> float:
@@ -239,26 +226,26 @@ class SafetyAgent:
         self, config: SafetyConfig | None = None, engine: RuleEngine | None = None
     ) -> None:
         self.config = config or SafetyConfig()
-        self.engine = engine or RuleEngine.default()
+        self.engine = RuleEngine.default() if engine is None else engine
         self.reset()
 
     def reset(self) -> None:
         self._previous: tuple[float, float] | None = None  # (timestamp_s, front_distance_m)
 
-    def closing_speed(self, state: PerceptionState) -> tuple[float, str]:
+    def closing_speed(self, state: PerceptionState) -> tuple[float, TtcSource]:
         """Closing speed [m/s] and where it came from (see module docstring)."""
         c = self.config
         lead = _lead_closing_speed(state, c.lead_match_m)
         if lead is not None:  # a detected object ahead: its relative velocity
-            return lead, "relative_velocity"
+            return lead, TtcSource.RELATIVE_VELOCITY
         if self._previous is not None:
             t0, d0 = self._previous
             dt = state.timestamp_s - t0
             if 0.0 < dt <= c.max_rate_dt_s:
                 rate = (d0 - state.front_distance_m) / dt
                 if abs(rate) <= c.max_closing_mps:  # else a new object entered the sector
-                    return rate, "distance_rate"
-        return kmh_to_mps(state.ego_speed_kmh), "ego_speed"
+                    return rate, TtcSource.DISTANCE_RATE
+        return kmh_to_mps(state.ego_speed_kmh), TtcSource.EGO_SPEED
 
     def assess(
         self, state: PerceptionState, rules_state: PerceptionState | None = None
@@ -271,7 +258,7 @@ class SafetyAgent:
         ttc = front / closing if closing > c.min_closing_mps else math.inf
         conflict = path_conflict_s(state, c)
         if conflict < ttc:
-            ttc, source = conflict, "path_conflict"
+            ttc, source = conflict, TtcSource.PATH_CONFLICT
         self._previous = (state.timestamp_s, front)
         brake = emergency_brake_distance_m(
             kmh_to_mps(state.ego_speed_kmh), state.environment.wetness, c
@@ -329,9 +316,10 @@ class SafetyAgent:
 
     def _speed_factor(self, a: SafetyAssessment) -> float:
         c = self.config
-        factor = {"warning": c.warning_speed_factor, "caution": c.caution_speed_factor}.get(
-            a.ttc_tier, 1.0
-        )
+        factor = {
+            TtcTier.WARNING: c.warning_speed_factor,
+            TtcTier.CAUTION: c.caution_speed_factor,
+        }.get(a.ttc_tier, 1.0)
         if a.safe_state is SafeState.DEGRADED:
             factor = min(factor, c.degraded_speed_factor)
         return factor
@@ -344,9 +332,9 @@ class SafetyAgent:
             SafeState.DEGRADED: DrivingMode.CAUTIOUS,
         }.get(a.safe_state, DrivingMode.NORMAL)
         by_tier = {
-            "emergency": DrivingMode.EMERGENCY,
-            "warning": DrivingMode.DEFENSIVE,
-            "caution": DrivingMode.CAUTIOUS,
+            TtcTier.EMERGENCY: DrivingMode.EMERGENCY,
+            TtcTier.WARNING: DrivingMode.DEFENSIVE,
+            TtcTier.CAUTION: DrivingMode.CAUTIOUS,
         }.get(a.ttc_tier, DrivingMode.NORMAL)
         rules = DrivingMode.EMERGENCY if a.rules.emergency else a.rules.mode
         return max(by_state, by_tier, rules, key=lambda m: m.rank)
@@ -354,7 +342,7 @@ class SafetyAgent:
     @staticmethod
     def _reasoning(a: SafetyAssessment) -> tuple[str, ...]:
         lines = [
-            f"TTC {a.ttc_s:.2f} s ({a.ttc_source}) -> {a.ttc_tier}, "
+            f"TTC {a.ttc_s:.2f} s ({a.ttc_source.value}) -> {a.ttc_tier.value}, "
             f"R_collision {a.r_collision:.2f}",
             f"holistic risk {a.holistic_risk:.2f} -> {a.safe_state.value}",
         ]

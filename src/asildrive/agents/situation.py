@@ -286,6 +286,11 @@ class SituationAgent:
         self._status = OddStatus.NORMAL
         self._ticks_in_status = 0
 
+    @property
+    def odd_status(self) -> OddStatus:
+        """The ODD class of the last ``recommend``."""
+        return self._status
+
     def _track(self, status: OddStatus) -> str | None:
         """Update the memory; a note when the class changed."""
         previous, self._status = self._status, status

@@ -8,17 +8,10 @@ import time
 
 from asildrive.bench.states import random_state
 from asildrive.defaults import TICK_S
+from asildrive.numeric import percentile
 from asildrive.stack import DecisionStack
 
 WARMUP_TICKS = 200
-
-
-def percentile(sorted_values: list[float], q: float) -> float:
-    """Nearest-rank percentile of an ascending list (q in [0, 100])."""
-    if not sorted_values:
-        return float("nan")
-    rank = max(1, min(len(sorted_values), round(q / 100.0 * len(sorted_values) + 0.5)))
-    return sorted_values[rank - 1]
 
 
 def bench_decision(n_states: int = 10_000, seed: int = 0) -> dict[str, float]:

@@ -3,13 +3,14 @@ perception (lanes, markings, LiDAR, detector, light colour and fusion), timed se
 
 from __future__ import annotations
 
-from asildrive.bench.decision import percentile
+from asildrive.numeric import percentile
 
 BENCH_CASES = (("random", 1), ("red_light_heavy_rain", 0))  # (scenario, seed)
 
 
 def bench_perception(ticks: int = 300) -> dict[str, float]:
     """Drive sensor-mode episodes (a random one and one in heavy rain) and time every tick."""
+    from asildrive.drivers.stack import StackDriver
     from asildrive.episode import Episode
     from asildrive.perception.factory import PerceptionOptions
     from asildrive.world.scenario import load_scenario
@@ -20,7 +21,7 @@ def bench_perception(ticks: int = 300) -> dict[str, float]:
     stages: dict[str, list[float]] = {}
     for name, seed in BENCH_CASES:
         scenario = load_scenario(name, seed).with_overrides(steps=ticks)
-        episode = Episode(world, scenario, seed, perception=PerceptionOptions("sensor"))
+        episode = Episode(world, StackDriver(), PerceptionOptions("sensor"), scenario, seed)
         episode.reset()
         done = False
         while not done:

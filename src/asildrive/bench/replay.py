@@ -7,12 +7,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from asildrive.bench.decision import percentile
+from asildrive.numeric import percentile
 
 
 def bench_replay(frames: int = 200) -> dict[str, float]:
     """Record a short heavy-traffic run, then time rendering and encoding separately."""
     from asildrive.bench.sim import bench_scenario
+    from asildrive.drivers.stack import StackDriver
     from asildrive.episode import run_episode
     from asildrive.replay.animate import animation_bytes
     from asildrive.replay.render import FrameRenderer
@@ -20,7 +21,8 @@ def bench_replay(frames: int = 200) -> dict[str, float]:
     from asildrive.world.sumo.world import SumoWorld
 
     with tempfile.TemporaryDirectory() as tmp:
-        run_episode(SumoWorld(), bench_scenario(frames), 0, out_dir=Path(tmp), steps=frames)
+        scenario = bench_scenario(frames)
+        run_episode(SumoWorld(), StackDriver(), None, scenario, 0, out_dir=Path(tmp), steps=frames)
         run = load_run(Path(tmp))
         t0 = time.perf_counter()
         renderer = FrameRenderer(run, 800)

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from asildrive.drivers.stack import StackDriver
 from asildrive.episode import run_episode
 from asildrive.world.scenario import Scenario, Traffic
 
@@ -41,10 +42,12 @@ def bench_sim(ticks: int = 2000, seed: int = 0) -> dict[str, float]:
 
 def _measure(world: Any, ticks: int, seed: int) -> dict[str, float]:
     scenario = bench_scenario(ticks)
+    driver = StackDriver()
     with tempfile.TemporaryDirectory() as tmp:
-        run_episode(world, scenario, seed, out_dir=Path(tmp), steps=50)  # warm caches
+        out = Path(tmp)
+        run_episode(world, driver, None, scenario, seed, out_dir=out, steps=50)  # warm caches
         t0 = time.perf_counter()
-        result = run_episode(world, scenario, seed, out_dir=Path(tmp), steps=ticks)
+        result = run_episode(world, driver, None, scenario, seed, out_dir=out, steps=ticks)
         closed = result.ticks / (time.perf_counter() - t0)
     world.reset(scenario, seed)
     actors = len(world._actors())

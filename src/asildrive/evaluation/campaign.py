@@ -13,7 +13,7 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
-from asildrive.control.strategy import make_strategy
+from asildrive.drivers.registry import make_driver
 from asildrive.episode import run_episode
 from asildrive.perception.factory import PerceptionOptions
 from asildrive.world.scenario import load_scenario
@@ -70,9 +70,11 @@ def run_campaign(
     progress: bool = True,
     policies: Path | None = None,
     perception: PerceptionOptions | None = None,
+    driver: str = "stack",
 ) -> CampaignResult:
-    """Validate every input first (no SUMO started on a mistake), then drive the episodes."""
-    make_strategy(strategy)
+    """Validate every input first (no SUMO started on a mistake), then drive the episodes.
+    ``strategy`` and ``policies`` configure the stack's drivers."""
+    chosen = make_driver(driver, strategy=strategy, policies=policies)
     if perception is not None:
         perception.check()
     if net is not None:
@@ -90,17 +92,7 @@ def run_campaign(
             s = seed + k
             sc = load_scenario(scenario, s).with_overrides(weather=weather, steps=steps)
             folder = out_dir if episodes == 1 else out_dir / f"ep{k:03d}_seed{s}"
-            summaries.append(
-                run_episode(
-                    world,
-                    sc,
-                    s,
-                    strategy=strategy,
-                    out_dir=folder,
-                    policies=policies,
-                    perception=perception,
-                ).summary
-            )
+            summaries.append(run_episode(world, chosen, perception, sc, s, out_dir=folder).summary)
             bar.advance(task)
     aggregate = aggregate_summaries(summaries)
     if episodes > 1:

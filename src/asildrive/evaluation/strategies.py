@@ -1,5 +1,6 @@
 """``asildrive experiment strategies``: the paper's four control strategies (Table 2), and the
-orchestrated stack with the rule base switched off, on the same seeds, grouped by weather."""
+orchestrated stack with the rule base switched off (the ``stack_no_rules`` driver), on the same
+seeds, grouped by weather."""
 
 from __future__ import annotations
 
@@ -10,16 +11,18 @@ from typing import Any
 import orjson
 
 from asildrive.defaults import EPISODE_TICKS
-from asildrive.episode import Episode
+from asildrive.drivers.base import Driver
+from asildrive.drivers.registry import make_driver
+from asildrive.episode import run_episode
 from asildrive.world.scenario import random_scenario
 from asildrive.world.weather import preset
 
-CONFIGS = (
-    ("base", "base", True),
-    ("curve", "curve", True),
-    ("speed", "speed", True),
-    ("hybrid", "hybrid", True),
-    ("base_no_rules", "base", False),
+CONFIGS = (  # (label, driver, strategy)
+    ("base", "stack", "base"),
+    ("curve", "stack", "curve"),
+    ("speed", "stack", "speed"),
+    ("hybrid", "stack", "hybrid"),
+    ("base_no_rules", "stack_no_rules", "base"),
 )
 
 
@@ -30,21 +33,8 @@ def weather_group(name: str) -> str:
     return "rain" if w.precipitation > 0 or w.precipitation_deposits > 0 else "clear"
 
 
-def _episode(
-    world: Any, seed: int, strategy: str, rules: bool, steps: int, policies: Path | None
-) -> dict[str, Any]:
-    scenario = random_scenario(seed)
-    episode = Episode(world, scenario, seed, strategy=strategy, steps=steps, policies=policies)
-    if not rules:
-        from asildrive.knowledge.engine import RuleEngine
-
-        episode.stack.orchestrator.safety.engine = RuleEngine([])
-    episode.reset()
-    done = False
-    while not done:
-        decision, command = episode.decide()
-        done = episode.act(command, decision)
-    return episode.finish().summary
+def _episode(world: Any, seed: int, driver: Driver, steps: int) -> dict[str, Any]:
+    return run_episode(world, driver, None, random_scenario(seed), seed, steps=steps).summary
 
 
 def run_strategies(
@@ -58,9 +48,10 @@ def run_strategies(
 
     world = SumoWorld()
     rows: list[dict[str, Any]] = []
-    for label, strategy, rules in CONFIGS:
+    for label, name, strategy in CONFIGS:
+        driver = make_driver(name, strategy=strategy, policies=policies)
         for seed in range(first_seed, first_seed + episodes):
-            s = _episode(world, seed, strategy, rules, steps, policies)
+            s = _episode(world, seed, driver, steps)
             rows.append(
                 {
                     "config": label,

@@ -23,10 +23,10 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 
-from asildrive.agents.safety import SafetyAssessment
+from asildrive.agents.base import SafetyAssessment
+from asildrive.agents.roster import DEFAULT_AGENTS, base_weights
 from asildrive.frozen import frozen
 from asildrive.messages import (
-    AgentName,
     AgentWeight,
     Asil,
     DrivingMode,
@@ -35,19 +35,14 @@ from asildrive.messages import (
     PerceptionState,
     Recommendation,
     TrafficLightState,
+    TtcTier,
     Veto,
 )
 from asildrive.numeric import clamp, kmh_to_mps
 
 
-def _default_base() -> dict[AgentName, float]:
-    # paper 3.3: base agent weights
-    return {
-        AgentName.SAFETY: 2.5,
-        AgentName.SITUATION: 1.5,
-        AgentName.PLANNING: 1.2,
-        AgentName.BEHAVIOR: 0.8,
-    }
+def _default_base() -> dict[str, float]:
+    return base_weights(DEFAULT_AGENTS)  # the paper's, from the agents' roster
 
 
 def _default_asil() -> dict[Asil, float]:
@@ -57,7 +52,8 @@ def _default_asil() -> dict[Asil, float]:
 
 @dataclasses.dataclass(frozen=True)
 class ArbiterConfig:
-    base_weights: Mapping[AgentName, float] = dataclasses.field(default_factory=_default_base)
+    # w_base by agent name; the orchestrator fills it from its configured agents
+    base_weights: Mapping[str, float] = dataclasses.field(default_factory=_default_base)
     asil_multipliers: Mapping[Asil, float] = dataclasses.field(default_factory=_default_asil)
     conflict_bonus: float = 1.3  # paper 3.3: b_conflict for the winner(s)
     conflict_speed_kmh: float = 5.0  # [km/h] target speeds further apart than this conflict
@@ -85,7 +81,7 @@ def emergency_checks(
 ) -> list[Emergency]:
     """Step 1 of the cascade; an empty list means no emergency."""
     found = []
-    if safety.ttc_tier == "emergency":
+    if safety.ttc_tier is TtcTier.EMERGENCY:
         found.append(Emergency(f"emergency TTC {safety.ttc_s:.2f} s", DrivingMode.EMERGENCY))
     if state.front_distance_m < safety.emergency_brake_distance_m:
         found.append(
@@ -189,7 +185,7 @@ def _conflict(a: Recommendation, b: Recommendation, config: ArbiterConfig) -> bo
 
 def conflicts(
     recommendations: Sequence[Recommendation], config: ArbiterConfig
-) -> tuple[list[str], set[AgentName]]:
+) -> tuple[list[str], set[str]]:
     """Conflicting pairs (as text) and the set of agents that win at least one."""
     texts, winners = [], set()
     recs = list(recommendations)
@@ -198,12 +194,12 @@ def conflicts(
             if _conflict(a, b, config):
                 win, lose = (a, b) if a.asil.rank >= b.asil.rank else (b, a)
                 winners.add(win.agent)
-                texts.append(f"{win.agent.value} over {lose.agent.value}")
+                texts.append(f"{win.agent} over {lose.agent}")
     return texts, winners
 
 
 def fusion_weights(
-    recommendations: Sequence[Recommendation], winners: set[AgentName], config: ArbiterConfig
+    recommendations: Sequence[Recommendation], winners: set[str], config: ArbiterConfig
 ) -> list[AgentWeight]:
     """``w_i = w_base,i * m_ASIL,i * c_i * b_conflict,i`` and each weight's share."""
     raw = []

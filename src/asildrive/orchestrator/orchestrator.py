@@ -1,4 +1,5 @@
-"""One decision tick: input checks, the four agents, then the arbiter's cascade, within a deadline.
+"""One decision tick: input checks, the configured agents (the paper's four by default), then the
+arbiter's cascade, within a deadline.
 
 The cascade (paper 3.3): emergency checks -> watchdog minimal-risk stop -> ASIL-D/C veto ->
 ASIL-weighted fusion, with the Safety agent's envelope and the watchdog's degradation applied
@@ -15,18 +16,19 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from asildrive.agents.behavior import BehaviorAgent
-from asildrive.agents.planning import PlanningAgent
-from asildrive.agents.safety import SafetyAgent, SafetyAssessment
-from asildrive.agents.situation import SituationAgent
+from asildrive.agents.base import Agent, OddRole, SafetyAssessment, SafetyRole
+from asildrive.agents.roster import DEFAULT_AGENTS, AgentContext, AgentSpec, check_roster
+from asildrive.knowledge.engine import RuleEngine
 from asildrive.messages import (
+    AgentName,
+    DecidedBy,
     Decision,
     DrivingMode,
-    OddStatus,
     PerceptionState,
     Recommendation,
     SafeState,
     Turn,
+    WatchdogState,
 )
 from asildrive.orchestrator.arbiter import (
     ArbiterConfig,
@@ -37,7 +39,7 @@ from asildrive.orchestrator.arbiter import (
     fuse,
 )
 from asildrive.orchestrator.validation import sanitize
-from asildrive.orchestrator.watchdog import DEGRADED, MINIMAL_RISK, Watchdog
+from asildrive.orchestrator.watchdog import Watchdog
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,33 +49,41 @@ class OrchestratorConfig:
     overrun_triggers_watchdog: bool = False  # True for real-time use
     watchdog_speed_factor: float = 0.5  # degraded: target <= factor x speed limit
     arbiter: ArbiterConfig = dataclasses.field(default_factory=ArbiterConfig)
+    agents: tuple[AgentSpec, ...] = DEFAULT_AGENTS  # run in this order every tick
+    safety_role: str = AgentName.SAFETY  # emergency checks, speed envelope, safe state
+    odd_role: str = AgentName.SITUATION  # the decision's ODD status
+    turn_role: str = AgentName.PLANNING  # the decision's turn
 
 
 class Orchestrator:
-    """Owns the four agents, the watchdog and the tick counter."""
+    """Runs the configured agents every tick, then the arbiter's cascade; owns the watchdog and
+    the tick counter."""
 
     def __init__(
         self,
         config: OrchestratorConfig | None = None,
         *,
         seed: int = 0,
-        safety: SafetyAgent | None = None,
-        situation: SituationAgent | None = None,
-        planning: PlanningAgent | None = None,
-        behavior: BehaviorAgent | None = None,
+        rules: RuleEngine | None = None,
         clock: Callable[[], float] = time.perf_counter,
     ) -> None:
-        self.config = config or OrchestratorConfig()
-        self.safety = safety or SafetyAgent()
-        self.situation = situation or SituationAgent()
-        self.planning = planning or PlanningAgent(seed=seed)
-        self.behavior = behavior or BehaviorAgent()
+        self.config = c = config or OrchestratorConfig()
+        check_roster(c.agents, (c.safety_role, c.odd_role, c.turn_role))
+        context = AgentContext(seed=seed, rules=rules)
+        self.agents: tuple[Agent, ...] = tuple(spec.make(context) for spec in c.agents)
+        by_name = {a.name: a for a in self.agents}
+        self.safety: SafetyRole = by_name[c.safety_role]  # type: ignore[assignment]
+        self.odd: OddRole = by_name[c.odd_role]  # type: ignore[assignment]
+        self._turn_index = [a.name for a in self.agents].index(c.turn_role)
+        self._arbiter = dataclasses.replace(
+            c.arbiter, base_weights={s.name: s.base_weight for s in c.agents}
+        )
         self.clock = clock
-        self.watchdog = Watchdog(self.config.watchdog_ticks)
+        self.watchdog = Watchdog(c.watchdog_ticks)
         self.reset()
 
     def reset(self) -> None:
-        for agent in (self.safety, self.situation, self.planning, self.behavior):
+        for agent in self.agents:
             agent.reset()
         self.watchdog.reset()
         self.tick_count = 0
@@ -88,13 +98,12 @@ class Orchestrator:
         clean, problems = self._checked(state)
         status = self.watchdog.update(bool(problems))
         assessment = self.safety.assess(clean, rules_state=state)
-        recs = (
-            self.safety.recommendation(clean, assessment),
-            self.situation.recommend(clean),
-            self.planning.recommend(clean),
-            self.behavior.recommend(clean),
+        safety = self.safety
+        recs = tuple(
+            safety.recommendation(clean, assessment) if a is safety else a.recommend(clean)
+            for a in self.agents
         )
-        emergencies = emergency_checks(clean, assessment, self.config.arbiter)
+        emergencies = emergency_checks(clean, assessment, self._arbiter)
         decision = self._cascade(clean, assessment, recs, emergencies, status)
         return self._timed(decision, start, tuple(problems))
 
@@ -117,20 +126,21 @@ class Orchestrator:
         safety: SafetyAssessment,
         recs: tuple[Recommendation, ...],
         emergencies: list[Emergency],
-        status: str,
+        status: WatchdogState,
     ) -> dict[str, Any]:
         """The Decision's fields (it is built once, in :meth:`_timed`)."""
-        fused = fuse(recs, self.config.arbiter)
-        veto = find_veto(recs, self.config.arbiter)
+        fused = fuse(recs, self._arbiter)
+        veto = find_veto(recs, self._arbiter)
         base = self._base(state, safety, recs, fused, status)
         if emergencies:
             mode = max((e.mode for e in emergencies), key=lambda m: m.rank)
-            return _stopped(base, mode, "emergency", emergency=tuple(e.reason for e in emergencies))
-        if status == MINIMAL_RISK:
-            return _stopped(base, DrivingMode.MINIMAL_RISK, "watchdog")
+            emergency = tuple(e.reason for e in emergencies)
+            return _stopped(base, mode, DecidedBy.EMERGENCY, emergency=emergency)
+        if status is WatchdogState.MINIMAL_RISK:
+            return _stopped(base, DrivingMode.MINIMAL_RISK, DecidedBy.WATCHDOG)
         if veto is not None:
-            vetoing = next(r for r in recs if r.agent is veto.agent)
-            return _stopped(base, vetoing.mode, "veto", veto=veto)
+            vetoing = next(r for r in recs if r.agent == veto.agent)
+            return _stopped(base, vetoing.mode, DecidedBy.VETO, veto=veto)
         return base
 
     def _base(
@@ -139,14 +149,14 @@ class Orchestrator:
         safety: SafetyAssessment,
         recs: tuple[Recommendation, ...],
         fused: Fused,
-        status: str,
+        status: WatchdogState,
     ) -> dict[str, Any]:
-        safety_rec, situation_rec, planning_rec, _ = recs
+        safety_rec = next(r for r in recs if r.agent == self.safety.name)
         envelope = (
             safety.rules.speed_envelope_kmh if safety_rec.stop else safety_rec.target_speed_kmh
         )
         target = min(fused.target_speed_kmh, envelope)
-        if status == DEGRADED:
+        if status is WatchdogState.DEGRADED:
             target = min(target, self.config.watchdog_speed_factor * state.road.speed_limit_kmh)
         self.tick_count += 1
         governing = safety.rules.governing
@@ -157,10 +167,10 @@ class Orchestrator:
             steering_offset_m=fused.steering_offset_m,
             stop=False,
             mode=fused.mode,
-            turn=planning_rec.turn or Turn.LANE_FOLLOW,
+            turn=recs[self._turn_index].turn or Turn.LANE_FOLLOW,
             safe_state=_safe_state(safety, status),
-            odd_status=OddStatus(situation_rec.metrics.get("odd_status", OddStatus.NORMAL.value)),
-            decided_by="fusion",
+            odd_status=self.odd.odd_status,
+            decided_by=DecidedBy.FUSION,
             recommendations=recs,
             weights=fused.weights,
             conflicts=fused.conflicts,
@@ -183,12 +193,19 @@ class Orchestrator:
         )
 
 
-def _safe_state(safety: SafetyAssessment, status: str) -> SafeState:
-    floor = {DEGRADED: SafeState.DEGRADED, MINIMAL_RISK: SafeState.MINIMAL_RISK}.get(
-        status, SafeState.NORMAL
-    )
+_FLOOR = {
+    WatchdogState.OK: SafeState.NORMAL,
+    WatchdogState.DEGRADED: SafeState.DEGRADED,
+    WatchdogState.MINIMAL_RISK: SafeState.MINIMAL_RISK,
+}
+
+
+def _safe_state(safety: SafetyAssessment, status: WatchdogState) -> SafeState:
+    floor = _FLOOR[status]
     return max(safety.safe_state, floor, key=lambda s: s.rank)
 
 
-def _stopped(base: dict[str, Any], mode: DrivingMode, by: str, **extra: Any) -> dict[str, Any]:
+def _stopped(
+    base: dict[str, Any], mode: DrivingMode, by: DecidedBy, **extra: Any
+) -> dict[str, Any]:
     return {**base, "target_speed_kmh": 0.0, "stop": True, "mode": mode, "decided_by": by, **extra}

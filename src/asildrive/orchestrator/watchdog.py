@@ -3,9 +3,7 @@ first degrade the drive and, after ``minimal_risk_after`` ticks, demand a minima
 
 from __future__ import annotations
 
-OK = "ok"
-DEGRADED = "degraded"
-MINIMAL_RISK = "minimal_risk"
+from asildrive.messages import WatchdogState
 
 
 class Watchdog:
@@ -15,12 +13,14 @@ class Watchdog:
         self.minimal_risk_after = minimal_risk_after
         self.bad_ticks = 0
 
-    def update(self, bad: bool) -> str:
-        """Feed one tick; returns "ok", "degraded" or "minimal_risk"."""
+    def update(self, bad: bool) -> WatchdogState:
+        """Feed one tick; the state after it."""
         self.bad_ticks = self.bad_ticks + 1 if bad else 0
         if self.bad_ticks == 0:
-            return OK
-        return MINIMAL_RISK if self.bad_ticks >= self.minimal_risk_after else DEGRADED
+            return WatchdogState.OK
+        if self.bad_ticks >= self.minimal_risk_after:
+            return WatchdogState.MINIMAL_RISK
+        return WatchdogState.DEGRADED
 
     def reset(self) -> None:
         self.bad_ticks = 0

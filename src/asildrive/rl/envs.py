@@ -31,6 +31,7 @@ import numpy as np
 
 from asildrive.control.blend import BlendConfig, CurveBlend
 from asildrive.control.clamp import safety_clamp
+from asildrive.drivers.stack import StackDriver
 from asildrive.episode import Episode
 from asildrive.messages import ControlCommand, Decision
 from asildrive.rl.features import OBS_LIMIT, curve_features, speed_features, waypoint_angle
@@ -53,6 +54,7 @@ class _StackEnv(gym.Env):
         from asildrive.world.sumo.world import SumoWorld
 
         self.world = world or SumoWorld()
+        self.driver = StackDriver()  # the stack's PID drives what the policy does not
         self.steps = steps
         self._seed = 0
         self.seed_offset = 0  # a vectorised run gives each process its own range of worlds
@@ -70,7 +72,15 @@ class _StackEnv(gym.Env):
         # an explicit seed reloads the world (reproducible); the training loop's plain reset()
         # respawns the ego in the running simulation (fast, SUMO keeps going)
         respawn = seed is None and self.episode is not None
-        self.episode = Episode(self.world, scenario, self._seed, steps=self.steps, respawn=respawn)
+        self.episode = Episode(
+            self.world,
+            self.driver,
+            None,
+            scenario,
+            self._seed,
+            steps=self.steps,
+            respawn=respawn,
+        )
         self.episode.reset()
         self._on_reset()
         return self._observation(), {"seed": self._seed, "weather": scenario.weather}

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from asildrive.drivers import StackDriver
 from asildrive.episode import run_episode
 from asildrive.world.scenario import load_scenario
 
@@ -38,7 +39,9 @@ def town02(tmp_path_factory):
     ],
 )
 def test_layout_independent_scenarios_run_on_town02(town02, tmp_path: Path, name: str) -> None:
-    summary = run_episode(town02, load_scenario(name, 1), 1, out_dir=tmp_path).summary
+    summary = run_episode(
+        town02, StackDriver(), None, load_scenario(name, 1), 1, out_dir=tmp_path
+    ).summary
     assert summary["hazard"]["present"], summary["hazard"]
     assert summary["collisions"]["total"] == 0 and summary["red_light_violations"] == 0
     assert summary["distance_m"] > 20.0

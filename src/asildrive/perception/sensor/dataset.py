@@ -108,6 +108,7 @@ def export_dataset(
     config: DatasetConfig | None = None,
 ) -> DatasetResult:
     """Drive ``episodes`` seeds and write ``images/``, ``labels/`` and ``data.yaml``."""
+    from asildrive.drivers.stack import StackDriver
     from asildrive.episode import Episode
     from asildrive.world.scenario import load_scenario
     from asildrive.world.sumo.world import SumoWorld
@@ -124,7 +125,8 @@ def export_dataset(
     frames = 0
     for k in range(episodes):
         s = seed + k
-        episode = Episode(world, load_scenario(scenario, s).with_overrides(steps=steps), s)
+        sc = load_scenario(scenario, s).with_overrides(steps=steps)
+        episode = Episode(world, StackDriver(), None, sc, s)
         episode.reset()
         done = False
         while not done:

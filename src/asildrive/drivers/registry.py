@@ -1,0 +1,63 @@
+"""Drivers by name: ``--driver NAME`` and ``asildrive drivers``.
+
+Each entry builds a fresh driver from keyword options (``strategy`` and ``policies`` for the
+stack's variants). A new driver is a module in ``drivers/`` and one :func:`register` call here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from typing import Any
+
+from asildrive.drivers.base import Driver
+from asildrive.drivers.stack import StackConfig, StackDriver
+
+
+class UnknownDriverError(ValueError):
+    """A driver name that is not registered: one line with the valid choices."""
+
+    def __init__(self, name: str) -> None:
+        super().__init__(f"unknown driver {name!r} (choose from: {', '.join(DRIVERS)})")
+
+
+@dataclasses.dataclass(frozen=True)
+class DriverEntry:
+    build: Callable[..., Driver]
+    summary: str  # one line for ``asildrive drivers``
+
+
+DRIVERS: dict[str, DriverEntry] = {}
+
+
+def register(name: str, build: Callable[..., Driver], summary: str) -> None:
+    DRIVERS[name] = DriverEntry(build, summary)
+
+
+def make_driver(name: str, **options: Any) -> Driver:
+    """A fresh driver by its registry name."""
+    entry = DRIVERS.get(name)
+    if entry is None:
+        raise UnknownDriverError(name)
+    return entry.build(**options)
+
+
+def _stack(strategy: str = "base", policies: Any = None) -> Driver:
+    return StackDriver(StackConfig(strategy=strategy, policies=policies), name="stack")
+
+
+def _stack_no_rules(strategy: str = "base", policies: Any = None) -> Driver:
+    config = StackConfig(strategy=strategy, rules=False, policies=policies)
+    return StackDriver(config, name="stack_no_rules")
+
+
+register(
+    "stack",
+    _stack,
+    "the paper's stack: four agents, orchestrator, control strategy (--strategy), rules on",
+)
+register(
+    "stack_no_rules",
+    _stack_no_rules,
+    "the same stack with the common-sense rule base switched off (the rules ablation)",
+)
