@@ -44,8 +44,8 @@ class UserError(Exception):
 @contextlib.contextmanager
 def user_errors() -> Iterator[None]:
     """Turn known input mistakes into one line on stderr and exit code 2."""
+    from asildrive.control.registry import UnknownStrategyError
     from asildrive.control.rl_strategies import PolicyPathError
-    from asildrive.control.strategy import UnknownStrategyError
     from asildrive.perception.factory import PerceptionModeError
     from asildrive.serialization import DataError
     from asildrive.world.base import WorldError

@@ -5,7 +5,7 @@ from __future__ import annotations
 from rich.console import Console
 from rich.table import Table
 
-from asildrive.knowledge.engine import RuleEngine
+from asildrive.knowledge.rules import default_engine
 from asildrive.messages import ControlCommand, Decision
 
 
@@ -64,7 +64,7 @@ def explain(decision: Decision, command: ControlCommand, console: Console) -> No
 
 
 def _rules(decision: Decision, console: Console) -> None:
-    by_id = {r.id: r for r in RuleEngine.default().rules}
+    by_id = {r.id: r for r in default_engine().rules}
     for rule_id in decision.triggered_rules:
         rule = by_id.get(rule_id)
         mark = "*" if rule_id == decision.governing_rule else " "

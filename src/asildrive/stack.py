@@ -7,7 +7,8 @@ backend calls :meth:`DecisionStack.step` once per tick.
 from __future__ import annotations
 
 from asildrive.control.clamp import safety_clamp
-from asildrive.control.strategy import ControlStrategy, make_strategy
+from asildrive.control.registry import make_strategy
+from asildrive.control.strategy import ControlStrategy
 from asildrive.defaults import TICK_S
 from asildrive.messages import ControlCommand, Decision, PerceptionState
 from asildrive.orchestrator.orchestrator import Orchestrator

@@ -10,7 +10,7 @@ import pytest
 
 from asildrive.control.blend import BlendConfig, CurveBlend
 from asildrive.control.policy import NumpyPolicy, load_policy
-from asildrive.control.strategy import make_strategy
+from asildrive.control.registry import make_strategy
 from asildrive.messages import (
     Decision,
     DrivingMode,

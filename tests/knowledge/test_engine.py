@@ -13,7 +13,7 @@ import pytest
 from asildrive.knowledge.engine import RuleEngine, RuleEvaluation, fires_on_facts
 from asildrive.knowledge.expr import compile_node
 from asildrive.knowledge.fields import BOOL, ENUM, FIELDS
-from asildrive.knowledge.rules import Rule
+from asildrive.knowledge.rules import Rule, default_engine
 from asildrive.messages import (
     DetectedObject,
     DrivingMode,
@@ -387,7 +387,7 @@ def _random_facts(engine: RuleEngine, rng: random.Random) -> list[Any]:
 def test_compiled_rule_base_agrees_with_each_compiled_condition() -> None:
     """The one-function rule base fires exactly the rules whose own compiled condition is true,
     or unknown for a stop rule, on random facts of the shipped base."""
-    engine = RuleEngine.default()
+    engine = default_engine()
     index = {name: i for i, name in enumerate(engine.field_names)}
     conditions = [compile_node(r.tree, index) for r in engine.rules]
     rng = random.Random(3)

@@ -5,7 +5,13 @@ from __future__ import annotations
 import pytest
 
 from asildrive.knowledge.engine import RuleEngine
-from asildrive.knowledge.rules import Category, Rule, check_rule_files, default_rule_files
+from asildrive.knowledge.rules import (
+    Category,
+    Rule,
+    check_rule_files,
+    default_engine,
+    default_rule_files,
+)
 from asildrive.messages import (
     Environment,
     IntersectionInfo,
@@ -43,7 +49,7 @@ def test_shipped_base_has_no_problems(base: tuple[list[Rule], list[str]]) -> Non
 
 
 def test_default_engine_loads(base: tuple[list[Rule], list[str]]) -> None:
-    assert len(RuleEngine.default().rules) == len(base[0])
+    assert len(default_engine().rules) == len(base[0])
 
 
 @pytest.mark.parametrize(

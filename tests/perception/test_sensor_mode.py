@@ -12,7 +12,7 @@ import pytest
 from asildrive.drivers import StackDriver
 from asildrive.episode import Episode
 from asildrive.messages import TIMING_FIELDS, ObjectClass, TrafficLightState
-from asildrive.perception.factory import PerceptionModeError, PerceptionOptions
+from asildrive.perception.factory import PerceptionModeError, PerceptionOptions, check_options
 from asildrive.perception.sensor.detector import (
     YOLO_INSTALL_HINT,
     DetectorError,
@@ -198,7 +198,7 @@ def test_unknown_detector_and_mode_list_the_choices() -> None:
     with pytest.raises(DetectorError, match="simulated, yolo"):
         make_detector("nope", CameraSpec(), 0)
     with pytest.raises(PerceptionModeError, match="privileged, sensor"):
-        PerceptionOptions("lidar-only").check()
+        check_options(PerceptionOptions("lidar-only"))
 
 
 def test_yolo_without_the_extra_says_how_to_install_it() -> None:
@@ -207,7 +207,7 @@ def test_yolo_without_the_extra_says_how_to_install_it() -> None:
         import ultralytics  # noqa: F401
     except ImportError:
         with pytest.raises(DetectorError) as info:
-            PerceptionOptions("sensor", "yolo").check()
+            check_options(PerceptionOptions("sensor", "yolo"))
         assert str(info.value) == YOLO_INSTALL_HINT
         assert "pip install 'asildrive[yolo]'" in str(info.value)
     else:  # pragma: no cover - only where the extra is installed

@@ -6,7 +6,7 @@ junctions passed.
 
 Target speed = min of: the speed limit; the curve speed ``sqrt(a_lat_max / |curvature|)``; the
 junction speed while approaching or in a junction (lower when turning); the constant time-gap
-following speed :func:`~asildrive.agents.following.time_gap_speed_kmh` for the nearest vehicle
+following speed :func:`~asildrive.knowledge.following.time_gap_speed_kmh` for the nearest vehicle
 ahead in the ego lane.
 
 Turns (rule-based, the default): the first time a junction with exits is seen, each exit scores
@@ -29,9 +29,9 @@ from collections import deque
 from collections.abc import Callable, Sequence
 
 from asildrive.agents.base import speed_limit_kmh
-from asildrive.agents.following import time_gap_speed_kmh
 from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.frozen import Label
+from asildrive.knowledge.following import time_gap_speed_kmh
 from asildrive.messages import (
     AgentName,
     Asil,

@@ -28,6 +28,7 @@ from typing import Any
 from asildrive.agents.base import SafetyAssessment
 from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
 from asildrive.knowledge.engine import RuleEngine
+from asildrive.knowledge.rules import default_engine
 from asildrive.messages import (
     AgentName,
     Asil,
@@ -226,7 +227,7 @@ class SafetyAgent:
         self, config: SafetyConfig | None = None, engine: RuleEngine | None = None
     ) -> None:
         self.config = config or SafetyConfig()
-        self.engine = RuleEngine.default() if engine is None else engine
+        self.engine = default_engine() if engine is None else engine
         self.reset()
 
     def reset(self) -> None:

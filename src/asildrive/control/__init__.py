@@ -6,13 +6,8 @@ from asildrive.control.clamp import EMERGENCY_BRAKE, MIN_STOP_BRAKE, safety_clam
 from asildrive.control.lateral import LateralConfig, LateralController
 from asildrive.control.longitudinal import LongitudinalConfig, LongitudinalController
 from asildrive.control.pid import PID
-from asildrive.control.strategy import (
-    STRATEGIES,
-    BaseStrategy,
-    ControlStrategy,
-    UnknownStrategyError,
-    make_strategy,
-)
+from asildrive.control.registry import STRATEGIES, UnknownStrategyError, make_strategy
+from asildrive.control.strategy import BaseStrategy, ControlStrategy
 from asildrive.control.vehicle import MAX_STEER_ANGLE_RAD, WHEELBASE_M, steer_from_curvature
 
 __all__ = [

@@ -12,10 +12,10 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from asildrive.control.blend import BlendConfig, CurveBlend
+from asildrive.control.features import curve_features, speed_features
 from asildrive.control.policy import NumpyPolicy, load_policy
 from asildrive.control.strategy import BaseStrategy
 from asildrive.messages import ControlCommand, Decision, PerceptionState
-from asildrive.rl.features import curve_features, speed_features
 
 # the policies of the committed experiment: <dir>/curve/policy.npz and <dir>/speed/policy.npz
 DEFAULT_POLICIES = Path("results/policies")

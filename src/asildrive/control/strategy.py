@@ -1,12 +1,12 @@
-"""Control strategies (the rows of the paper's Table 2) behind one interface, and their registry.
+"""Control strategies (the rows of the paper's Table 2) behind one interface.
 
-"base" is PID only; the PPO strategies (curve, speed, hybrid) live in ``rl_strategies``.
+"base" is PID only; the PPO strategies (curve, speed, hybrid) live in ``rl_strategies``; the
+registry by name in ``registry``.
 Whatever the strategy, its command goes through :func:`safety_clamp` last.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Protocol, runtime_checkable
 
 from asildrive.control.lateral import LateralConfig, LateralController
@@ -51,34 +51,3 @@ class BaseStrategy:
     def reset(self) -> None:
         self.lateral.reset()
         self.longitudinal.reset()
-
-
-STRATEGIES: dict[str, Callable[..., ControlStrategy]] = {"base": BaseStrategy}
-
-
-class UnknownStrategyError(ValueError):
-    """A strategy name that is not in :data:`STRATEGIES`."""
-
-    def __init__(self, name: str) -> None:
-        self.name = name
-        super().__init__(f"unknown strategy {name!r} (choose from: {', '.join(STRATEGIES)})")
-
-
-def make_strategy(name: str, **options: object) -> ControlStrategy:
-    """A fresh strategy by its registry name (``base``, ``curve``, ``speed``, ``hybrid``);
-    the RL ones take ``policies=`` (the folder of ``asildrive train`` outputs)."""
-    factory = STRATEGIES.get(name)
-    if factory is None:
-        raise UnknownStrategyError(name)
-    return factory(**options) if name != "base" else factory()
-
-
-def _register_rl() -> None:
-    from asildrive.control import rl_strategies as rl
-
-    STRATEGIES.update(
-        {"curve": rl.curve_strategy, "speed": rl.speed_strategy, "hybrid": rl.hybrid_strategy}
-    )
-
-
-_register_rl()

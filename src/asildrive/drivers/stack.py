@@ -7,7 +7,7 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-from asildrive.control.strategy import make_strategy
+from asildrive.control.registry import make_strategy
 from asildrive.knowledge.engine import RuleEngine
 from asildrive.knowledge.rules import load_rules
 from asildrive.messages import ControlCommand, Decision, PerceptionState, RouteView

@@ -15,7 +15,7 @@ from rich.table import Table
 
 from asildrive.drivers.registry import make_driver
 from asildrive.episode import run_episode
-from asildrive.perception.factory import PerceptionOptions
+from asildrive.perception.factory import PerceptionOptions, check_options
 from asildrive.world.scenario import load_scenario
 
 
@@ -76,7 +76,7 @@ def run_campaign(
     ``strategy`` and ``policies`` configure the stack's drivers."""
     chosen = make_driver(driver, strategy=strategy, policies=policies)
     if perception is not None:
-        perception.check()
+        check_options(perception)
     if net is not None:
         from asildrive.world.sumo.netbuild import check_net
 

@@ -8,7 +8,7 @@ from typing import Any
 
 import orjson
 
-from asildrive.knowledge.engine import RuleEngine
+from asildrive.knowledge.rules import default_engine
 from asildrive.world.base import WorldError
 
 # facts the embedded world never varies, and what that means for a rule that needs them
@@ -45,7 +45,7 @@ def rule_coverage(paths: list[Path]) -> dict[str, Any]:
     for s in summaries:
         counts.update({int(k): v for k, v in s.get("rule_triggers", {}).items()})
     rows = []
-    for rule in sorted(RuleEngine.default().rules, key=lambda r: r.id):
+    for rule in sorted(default_engine().rules, key=lambda r: r.id):
         row: dict[str, Any] = {
             "id": rule.id,
             "category": rule.category.value,

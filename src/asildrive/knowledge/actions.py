@@ -15,10 +15,10 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from asildrive.agents.following import time_gap_speed_kmh
 from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.frozen import frozen
 from asildrive.knowledge.fields import FIELDS, NUMBER
+from asildrive.knowledge.following import time_gap_speed_kmh
 from asildrive.messages import DrivingMode
 
 UNKNOWN_GAP_FACTOR = 0.5  # time-gap action with an unknown gap: half the limit

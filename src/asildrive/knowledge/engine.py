@@ -12,7 +12,6 @@ triggered rule is ever silenced by another.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -21,7 +20,7 @@ from asildrive.frozen import frozen
 from asildrive.knowledge.actions import Effect, compile_action
 from asildrive.knowledge.expr import compile_rule_base
 from asildrive.knowledge.fields import BOOL, FIELDS, NUMBER, scene_facts
-from asildrive.knowledge.rules import Rule, Severity, load_rules
+from asildrive.knowledge.rule import Rule, Severity
 from asildrive.messages import DrivingMode, PerceptionState
 
 
@@ -79,11 +78,6 @@ class RuleEngine:
             [r.tree for r in rules], [r.is_stop for r in rules], self._index
         )
 
-    @classmethod
-    def default(cls) -> RuleEngine:
-        """The engine over the shipped rule base (loaded and compiled once per process)."""
-        return _default_engine()
-
     def facts(self, state: PerceptionState) -> list[Any]:
         """The facts vector of ``state``: Python floats and bools, NaN becomes ``None``."""
         scene = scene_facts(state)
@@ -136,11 +130,6 @@ def _summarise(triggered: list[Triggered]) -> RuleEvaluation:
         offset_m=offset,
         mode=mode,
     )
-
-
-@functools.cache
-def _default_engine() -> RuleEngine:
-    return RuleEngine(load_rules())
 
 
 def fires_on_facts(rule: Rule, values: Mapping[str, Any]) -> bool:

@@ -1,4 +1,4 @@
-"""The rule base as data: loading, validation and the ``Rule`` model.
+"""The rule base as data: loading and validation (the ``Rule`` model is in ``rule.py``).
 
 A rule file is YAML with a top-level ``rules:`` list. Each rule::
 
@@ -21,8 +21,7 @@ Every problem is reported as ``file:line: message``; nothing in a file is ever e
 
 from __future__ import annotations
 
-import dataclasses
-import enum
+import functools
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from importlib import resources
@@ -31,87 +30,31 @@ from typing import Any
 
 import yaml
 
-from asildrive.frozen import Label
 from asildrive.knowledge.actions import Action, parse_action
+from asildrive.knowledge.engine import RuleEngine, fires_on_facts
 from asildrive.knowledge.expr import ConditionError, Node, parse_condition
 from asildrive.knowledge.fields import BOOL, ENUM, FIELDS, NUMBER, valid_choices
+from asildrive.knowledge.rule import (
+    Category,
+    Provenance,
+    Rule,
+    RuleBaseError,
+    RuleProblem,
+    Severity,
+)
 
-
-@enum.unique
-class Category(Label):
-    TRAFFIC_SIGNALS = "traffic_signals"
-    PEDESTRIANS = "pedestrians"
-    CYCLISTS = "cyclists"
-    WEATHER = "weather"
-    NIGHT = "night"
-    FOLLOWING_DISTANCE = "following_distance"
-    INTERSECTIONS = "intersections"
-    DEFENSIVE_DRIVING = "defensive_driving"
-    SENSOR_DEGRADATION = "sensor_degradation"
-
-
-@enum.unique
-class Severity(Label):
-    LOW = "low"
-    MEDIUM = "medium"
-    HIGH = "high"
-    CRITICAL = "critical"
-
-    @property
-    def rank(self) -> int:
-        return _SEVERITY_RANK[self]
-
-
-_SEVERITY_RANK = {s: i for i, s in enumerate(Severity)}
-
-
-@dataclasses.dataclass(frozen=True, slots=True)
-class Provenance:
-    source: str  # e.g. "llm" (generated offline) or "human"
-    model: str  # the generating model, "" for a human-written rule
-    reviewed: str  # who accepted it, e.g. "human"
-
-
-@dataclasses.dataclass(frozen=True, slots=True)
-class Rule:
-    id: int
-    name: str
-    category: Category
-    condition: str
-    tree: Node
-    action: Action
-    severity: Severity
-    rationale: str
-    provenance: Provenance
-    fires: tuple[Mapping[str, Any], ...]
-    quiet: tuple[Mapping[str, Any], ...]
-    file: str
-    line: int
-
-    @property
-    def is_stop(self) -> bool:
-        return self.action.is_stop
-
-    def fields(self) -> set[str]:
-        return self.tree.fields() | self.action.fields()
-
-
-@dataclasses.dataclass(frozen=True, slots=True)
-class RuleProblem:
-    file: str
-    line: int
-    message: str
-
-    def __str__(self) -> str:
-        return f"{self.file}:{self.line}: {self.message}"
-
-
-class RuleBaseError(ValueError):
-    """Raised by :func:`load_rules` when a rule base has problems."""
-
-    def __init__(self, problems: Sequence[RuleProblem]) -> None:
-        super().__init__("\n".join(str(p) for p in problems))
-        self.problems = tuple(problems)
+__all__ = [  # the model is re-exported: callers load and read rules from this module
+    "Category",
+    "Provenance",
+    "Rule",
+    "RuleBaseError",
+    "RuleProblem",
+    "Severity",
+    "check_rule_files",
+    "default_engine",
+    "default_rule_files",
+    "load_rules",
+]
 
 
 REQUIRED_KEYS = (
@@ -208,6 +151,12 @@ def load_rules(paths: Iterable[Path] | None = None) -> list[Rule]:
     if problems:
         raise RuleBaseError(problems)
     return rules
+
+
+@functools.cache
+def default_engine() -> RuleEngine:
+    """The engine over the shipped rule base (loaded and compiled once per process)."""
+    return RuleEngine(load_rules())
 
 
 def _rules_of(file: str, data: Any) -> tuple[list[Rule], list[RuleProblem]]:
@@ -384,8 +333,6 @@ class _Fields:
 
 
 def _example_problems(rule: Rule, at: _Locator) -> list[RuleProblem]:
-    from asildrive.knowledge.engine import fires_on_facts  # engine imports this module
-
     problems = []
     for expected, key in ((True, "fires"), (False, "quiet")):
         for n, example in enumerate(getattr(rule, key)):

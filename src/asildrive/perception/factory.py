@@ -3,42 +3,34 @@ LiDAR rendered in the world, then the paper's perception layer)."""
 
 from __future__ import annotations
 
-import dataclasses
-from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
-from asildrive.messages import PerceptionState
-from asildrive.world.base import Observation
+from asildrive.perception.base import (
+    PERCEPTION_MODES,
+    Perception,
+    PerceptionModeError,
+    PerceptionOptions,
+)
 
-PERCEPTION_MODES = ("privileged", "sensor")
-
-
-class PerceptionModeError(ValueError):
-    """An unknown perception mode or detector: one line with the valid choices."""
-
-
-class Perception(Protocol):
-    seen_ids: tuple[str, ...]  # ground-truth ids behind the last detections (for the trace)
-
-    def perceive(self, obs: Observation) -> PerceptionState: ...
+__all__ = [
+    "PERCEPTION_MODES",
+    "PerceptionModeError",
+    "PerceptionOptions",
+    "check_options",
+    "make_perception",
+]
 
 
-@dataclasses.dataclass(frozen=True)
-class PerceptionOptions:
-    mode: str = "privileged"
-    detector: str = "simulated"  # sensor mode only: simulated | yolo
-    yolo_weights: Path | None = None
+def check_options(options: PerceptionOptions) -> PerceptionOptions:
+    """Fail early, before a world starts, on a name a user got wrong."""
+    if options.mode not in PERCEPTION_MODES:
+        raise PerceptionModeError(
+            f"unknown perception {options.mode!r}; choose one of: {', '.join(PERCEPTION_MODES)}"
+        )
+    from asildrive.perception.sensor.detector import check_detector
 
-    def check(self) -> PerceptionOptions:
-        """Fail early, before a world starts, on a name a user got wrong."""
-        if self.mode not in PERCEPTION_MODES:
-            raise PerceptionModeError(
-                f"unknown perception {self.mode!r}; choose one of: {', '.join(PERCEPTION_MODES)}"
-            )
-        from asildrive.perception.sensor.detector import check_detector
-
-        check_detector(self.detector, self.yolo_weights)  # e.g. the YOLO extra's install hint
-        return self
+    check_detector(options.detector, options.yolo_weights)  # e.g. the YOLO extra's install hint
+    return options
 
 
 def make_perception(options: PerceptionOptions, world: Any, seed: int) -> Perception:
@@ -47,7 +39,7 @@ def make_perception(options: PerceptionOptions, world: Any, seed: int) -> Percep
         from asildrive.perception.privileged import PrivilegedPerception
 
         return PrivilegedPerception(seed)
-    options.check()
+    check_options(options)
     from asildrive.perception.sensor.fusion import SensorPerception
 
     return SensorPerception.for_world(world, seed, options)

@@ -198,6 +198,15 @@ def _safety(t: dict) -> dict:
     return recs[0]["metrics"] if recs else {}
 
 
+def _decided_line(d: dict, agent: str, share: float) -> str:
+    """Who decided: the cascade step and its heaviest agent, or a driver and its first reason."""
+    recs = d.get("recommendations") or []
+    if d["decided_by"] == "driver" and recs:
+        why = (recs[0].get("reasoning") or ["-"])[0]
+        return f"by driver {recs[0]['agent']}: {why}  mode {d['mode']}"
+    return f"by {d['decided_by']}: {agent} weight {share:.0%}  mode {d['mode']}"
+
+
 def _winner(t: dict) -> tuple[str, float]:
     weights = t["decision"]["weights"]
     if not weights:
@@ -207,9 +216,9 @@ def _winner(t: dict) -> tuple[str, float]:
 
 
 def _rule_texts() -> dict[int, str]:
-    from asildrive.knowledge.engine import RuleEngine
+    from asildrive.knowledge.rules import default_engine
 
-    return {r.id: r.rationale for r in RuleEngine.default().rules}
+    return {r.id: r.rationale for r in default_engine().rules}
 
 
 def panel_lines(t: dict, highlight: tuple[int, ...] = ()) -> list[tuple[str, tuple[int, int, int]]]:
@@ -227,7 +236,7 @@ def panel_lines(t: dict, highlight: tuple[int, ...] = ()) -> list[tuple[str, tup
             TEXT,
         ),
         (f"safe state {d['safe_state']}  ODD {d['odd_status']}", SAFE.get(d["safe_state"], TEXT)),
-        (f"by {d['decided_by']}: {agent} weight {share:.0%}  mode {d['mode']}", TEXT),
+        (_decided_line(d, agent, share), TEXT),
     ]
     if d.get("veto"):
         lines.append((f"veto {d['veto']['agent']} (ASIL-{d['veto']['asil']})", SAFE["safe_stop"]))

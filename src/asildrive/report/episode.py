@@ -157,14 +157,20 @@ def _animation_section(run: Run, every: int, size: int) -> str:
     return head + html.figure(data, "animation of the run", text, mime="image/gif")
 
 
+def _driver(run: Run) -> str:
+    """Which driver drove: its name, and the strategy for the stack (older runs: strategy)."""
+    strategy = run.meta.get("strategy", run.summary.get("strategy"))
+    driver = run.meta.get("driver")
+    if driver is None:
+        return f"strategy {strategy or '?'}"
+    return f"driver {driver}" + (f" · strategy {strategy}" if strategy else "")
+
+
 def episode_html(run: Run, *, frames: bool = True, animate: bool = True) -> str:
     """The report page of a loaded run."""
     s = series(run.ticks)
     ticks = run.ticks
-    sub = (
-        f"{run.folder} · ticks {ticks[0].get('tick')}..{ticks[-1].get('tick')} · "
-        f"strategy {run.meta.get('strategy', run.summary.get('strategy', '?'))}"
-    )
+    sub = f"{run.folder} · ticks {ticks[0].get('tick')}..{ticks[-1].get('tick')} · {_driver(run)}"
     sections = [
         "<h2>Summary</h2>" + html.kv_table(summary_rows(run)),
         _plots_section(s),

@@ -9,9 +9,9 @@ from typing import Any
 @functools.cache
 def rule_texts() -> dict[int, Any]:
     """id -> Rule of the shipped base ({} if it cannot be loaded: the table says 'unknown')."""
-    from asildrive.knowledge.engine import RuleEngine
+    from asildrive.knowledge.rules import default_engine
 
-    return {r.id: r for r in RuleEngine.default().rules}
+    return {r.id: r for r in default_engine().rules}
 
 
 def describe(rule_id: int) -> tuple[str, str, str]:

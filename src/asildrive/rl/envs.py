@@ -31,10 +31,10 @@ import numpy as np
 
 from asildrive.control.blend import BlendConfig, CurveBlend
 from asildrive.control.clamp import safety_clamp
+from asildrive.control.features import OBS_LIMIT, curve_features, speed_features, waypoint_angle
 from asildrive.drivers.stack import StackDriver
 from asildrive.episode import Episode
 from asildrive.messages import ControlCommand, Decision
-from asildrive.rl.features import OBS_LIMIT, curve_features, speed_features, waypoint_angle
 from asildrive.rl.metrics import EpisodeMetrics
 from asildrive.rl.rewards.terms import StepContext
 from asildrive.rl.rewards.version import load_version

@@ -25,7 +25,7 @@ from typing import Protocol
 import numpy as np
 
 from asildrive.messages import ObjectClass
-from asildrive.perception.factory import PerceptionModeError
+from asildrive.perception.base import PerceptionModeError
 from asildrive.world.base import ActorState, Observation
 from asildrive.world.geometry import Obstacles
 from asildrive.world.sensors.scene import LIGHT_HEAD_M, LIGHT_POLE_M, LightHead

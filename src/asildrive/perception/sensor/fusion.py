@@ -41,7 +41,7 @@ from asildrive.messages import (
     WeatherTrend,
 )
 from asildrive.numeric import clamp
-from asildrive.perception.factory import PerceptionOptions
+from asildrive.perception.base import PerceptionOptions
 from asildrive.perception.privileged import PrivilegedConfig
 from asildrive.perception.sensor.detector import Detection, Detector, make_detector
 from asildrive.perception.sensor.lanes import LaneDetector

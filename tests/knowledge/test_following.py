@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from asildrive.agents.following import time_gap_speed_kmh
+from asildrive.knowledge.following import time_gap_speed_kmh
 
 
 def test_time_gap_law_hand_computed() -> None:
