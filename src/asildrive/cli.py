@@ -19,6 +19,7 @@ from rich.console import Console
 from rich.table import Column, Table
 
 from asildrive.defaults import EPISODE_TICKS
+from asildrive.errors import UserError
 
 app = typer.Typer(
     add_completion=False,
@@ -37,31 +38,16 @@ out = Console(highlight=False)
 err = Console(stderr=True, highlight=False)
 
 
-class UserError(Exception):
-    """An input mistake: reported as one line, exit code 2."""
-
-
 @contextlib.contextmanager
 def user_errors() -> Iterator[None]:
-    """Turn known input mistakes into one line on stderr and exit code 2."""
-    from asildrive.control.rl_strategies import PolicyPathError
-    from asildrive.control.strategy import UnknownStrategyError
-    from asildrive.perception.factory import PerceptionModeError
-    from asildrive.serialization import DataError
-    from asildrive.world.base import WorldError
-
+    """Turn input mistakes into one line on stderr and exit code 2."""
     try:
         yield
-    except (
-        UserError,
-        DataError,
-        UnknownStrategyError,
-        WorldError,
-        FileNotFoundError,
-        PolicyPathError,
-        PerceptionModeError,
-    ) as exc:
+    except (UserError, FileNotFoundError) as exc:
         err.print(f"error: {exc}", markup=False, soft_wrap=True)
+        raise typer.Exit(2) from None
+    except UnicodeDecodeError as exc:  # a user's file that is not text, not named by its reader
+        err.print(f"error: not a text file (byte {exc.start} is not UTF-8)", soft_wrap=True)
         raise typer.Exit(2) from None
 
 

@@ -16,11 +16,12 @@ from collections.abc import Mapping
 from typing import Any
 
 import asildrive.messages as messages
+from asildrive.errors import UserError
 
 _FLOAT_WORDS = {"nan": float("nan"), "inf": float("inf"), "-inf": float("-inf")}
 
 
-class DataError(ValueError):
+class DataError(UserError):
     """Plain data that does not describe a message; the text names the path."""
 
 

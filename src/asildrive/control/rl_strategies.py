@@ -14,6 +14,7 @@ from pathlib import Path
 from asildrive.control.blend import BlendConfig, CurveBlend
 from asildrive.control.policy import NumpyPolicy, load_policy
 from asildrive.control.strategy import BaseStrategy
+from asildrive.errors import UserError
 from asildrive.messages import ControlCommand, Decision, PerceptionState
 from asildrive.rl.features import curve_features, speed_features
 
@@ -22,7 +23,7 @@ DEFAULT_POLICIES = Path("results/policies")
 CONTROLLERS = ("curve", "speed")
 
 
-class PolicyPathError(ValueError):
+class PolicyPathError(UserError):
     """A --policy path that is neither a train folder nor a checkpoint: one line."""
 
 

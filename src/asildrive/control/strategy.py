@@ -11,6 +11,7 @@ from typing import Protocol, runtime_checkable
 
 from asildrive.control.lateral import LateralConfig, LateralController
 from asildrive.control.longitudinal import LongitudinalConfig, LongitudinalController
+from asildrive.errors import UserError
 from asildrive.messages import ControlCommand, Decision, PerceptionState
 
 
@@ -56,7 +57,7 @@ class BaseStrategy:
 STRATEGIES: dict[str, Callable[..., ControlStrategy]] = {"base": BaseStrategy}
 
 
-class UnknownStrategyError(ValueError):
+class UnknownStrategyError(UserError):
     """A strategy name that is not in :data:`STRATEGIES`."""
 
     def __init__(self, name: str) -> None:

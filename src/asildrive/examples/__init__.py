@@ -5,6 +5,8 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
+from asildrive.errors import UserError
+
 
 def example_names() -> list[str]:
     folder = resources.files("asildrive.examples") / "states"
@@ -14,7 +16,5 @@ def example_names() -> list[str]:
 def example_path(name: str) -> Path:
     """The file of example ``name``; unknown names list the choices."""
     if name not in example_names():
-        from asildrive.cli import UserError
-
         raise UserError(f"unknown example {name!r} (choose from: {', '.join(example_names())})")
     return Path(str(resources.files("asildrive.examples") / "states" / f"{name}.yaml"))

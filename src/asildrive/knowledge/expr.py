@@ -34,6 +34,7 @@ import re
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from asildrive.errors import UserError
 from asildrive.knowledge.fields import BOOL, ENUM, FIELDS, NUMBER, Field, valid_choices
 
 Getter = Callable[[Sequence[Any]], Any]
@@ -47,7 +48,7 @@ _FUNCS = {"abs": 1, "min": 2, "max": 2}
 _COMPARE = {"<", "<=", ">", ">=", "==", "!="}
 
 
-class ConditionError(ValueError):
+class ConditionError(UserError):
     """A condition that cannot be parsed or typed; ``column`` is 1-based."""
 
     def __init__(self, message: str, column: int) -> None:

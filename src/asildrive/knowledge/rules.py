@@ -31,6 +31,7 @@ from typing import Any
 
 import yaml
 
+from asildrive.errors import UserError
 from asildrive.frozen import Label
 from asildrive.knowledge.actions import Action, parse_action
 from asildrive.knowledge.expr import ConditionError, Node, parse_condition
@@ -106,7 +107,7 @@ class RuleProblem:
         return f"{self.file}:{self.line}: {self.message}"
 
 
-class RuleBaseError(ValueError):
+class RuleBaseError(UserError):
     """Raised by :func:`load_rules` when a rule base has problems."""
 
     def __init__(self, problems: Sequence[RuleProblem]) -> None:

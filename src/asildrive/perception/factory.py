@@ -7,13 +7,14 @@ import dataclasses
 from pathlib import Path
 from typing import Any, Protocol
 
+from asildrive.errors import UserError
 from asildrive.messages import PerceptionState
 from asildrive.world.base import Observation
 
 PERCEPTION_MODES = ("privileged", "sensor")
 
 
-class PerceptionModeError(ValueError):
+class PerceptionModeError(UserError):
     """An unknown perception mode or detector: one line with the valid choices."""
 
 

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from asildrive.world.base import WorldError
+from asildrive.errors import UserError
 
 
-class RefineError(WorldError):
+class RefineError(UserError):
     """A refinement request that cannot go on: one line, exit code 2."""
 
 

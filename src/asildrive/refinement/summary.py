@@ -16,7 +16,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from asildrive.world.base import WorldError
+from asildrive.errors import UserError
 
 METRICS = (
     "steering_oscillations",
@@ -29,7 +29,7 @@ METRICS = (
 SCHEMA = "asildrive.refine.summary/1"
 
 
-class SummaryError(WorldError):
+class SummaryError(UserError):
     """A train folder that cannot be summarised: one line, exit code 2."""
 
 
@@ -39,7 +39,11 @@ def read_rows(train_dir: Path) -> list[dict[str, str]]:
         raise SummaryError(f"no such train folder: {train_dir}")
     if not path.exists():
         raise SummaryError(f"no episodes.csv in {train_dir} (is it an 'asildrive train' folder?)")
-    lines = [ln for ln in path.read_text().splitlines() if not ln.startswith("#")]
+    try:
+        text = path.read_text()
+    except UnicodeDecodeError as exc:
+        raise SummaryError(f"{path}: not a text file (byte {exc.start} is not UTF-8)") from None
+    lines = [ln for ln in text.splitlines() if not ln.startswith("#")]
     rows = list(csv.DictReader(lines))
     if not rows or "outcome" not in rows[0]:
         raise SummaryError(f"{path} holds no training episodes")

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from asildrive.defaults import EPISODE_TICKS
-from asildrive.world.base import WorldError
+from asildrive.errors import UserError
 
 CONTROLLERS = ("curve", "speed")
 CSV_FIELDS = (
@@ -40,7 +40,7 @@ CSV_FIELDS = (
 )
 
 
-class TrainError(WorldError):
+class TrainError(UserError):
     """A training request that cannot run: one line, exit code 2."""
 
 

@@ -14,6 +14,7 @@ import math
 from collections.abc import Mapping
 from typing import Protocol
 
+from asildrive.errors import UserError
 from asildrive.frozen import Label, frozen
 from asildrive.messages import (
     ControlCommand,
@@ -30,7 +31,7 @@ from asildrive.messages import (
 from asildrive.world.weather import Weather
 
 
-class WorldError(ValueError):
+class WorldError(UserError):
     """A world input a user got wrong (a missing net, an unknown scenario): one line, exit 2."""
 
 

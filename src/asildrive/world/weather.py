@@ -25,6 +25,7 @@ from typing import Any
 
 import yaml
 
+from asildrive.errors import UserError
 from asildrive.messages import Environment, WeatherTrend
 
 NIGHT_SUN_ALTITUDE_DEG = 0.0  # is_night: the sun is below the horizon
@@ -45,7 +46,7 @@ FIELD_RANGES: dict[str, tuple[float, float]] = {
 NUMERIC_FIELDS: tuple[str, ...] = tuple(FIELD_RANGES)
 
 
-class UnknownPresetError(ValueError):
+class UnknownPresetError(UserError):
     """A weather preset name that CARLA does not have."""
 
 

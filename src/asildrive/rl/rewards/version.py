@@ -18,13 +18,13 @@ from typing import Any
 
 import yaml
 
+from asildrive.errors import UserError
 from asildrive.rl.rewards.terms import GROUPS, TERMS, StepContext
-from asildrive.world.base import WorldError
 
 KEYS = ("version", "parent", "description", "groups", "terms", "provenance")
 
 
-class RewardVersionError(WorldError):
+class RewardVersionError(UserError):
     """A reward version that cannot be used: one line naming the file and the choices."""
 
 

@@ -15,6 +15,7 @@ import subprocess
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from asildrive.errors import UserError
 from asildrive.world.base import WorldError
 
 __all__ = [
@@ -53,7 +54,7 @@ OPENDRIVE_OPTIONS = (
 # fmt: on
 
 
-class SumoMissingError(RuntimeError):
+class SumoMissingError(UserError, RuntimeError):
     """SUMO (netconvert, sumo) is not installed."""
 
 
