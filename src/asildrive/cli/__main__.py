@@ -1,0 +1,5 @@
+"""``python -m asildrive.cli``."""
+
+from asildrive.cli import main
+
+main()

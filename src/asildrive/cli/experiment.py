@@ -1,0 +1,75 @@
+"""``asildrive experiment``: the paper's experiments (curve rewards, strategies)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from asildrive.cli.app import out, user_errors
+from asildrive.cli.options import StepsOpt
+from asildrive.defaults import EPISODE_TICKS
+from asildrive.errors import UserError
+
+experiment_app = typer.Typer(no_args_is_help=True, help="The paper's experiments.")
+
+
+def register(app: typer.Typer) -> None:
+    app.add_typer(experiment_app, name="experiment")
+
+
+@experiment_app.command("curve-rewards")
+def experiment_curve_rewards(
+    out_dir: Annotated[Path, typer.Option("--out", help="Results folder.")] = Path(
+        "results/curve_rewards"
+    ),
+    episodes: Annotated[int, typer.Option(min=1, help="Episodes per version.")] = 1000,
+    versions: Annotated[str, typer.Option(help="Comma-separated versions.")] = "v0,v1,v2,v3",
+    seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
+    jobs: Annotated[int, typer.Option(min=1, max=8, help="Versions trained at once.")] = 2,
+    steps: StepsOpt = EPISODE_TICKS,
+    plot_only: Annotated[bool, typer.Option("--plot-only", help="Figures from the CSVs.")] = (
+        False
+    ),
+) -> None:
+    """Train the curve controller with V0-V3, then the paper's two figures and a table."""
+    from asildrive.rl.experiment import plot_curve_rewards, run_curve_rewards
+    from asildrive.rl.rewards.version import load_version
+
+    with user_errors():
+        names = tuple(v.strip() for v in versions.split(",") if v.strip())
+        for name in names:
+            load_version(name)
+        if plot_only:
+            if not out_dir.is_dir():
+                raise UserError(f"no such results folder: {out_dir}")
+            result = plot_curve_rewards(out_dir, names)
+        else:
+            run_curve_rewards(out_dir, episodes, versions=names, seed=seed, jobs=jobs, steps=steps)
+            result = plot_curve_rewards(out_dir, names)
+    out.print(result["table"], markup=False)
+    out.print(f"figures and table in {out_dir}")
+
+
+@experiment_app.command("strategies")
+def experiment_strategies(
+    out_dir: Annotated[Path, typer.Option("--out", help="Results folder.")] = Path(
+        "results/strategies"
+    ),
+    policies: Annotated[
+        Path | None, typer.Option(help="Folder with curve/ and speed/ train outputs.")
+    ] = None,
+    episodes: Annotated[int, typer.Option(min=1, help="Seeds per strategy.")] = 50,
+    seed: Annotated[int, typer.Option(help="First seed.")] = 1000,
+    steps: StepsOpt = EPISODE_TICKS,
+) -> None:
+    """Base, Curve, Speed, Hybrid and the stack without rules, on the same seeds by weather."""
+    from asildrive.evaluation.strategies import run_strategies
+
+    with user_errors():
+        if policies is not None and not policies.is_dir():
+            raise UserError(f"no such policies folder: {policies}")
+        result = run_strategies(out_dir, policies, episodes, seed, steps)
+    out.print(result["table"], markup=False)
+    out.print(f"table in {out_dir}")

@@ -1,0 +1,58 @@
+"""Options shared by several commands, and the two helpers behind the LLM and reviewer options."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from asildrive.defaults import EPISODE_TICKS
+
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON.")]
+StepsOpt = Annotated[int, typer.Option(min=10, max=EPISODE_TICKS, help="Ticks per episode.")]
+VersionsDir = Annotated[
+    Path,
+    typer.Option(
+        "--versions-dir",
+        envvar="ASILDRIVE_REWARD_VERSIONS",
+        help="Folder of approved reward versions (the shipped v0..v3 stay read-only).",
+    ),
+]
+ProviderOpt = Annotated[
+    str | None,
+    typer.Option(help="offline, replay, openai or anthropic (default: by the keys set)."),
+]
+ModelOpt = Annotated[str | None, typer.Option(help="The model (default: the provider's).")]
+BaseUrlOpt = Annotated[
+    str | None, typer.Option(help="Endpoint (default: OPENAI_BASE_URL / ANTHROPIC_BASE_URL).")
+]
+RecordingOpt = Annotated[
+    Path | None, typer.Option(help="replay: serve this recording instead of the shipped ones.")
+]
+AttemptsOpt = Annotated[int, typer.Option(min=1, max=10, help="Answers asked for at most.")]
+TimeoutOpt = Annotated[float, typer.Option(min=1, help="Seconds per HTTP request.")]
+ReviewerOpt = Annotated[str | None, typer.Option(help="Who reviews (default: the user).")]
+
+
+def chosen_provider(
+    name: str | None,
+    model: str | None,
+    base_url: str | None,
+    recording: Path | None,
+    timeout: float,
+) -> Any:
+    """The LLM provider the options name (imported only when a command asks for one)."""
+    from asildrive.refinement.providers import make_provider
+
+    return make_provider(name, model=model, base_url=base_url, recording=recording, timeout=timeout)
+
+
+def reviewer_name(name: str | None) -> str:
+    """``--reviewer``, else the user's login name, else ``human``."""
+    import getpass
+
+    try:
+        return name or getpass.getuser()
+    except (KeyError, OSError):
+        return "human"

@@ -1,0 +1,98 @@
+"""``asildrive scenarios`` and ``asildrive run``: closed-loop episodes in the embedded world."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.table import Column, Table
+
+from asildrive.cli.app import out, user_errors
+
+
+def register(app: typer.Typer) -> None:
+    app.command("scenarios")(scenarios)
+    app.command("run")(run)
+
+
+def scenarios() -> None:
+    """List the scenarios: random and the named templates."""
+    from asildrive.world.scenario import load_scenario, scenario_names
+
+    table = Table("weather", "hazard", "description")
+    table.columns.insert(0, Column("scenario", no_wrap=True))
+    for name in scenario_names():
+        sc = load_scenario(name, 0)
+        table.add_row(
+            name,
+            "drawn from the seed" if name == "random" else sc.weather,
+            sc.hazard,
+            sc.description,
+        )
+    out.print(table)
+
+
+def run(
+    out_dir: Annotated[
+        Path, typer.Option("--out", help="Folder for trace.jsonl and summary.json.")
+    ],
+    scenario: Annotated[str, typer.Option(help="random, a template name, or a .yaml file.")] = (
+        "random"
+    ),
+    seed: Annotated[int, typer.Option(help="Seed of the episode (first of a campaign).")] = 0,
+    weather: Annotated[str | None, typer.Option(help="Override the weather preset.")] = None,
+    strategy: Annotated[str, typer.Option(help="Control strategy.")] = "base",
+    steps: Annotated[int | None, typer.Option(min=1, help="Ticks (default: the scenario's).")] = (
+        None
+    ),
+    net: Annotated[Path | None, typer.Option(help="Another SUMO network (.net.xml).")] = None,
+    episodes: Annotated[int, typer.Option(min=1, help="Run K seeds in a row.")] = 1,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+    with_report: Annotated[bool, typer.Option("--report", help="Write report.html too.")] = False,
+    policy: Annotated[
+        list[Path] | None,
+        typer.Option(help="A train folder or policy.npz (repeatable; default: results/policies)."),
+    ] = None,
+    perception: Annotated[
+        str, typer.Option(help="privileged (ground truth + noise) or sensor (camera + LiDAR).")
+    ] = "privileged",
+    detector: Annotated[
+        str, typer.Option(help="Sensor mode's object detector: simulated or yolo.")
+    ] = "simulated",
+    yolo_weights: Annotated[
+        Path | None, typer.Option(help="YOLO11 weights (.pt) for --detector yolo.")
+    ] = None,
+) -> None:
+    """Drive closed-loop episodes in the embedded SUMO world."""
+    from asildrive.control.rl_strategies import resolve_policies
+    from asildrive.evaluation.campaign import run_campaign
+    from asildrive.perception.factory import PerceptionOptions
+
+    with user_errors():
+        result = run_campaign(
+            out_dir,
+            scenario,
+            seed,
+            episodes,
+            weather=weather,
+            strategy=strategy,
+            steps=steps,
+            net=net,
+            progress=not as_json,
+            policies=resolve_policies(policy) if policy else None,
+            perception=PerceptionOptions(perception, detector, yolo_weights),
+        )
+        report_path = None
+        if with_report:
+            from asildrive.report import write_report
+
+            report_path = write_report(out_dir)
+    if as_json:
+        data = result.summaries[0] if episodes == 1 else result.aggregate
+        out.print_json(json.dumps(data))
+        return
+    result.print_table(out)
+    if report_path is not None:
+        out.print(f"report: {report_path}")

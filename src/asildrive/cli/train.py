@@ -1,0 +1,62 @@
+"""``asildrive train``: a PPO controller (stable-baselines3, imported only when training)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from asildrive.cli.app import out, user_errors
+from asildrive.cli.options import StepsOpt
+from asildrive.defaults import EPISODE_TICKS
+
+
+def register(app: typer.Typer) -> None:
+    app.command("train")(train)
+
+
+def train(
+    controller: Annotated[str, typer.Option(help="curve or speed.")],
+    out_dir: Annotated[Path, typer.Option("--out", help="The train folder (resumable).")],
+    reward: Annotated[
+        str, typer.Option(help="Reward version v0..v3, an approved one (v0.r1) or a YAML file.")
+    ] = "v0",
+    episodes: Annotated[int, typer.Option(min=1, help="Training episodes.")] = 1000,
+    seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
+    steps: StepsOpt = EPISODE_TICKS,
+    envs: Annotated[
+        int, typer.Option(min=1, max=16, help="Parallel environments (processes).")
+    ] = 1,
+    versions_dir: Annotated[
+        Path,
+        typer.Option(
+            "--versions-dir",
+            envvar="ASILDRIVE_REWARD_VERSIONS",
+            help="Folder of approved reward versions (e.g. v0.r1), searched after v0..v3.",
+        ),
+    ] = Path("reward_versions"),
+) -> None:
+    """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
+    from asildrive.rl.rewards.version import load_version
+    from asildrive.rl.train import CONTROLLERS, TrainError
+    from asildrive.rl.train import train as run_training
+
+    with user_errors():
+        if controller not in CONTROLLERS:
+            raise TrainError(
+                f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
+            )
+        load_version(reward, (versions_dir,))  # validate before any import of torch
+        figures = run_training(
+            controller,
+            reward,
+            episodes,
+            out_dir,
+            seed=seed,
+            steps_per_episode=steps,
+            envs=envs,
+            versions=(versions_dir,),
+        )
+    out.print_json(json.dumps(figures))
