@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 from asildrive.cli.options import JsonOpt
 
 bench_app = typer.Typer(no_args_is_help=True, help="Benchmarks that print figures.")
@@ -46,8 +46,7 @@ def bench_env(
     """RL environments: reset time (reload vs respawn) and environment steps per second."""
     from asildrive.bench.env import bench_env as run_bench
 
-    with user_errors():
-        figures = run_bench(steps)
+    figures = run_bench(steps)
     if as_json:
         out.print_json(json.dumps(figures))
         return
@@ -65,8 +64,7 @@ def bench_replay(
     """Milliseconds per 800x800 replay frame, with encoding timed separately."""
     from asildrive.bench.replay import bench_replay as run_bench
 
-    with user_errors():
-        figures = run_bench(frames)
+    figures = run_bench(frames)
     if as_json:
         out.print_json(json.dumps(figures))
         return
@@ -84,8 +82,7 @@ def bench_perception(
     """Sensor mode per tick: rendering the camera and LiDAR, and perception, timed apart."""
     from asildrive.bench.perception import bench_perception as run_bench
 
-    with user_errors():
-        figures = run_bench(ticks)
+    figures = run_bench(ticks)
     if as_json:
         out.print_json(json.dumps(figures))
         return
@@ -104,8 +101,7 @@ def bench_sim(
     """Closed-loop ticks/s (world + perception + stack + PID + trace) vs bare SUMO steps/s."""
     from asildrive.bench.sim import bench_sim as run_bench
 
-    with user_errors():
-        figures = run_bench(ticks, seed)
+    figures = run_bench(ticks, seed)
     if as_json:
         out.print_json(json.dumps(figures))
         return

@@ -8,7 +8,7 @@ from typing import Annotated, Any
 
 import typer
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 from asildrive.errors import UserError
 
 
@@ -50,16 +50,15 @@ def decide(
     from asildrive.messages import to_jsonable
     from asildrive.stack import DecisionStack
 
-    with user_errors():
-        if (state_file is None) == (example is None):
-            raise UserError("give a STATE_FILE or --example NAME (not both)")
-        path = state_file if state_file is not None else example_path(example or "")
-        if not path.exists():
-            raise UserError(f"no such state file: {path}")
-        states = _load_states(path)
-        stack = DecisionStack(strategy=strategy)
-        for state in states:
-            decision, command = stack.step(state)
+    if (state_file is None) == (example is None):
+        raise UserError("give a STATE_FILE or --example NAME (not both)")
+    path = state_file if state_file is not None else example_path(example or "")
+    if not path.exists():
+        raise UserError(f"no such state file: {path}")
+    states = _load_states(path)
+    stack = DecisionStack(strategy=strategy)
+    for state in states:
+        decision, command = stack.step(state)
     if as_json:
         out.print_json(
             json.dumps({"decision": to_jsonable(decision), "command": to_jsonable(command)})

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 from asildrive.cli.options import StepsOpt
 from asildrive.defaults import EPISODE_TICKS
 from asildrive.errors import UserError
@@ -37,17 +37,16 @@ def experiment_curve_rewards(
     from asildrive.rl.experiment import plot_curve_rewards, run_curve_rewards
     from asildrive.rl.rewards.version import load_version
 
-    with user_errors():
-        names = tuple(v.strip() for v in versions.split(",") if v.strip())
-        for name in names:
-            load_version(name)
-        if plot_only:
-            if not out_dir.is_dir():
-                raise UserError(f"no such results folder: {out_dir}")
-            result = plot_curve_rewards(out_dir, names)
-        else:
-            run_curve_rewards(out_dir, episodes, versions=names, seed=seed, jobs=jobs, steps=steps)
-            result = plot_curve_rewards(out_dir, names)
+    names = tuple(v.strip() for v in versions.split(",") if v.strip())
+    for name in names:
+        load_version(name)
+    if plot_only:
+        if not out_dir.is_dir():
+            raise UserError(f"no such results folder: {out_dir}")
+        result = plot_curve_rewards(out_dir, names)
+    else:
+        run_curve_rewards(out_dir, episodes, versions=names, seed=seed, jobs=jobs, steps=steps)
+        result = plot_curve_rewards(out_dir, names)
     out.print(result["table"], markup=False)
     out.print(f"figures and table in {out_dir}")
 
@@ -67,9 +66,8 @@ def experiment_strategies(
     """Base, Curve, Speed, Hybrid and the stack without rules, on the same seeds by weather."""
     from asildrive.evaluation.strategies import run_strategies
 
-    with user_errors():
-        if policies is not None and not policies.is_dir():
-            raise UserError(f"no such policies folder: {policies}")
-        result = run_strategies(out_dir, policies, episodes, seed, steps)
+    if policies is not None and not policies.is_dir():
+        raise UserError(f"no such policies folder: {policies}")
+    result = run_strategies(out_dir, policies, episodes, seed, steps)
     out.print(result["table"], markup=False)
     out.print(f"table in {out_dir}")

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 
 perception_app = typer.Typer(no_args_is_help=True, help="Sensor perception: datasets.")
 
@@ -30,7 +30,6 @@ def perception_dataset(
     """Camera frames with YOLO-format labels from the embedded world (to train YOLO11)."""
     from asildrive.perception.sensor.dataset import export_dataset
 
-    with user_errors():
-        result = export_dataset(out_dir, scenario, seed, episodes, steps, every)
+    result = export_dataset(out_dir, scenario, seed, episodes, steps, every)
     boxes = ", ".join(f"{k} {v}" for k, v in result.labels.items())
     out.print(f"{result.frames} frames ({boxes}) -> {result.out_dir / 'data.yaml'}", soft_wrap=True)

@@ -8,7 +8,7 @@ from typing import Annotated, Any
 
 import typer
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 from asildrive.cli.options import (
     AttemptsOpt,
     BaseUrlOpt,
@@ -42,8 +42,7 @@ def refine_summarize(
     """The paper's summary of logged training episodes, as JSON."""
     from asildrive.refinement.summary import write_summary
 
-    with user_errors():
-        path = write_summary(train_dir, out_file, last)
+    path = write_summary(train_dir, out_file, last)
     out.print(path.read_text(), markup=False, soft_wrap=True)
     out.print(f"wrote {path}")
 
@@ -70,12 +69,11 @@ def refine_propose(
     from asildrive.refinement.propose import propose
     from asildrive.refinement.review import load_review
 
-    with user_errors():
-        chosen = chosen_provider(provider, model, base_url, recording, timeout)
-        path = propose(
-            summary, chosen, out=out_file, reward=reward, search=(versions_dir,), attempts=attempts
-        )
-        review = load_review(path)
+    chosen = chosen_provider(provider, model, base_url, recording, timeout)
+    path = propose(
+        summary, chosen, out=out_file, reward=reward, search=(versions_dir,), attempts=attempts
+    )
+    review = load_review(path)
     show.review(review, out)
     out.print(f"wrote {path}; next: asildrive refine review {path}", markup=False, soft_wrap=True)
 
@@ -121,18 +119,16 @@ def refine_review(
     from asildrive.refinement import show
     from asildrive.refinement.review import Decision, edited, load_review, parse_edits
 
-    with user_errors():
-        if approve and reject:
-            raise UserError("give --approve or --reject, not both")
-        review = load_review(proposal)
-        edits = parse_edits(set_ or [])
-        show.review(edited(review, edits), out)
+    if approve and reject:
+        raise UserError("give --approve or --reject, not both")
+    review = load_review(proposal)
+    edits = parse_edits(set_ or [])
+    show.review(edited(review, edits), out)
     if approve or reject:
         decision = Decision("approve" if approve else "reject", edits, reason)
     else:
         decision = _decide(review, edits)
-    with user_errors():
-        _apply(review, decision, reviewer_name(reviewer), versions_dir)
+    _apply(review, decision, reviewer_name(reviewer), versions_dir)
 
 
 def _apply(review: Any, decision: Any, reviewer: str, versions_dir: Path) -> None:
@@ -165,8 +161,7 @@ def refine_history(
     from asildrive.refinement import show
     from asildrive.refinement.lineage import history
 
-    with user_errors():
-        data = history((versions_dir,))
+    data = history((versions_dir,))
     if as_json:
         out.print_json(json.dumps(data))
         return
@@ -204,11 +199,10 @@ def refine_loop(
         show.review(review, out)
         return Decision("approve") if approve else _decide(review, {})
 
-    with user_errors():
-        if not train_dir.is_dir():
-            raise UserError(f"no such train folder: {train_dir}")
-        chosen = chosen_provider(provider, model, base_url, recording, timeout)
-        settings = LoopSettings(
-            out_dir or train_dir.parent, versions_dir, reviewer_name(reviewer), episodes, steps
-        )
-        run_loop(train_dir, iterations, chosen, decide, settings, lambda r: show.loop_round(r, out))
+    if not train_dir.is_dir():
+        raise UserError(f"no such train folder: {train_dir}")
+    chosen = chosen_provider(provider, model, base_url, recording, timeout)
+    settings = LoopSettings(
+        out_dir or train_dir.parent, versions_dir, reviewer_name(reviewer), episodes, steps
+    )
+    run_loop(train_dir, iterations, chosen, decide, settings, lambda r: show.loop_round(r, out))

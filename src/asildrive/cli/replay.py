@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 
 
 def register(app: typer.Typer) -> None:
@@ -34,14 +34,13 @@ def replay(
     from asildrive.replay.animate import write_animation, write_frame
     from asildrive.replay.run import first_tick_of_rules, load_run
 
-    with user_errors():
-        run = load_run(run_dir)
-        if rule and frame is None:
-            frame = run.ticks[first_tick_of_rules(run, rule)]["tick"]
-        if frame is not None:
-            path = write_frame(run, frame, out_file, size, tuple(rule or ()))
-        else:
-            path = write_animation(run, out_file, start_s, end_s, every, size)
+    run = load_run(run_dir)
+    if rule and frame is None:
+        frame = run.ticks[first_tick_of_rules(run, rule)]["tick"]
+    if frame is not None:
+        path = write_frame(run, frame, out_file, size, tuple(rule or ()))
+    else:
+        path = write_animation(run, out_file, start_s, end_s, every, size)
     out.print(f"wrote {path}")
 
 
@@ -52,6 +51,5 @@ def report(
     """One self-contained HTML report of an episode, or of a campaign."""
     from asildrive.report import write_report
 
-    with user_errors():
-        path = write_report(run_dir, out_file)
+    path = write_report(run_dir, out_file)
     out.print(f"wrote {path}")

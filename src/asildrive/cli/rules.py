@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from asildrive.cli.app import err, out, user_errors
+from asildrive.cli.app import err, out
 from asildrive.cli.options import (
     AttemptsOpt,
     BaseUrlOpt,
@@ -58,9 +58,8 @@ def rules_check(
     """Validate rules (fields, actions, ids, expressions) and run every rule's examples."""
     from asildrive.knowledge.rules import check_rule_files
 
-    with user_errors():
-        paths = _rule_paths(files)
-        rules, problems = check_rule_files(paths)
+    paths = _rule_paths(files)
+    rules, problems = check_rule_files(paths)
     for problem in problems:
         out.print(str(problem), markup=False, soft_wrap=True)
     if problems:
@@ -78,11 +77,10 @@ def rules_list(
     """Show the rules: id, category, severity, action, rationale."""
     from asildrive.knowledge.rules import RuleBaseError, load_rules
 
-    with user_errors():
-        try:
-            rules = sorted(load_rules(_rule_paths(files)), key=lambda r: r.id)
-        except RuleBaseError as exc:
-            raise UserError(f"{exc.problems[0]} (run 'asildrive rules check')") from None
+    try:
+        rules = sorted(load_rules(_rule_paths(files)), key=lambda r: r.id)
+    except RuleBaseError as exc:
+        raise UserError(f"{exc.problems[0]} (run 'asildrive rules check')") from None
     if as_json:
         rows = [
             {
@@ -131,14 +129,13 @@ def rules_generate(
     from asildrive.refinement.providers import default_provider
     from asildrive.refinement.rulegen import generate, write_candidates
 
-    with user_errors():
-        name = provider or default_provider()
-        name = "replay" if provider is None and name == "offline" else name  # no offline rules
-        chosen = chosen_provider(name, model, base_url, recording, timeout)
-        mapped, info = generate(
-            chosen, default_rule_files(), category=category, count=count, attempts=attempts
-        )
-        path = write_candidates(mapped, info, out_file)
+    name = provider or default_provider()
+    name = "replay" if provider is None and name == "offline" else name  # no offline rules
+    chosen = chosen_provider(name, model, base_url, recording, timeout)
+    mapped, info = generate(
+        chosen, default_rule_files(), category=category, count=count, attempts=attempts
+    )
+    path = write_candidates(mapped, info, out_file)
     show.mapped(mapped, out)
     out.print(
         f"wrote {path}; review it, then: asildrive rules accept {path}",
@@ -159,9 +156,8 @@ def rules_accept(
     from asildrive.knowledge.rules import default_rule_files
     from asildrive.refinement.rulegen import accept
 
-    with user_errors():
-        folder = into or default_rule_files()[0].parent
-        result = accept(candidates, folder, reviewer_name(reviewer))
+    folder = into or default_rule_files()[0].parent
+    result = accept(candidates, folder, reviewer_name(reviewer))
     for problem in result.problems:
         out.print(str(problem), markup=False, soft_wrap=True)
     if result.problems:
@@ -181,8 +177,7 @@ def rules_coverage(
     """Which rules fired how often across runs, and why the rest did not."""
     from asildrive.evaluation.coverage import rule_coverage
 
-    with user_errors():
-        report = rule_coverage(run_dirs)
+    report = rule_coverage(run_dirs)
     if as_json:
         out.print_json(json.dumps(report))
         return

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.table import Column, Table
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 
 
 def register(app: typer.Typer) -> None:
@@ -70,25 +70,24 @@ def run(
     from asildrive.evaluation.campaign import run_campaign
     from asildrive.perception.factory import PerceptionOptions
 
-    with user_errors():
-        result = run_campaign(
-            out_dir,
-            scenario,
-            seed,
-            episodes,
-            weather=weather,
-            strategy=strategy,
-            steps=steps,
-            net=net,
-            progress=not as_json,
-            policies=resolve_policies(policy) if policy else None,
-            perception=PerceptionOptions(perception, detector, yolo_weights),
-        )
-        report_path = None
-        if with_report:
-            from asildrive.report import write_report
+    result = run_campaign(
+        out_dir,
+        scenario,
+        seed,
+        episodes,
+        weather=weather,
+        strategy=strategy,
+        steps=steps,
+        net=net,
+        progress=not as_json,
+        policies=resolve_policies(policy) if policy else None,
+        perception=PerceptionOptions(perception, detector, yolo_weights),
+    )
+    report_path = None
+    if with_report:
+        from asildrive.report import write_report
 
-            report_path = write_report(out_dir)
+        report_path = write_report(out_dir)
     if as_json:
         data = result.summaries[0] if episodes == 1 else result.aggregate
         out.print_json(json.dumps(data))

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 from asildrive.cli.options import StepsOpt
 from asildrive.defaults import EPISODE_TICKS
 
@@ -43,20 +43,19 @@ def train(
     from asildrive.rl.train import CONTROLLERS, TrainError
     from asildrive.rl.train import train as run_training
 
-    with user_errors():
-        if controller not in CONTROLLERS:
-            raise TrainError(
-                f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
-            )
-        load_version(reward, (versions_dir,))  # validate before any import of torch
-        figures = run_training(
-            controller,
-            reward,
-            episodes,
-            out_dir,
-            seed=seed,
-            steps_per_episode=steps,
-            envs=envs,
-            versions=(versions_dir,),
+    if controller not in CONTROLLERS:
+        raise TrainError(
+            f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
         )
+    load_version(reward, (versions_dir,))  # validate before any import of torch
+    figures = run_training(
+        controller,
+        reward,
+        episodes,
+        out_dir,
+        seed=seed,
+        steps_per_episode=steps,
+        envs=envs,
+        versions=(versions_dir,),
+    )
     out.print_json(json.dumps(figures))

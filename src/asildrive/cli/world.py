@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from asildrive.cli.app import out, user_errors
+from asildrive.cli.app import out
 
 world_app = typer.Typer(no_args_is_help=True, help="World maps: import a CARLA OpenDRIVE town.")
 
@@ -24,6 +24,5 @@ def world_import(
     """Convert an OpenDRIVE town into a SUMO network (sidewalks, crossings, signals guessed)."""
     from asildrive.world.sumo.netbuild import import_opendrive
 
-    with user_errors():
-        path = import_opendrive(opendrive, out_net)
+    path = import_opendrive(opendrive, out_net)
     out.print(f"wrote {path}")
