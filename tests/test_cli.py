@@ -244,3 +244,25 @@ def test_run_bad_scenario_file(tmp_path: Path) -> None:
     path.write_text("name: x\nhazard: {kind: meteor}\n")
     result = _run("run", "--scenario", str(path), "--out", str(tmp_path / "o"))
     assert result.exit_code == 2 and "unknown hazard 'meteor' (choose from: none" in result.output
+
+
+def test_drivers_lists_the_registry() -> None:
+    result = _run("drivers")
+    assert result.exit_code == 0 and "stack_no_rules" in result.output
+
+
+def test_run_with_an_unknown_driver_names_the_choices(tmp_path: Path) -> None:
+    result = _run("run", "--driver", "nope", "--out", str(tmp_path / "o"))
+    assert result.exit_code == 2
+    assert "unknown driver 'nope' (choose from: stack, stack_no_rules)" in result.output
+    assert not (tmp_path / "o").exists()  # nothing started, nothing written
+
+
+def test_run_the_rules_ablation_driver(tmp_path: Path) -> None:
+    folder = tmp_path / "ablation"
+    result = _run("run", "--driver", "stack_no_rules", "--steps", "40", "--out", str(folder))
+    assert result.exit_code == 0, result.output
+    meta = json.loads((folder / "meta.json").read_text())
+    assert meta["driver"] == "stack_no_rules" and meta["driver_config"]["rules"] is False
+    trace = [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
+    assert all(t["decision"]["triggered_rules"] == [] for t in trace)

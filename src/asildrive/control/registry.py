@@ -6,6 +6,7 @@ from collections.abc import Callable
 
 from asildrive.control.rl_strategies import curve_strategy, hybrid_strategy, speed_strategy
 from asildrive.control.strategy import BaseStrategy, ControlStrategy
+from asildrive.errors import UserError
 
 STRATEGIES: dict[str, Callable[..., ControlStrategy]] = {
     "base": BaseStrategy,
@@ -15,7 +16,7 @@ STRATEGIES: dict[str, Callable[..., ControlStrategy]] = {
 }
 
 
-class UnknownStrategyError(ValueError):
+class UnknownStrategyError(UserError):
     """A strategy name that is not in :data:`STRATEGIES`."""
 
     def __init__(self, name: str) -> None:

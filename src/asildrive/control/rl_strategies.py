@@ -15,6 +15,7 @@ from asildrive.control.blend import BlendConfig, CurveBlend
 from asildrive.control.features import curve_features, speed_features
 from asildrive.control.policy import NumpyPolicy, load_policy
 from asildrive.control.strategy import BaseStrategy
+from asildrive.errors import UserError
 from asildrive.messages import ControlCommand, Decision, PerceptionState
 
 # the policies of the committed experiment: <dir>/curve/policy.npz and <dir>/speed/policy.npz
@@ -22,7 +23,7 @@ DEFAULT_POLICIES = Path("results/policies")
 CONTROLLERS = ("curve", "speed")
 
 
-class PolicyPathError(ValueError):
+class PolicyPathError(UserError):
     """A --policy path that is neither a train folder nor a checkpoint: one line."""
 
 

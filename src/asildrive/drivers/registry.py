@@ -12,9 +12,10 @@ from typing import Any
 
 from asildrive.drivers.base import Driver
 from asildrive.drivers.stack import StackConfig, StackDriver
+from asildrive.errors import UserError
 
 
-class UnknownDriverError(ValueError):
+class UnknownDriverError(UserError):
     """A driver name that is not registered: one line with the valid choices."""
 
     def __init__(self, name: str) -> None:

@@ -7,6 +7,7 @@ import enum
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from asildrive.errors import UserError
 from asildrive.frozen import Label
 from asildrive.knowledge.actions import Action
 from asildrive.knowledge.expr import Node
@@ -81,7 +82,7 @@ class RuleProblem:
         return f"{self.file}:{self.line}: {self.message}"
 
 
-class RuleBaseError(ValueError):
+class RuleBaseError(UserError):
     """Raised by :func:`load_rules` when a rule base has problems."""
 
     def __init__(self, problems: Sequence[RuleProblem]) -> None:
