@@ -11,9 +11,9 @@ import pytest
 
 @pytest.fixture(scope="module")
 def world():
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
-    return SumoWorld()
+    return make_world()
 
 
 @pytest.fixture(scope="module")
@@ -21,4 +21,4 @@ def camera(world):
     from asildrive.world.sensors.camera import CameraRenderer
     from asildrive.world.sensors.scene import StaticScene
 
-    return CameraRenderer(StaticScene.from_network(world.network))
+    return CameraRenderer(StaticScene.from_map(world.map_view))

@@ -66,10 +66,7 @@ RUN_SCHEMA = "asildrive.run/1"
 
 def write_meta(out_dir: Path, world: Any, scenario: Scenario, seed: int, strategy: str) -> None:
     """``meta.json``: what a replay needs besides the trace (the map files)."""
-    files = {
-        k: str(getattr(world, k)) if getattr(world, k, None) else None
-        for k in ("net_file", "poly_file", "add_file")
-    }
+    files = world.map_files()
     meta = {
         "schema": RUN_SCHEMA,
         "scenario": scenario.name,
@@ -107,7 +104,7 @@ def tick_record(
             "speed_mps": e.speed_mps,
             "length_m": e.length_m,
             "width_m": e.width_m,
-            "edge": e.edge_id,
+            "road_id": e.road_id,
             "distance_m": e.distance_m,
             "steer": e.steer,
         },
@@ -180,7 +177,7 @@ class Episode:
     ) -> None:
         from asildrive.control.strategy import make_strategy
 
-        self.respawn = respawn and hasattr(world, "respawn")
+        self.respawn = respawn
         self.world, self.scenario, self.seed = world, scenario, seed
         self.strategy, self.out_dir = strategy, out_dir
         self.limit = steps or scenario.steps
@@ -222,7 +219,7 @@ class Episode:
         if ended or self.ticks >= self.limit:
             self.done = True
             return True
-        self.obs = self.world.step(command, decision)
+        self.obs = self.world.step(command, decision.turn)
         self.state = self.perception.perceive(self.obs)
         return False
 
@@ -308,7 +305,7 @@ def summarize(
         events, distance, scenario.reference_distance_m(planned)
     )
     lat = sorted(tally.latencies)
-    hazard = world.hazard.record() if hasattr(world, "hazard") else {"kind": "none"}
+    hazard = world.hazard_record()
     return {
         "scenario": scenario.name,
         "seed": seed,

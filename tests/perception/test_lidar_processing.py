@@ -200,7 +200,7 @@ def test_front_distance_to_a_real_lead_in_sumo(world) -> None:
     """The lead_vehicle_emergency_brake hazard places the lead ``gap_m`` ahead on the town's
     roads (with its buildings): the LiDAR front distance is the true gap to its rear."""
     base = load_scenario("lead_vehicle_emergency_brake")
-    sim, proc = LidarSimulator(world.network.buildings), LidarProcessor()
+    sim, proc = LidarSimulator(world.map_view.buildings), LidarProcessor()
     for gap in GAPS:
         params = {**base.hazard_params, "gap_m": gap}
         obs = world.reset(dataclasses.replace(base, traffic=EMPTY, hazard_params=params), seed=2)

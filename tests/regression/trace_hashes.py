@@ -36,9 +36,14 @@ TIMING_KEYS = frozenset(
     {"latency_ms", "deadline_overrun", "overruns_total", "tick_latency_ms", "deadline_overruns"}
 )
 # new key -> the key's name in the hashed (pre-redesign) trace
-KEY_RENAMES: dict[str, str] = {}
+KEY_RENAMES: dict[str, str] = {"road_id": "edge"}  # ego.road_id was ego.edge
 # key (old name) -> {new spelling -> old spelling}, for Enum values whose spelling changed
 VALUE_RENAMES: dict[str, dict[str, str]] = {}
+# dotted key path (old names, list levels left out) -> {new spelling -> old spelling}: a value
+# rename scoped to one place (``perception.traffic_light.state`` already spelt "red")
+PATH_VALUE_RENAMES: dict[str, dict[str, str]] = {
+    "lights.state": {"red": "r", "yellow": "y", "green": "g"},  # SignalState.state: an Enum
+}
 
 
 def cases() -> dict[str, list[str]]:
@@ -58,17 +63,19 @@ def cases() -> dict[str, list[str]]:
     return out
 
 
-def normalized(value: Any, key: str = "") -> Any:
-    """Drop timing fields and undo renames, recursively."""
+def normalized(value: Any, key: str = "", path: str = "") -> Any:
+    """Drop timing fields and undo renames, recursively (``path``: the dotted old keys)."""
     if isinstance(value, dict):
         out = {}
         for k, v in value.items():
             old = KEY_RENAMES.get(k, k)
             if old not in TIMING_KEYS:
-                out[old] = normalized(v, old)
+                out[old] = normalized(v, old, f"{path}.{old}" if path else old)
         return out
     if isinstance(value, list):
-        return [normalized(v, key) for v in value]
+        return [normalized(v, key, path) for v in value]
+    if isinstance(value, str) and path in PATH_VALUE_RENAMES:
+        return PATH_VALUE_RENAMES[path].get(value, value)
     if isinstance(value, str) and key in VALUE_RENAMES:
         return VALUE_RENAMES[key].get(value, value)
     return value

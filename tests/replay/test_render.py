@@ -18,10 +18,12 @@ from asildrive.world.scenario import load_scenario
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
     folder = tmp_path_factory.mktemp("red")
-    run_episode(SumoWorld(), load_scenario("red_light_heavy_rain", 1), 1, out_dir=folder, steps=220)
+    run_episode(
+        make_world(), load_scenario("red_light_heavy_rain", 1), 1, out_dir=folder, steps=220
+    )
     return load_run(folder)
 
 
@@ -48,12 +50,16 @@ def test_a_red_light_is_drawn_red(run) -> None:
     tick = run.ticks[index]
     renderer = FrameRenderer(run, 800)
     frame = renderer.render(index)
-    red = [li for li in tick["lights"] if li["state"] == "r"]
+    red = [li for li in tick["lights"] if li["state"] == "red"]
     assert red
     corner = renderer._crop(tick["ego"]["x"], tick["ego"]["y"])[1]
     x, y = renderer._px(np.array([[red[0]["x"], red[0]["y"]]]), corner)[0] // 4
     b, g, r = frame[int(y), int(x)].astype(int)
-    assert (b, g, r) == LIGHT["r"]
+    assert (b, g, r) == LIGHT["r"] == LIGHT["red"]
+
+
+def test_old_runs_spell_light_states_as_letters() -> None:
+    assert [LIGHT[k] for k in "ryg"] == [LIGHT[k] for k in ("red", "yellow", "green")]
 
 
 def test_the_panel_explains_the_decision(run) -> None:

@@ -19,9 +19,9 @@ CAMPAIGN = (("random", 1, 80), ("random", 2, 80), ("heavy_rain", 2, 80))
 
 @pytest.fixture(scope="session")
 def world():
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
-    return SumoWorld()
+    return make_world()
 
 
 @pytest.fixture(scope="session")

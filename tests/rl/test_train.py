@@ -24,11 +24,11 @@ def test_smoke_training_saves_reloads_and_drives(tmp_path: Path, controller: str
     assert lines[0].startswith("# command: asildrive train --controller")
     assert lines[3].startswith("episode,seed,outcome")
     assert json.loads((out / "train.json").read_text())["controller"] == controller
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
     strategy = "curve" if controller == "curve" else "speed"
     summary = run_episode(
-        SumoWorld(),
+        make_world(),
         load_scenario("heavy_rain", 1),
         1,
         strategy=strategy,

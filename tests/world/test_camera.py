@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from asildrive.messages import ControlCommand, ObjectClass
+from asildrive.messages import ControlCommand, ObjectClass, TrafficLightState
 from asildrive.world.base import ActorState, SignalState
 from asildrive.world.ego import EgoParams, EgoVehicle
 from asildrive.world.geometry import point_along
@@ -110,11 +110,12 @@ def test_red_and_green_lamps(world, camera, near) -> None:
         ]
     )
     red_uv, green_uv = pixel(camera, ego)
-    for state, lit, dark in (("r", red_uv, green_uv), ("g", green_uv, red_uv)):
+    red, green = TrafficLightState.RED, TrafficLightState.GREEN
+    for state, lit, dark in ((red, red_uv, green_uv), (green, green_uv, red_uv)):
         frame = dataclasses.replace(near, lights=(SignalState(head.key, end[0], end[1], state),))
         img = camera.render(frame, 0).astype(int)
         r, g, _ = img[lit[1], lit[0]]
-        if state == "r":
+        if state is red:
             assert r > 150 and r > 2 * g, img[lit[1], lit[0]]
         else:
             assert g > 150 and g > 2 * r, img[lit[1], lit[0]]

@@ -32,7 +32,8 @@ from asildrive.world.oracles import (
     shadowed,
 )
 
-NO_BUILDINGS = types.SimpleNamespace(buildings=Obstacles.of([]))
+CROSSINGS = frozenset({":J1_c0_0", ":J2_c1_0", ":J4_c0_0"})  # the crossings the tests walk on
+NO_BUILDINGS = types.SimpleNamespace(buildings=Obstacles.of([]), crossing_ids=CROSSINGS)
 LANE = LaneGeometry()  # centred, 3.5 m wide
 NO_LIGHT = TrafficLightInfo()
 NO_JUNCTION = IntersectionInfo()
@@ -262,7 +263,8 @@ def test_rotated_boxes_collide_by_their_true_shape() -> None:
 
 def test_building_contact_is_a_static_collision_once() -> None:
     network = types.SimpleNamespace(
-        buildings=Obstacles.of([[(10.0, -10.0), (30.0, -10.0), (30.0, 10.0), (10.0, 10.0)]])
+        buildings=Obstacles.of([[(10.0, -10.0), (30.0, -10.0), (30.0, 10.0), (10.0, 10.0)]]),
+        crossing_ids=frozenset(),
     )
     judge = Judge(network)
     assert judge(ego=_ego(x=5.0)) == []  # front bumper at 7.35 m

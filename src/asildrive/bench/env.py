@@ -10,9 +10,9 @@ import numpy as np
 
 def bench_env(steps: int = 1000, resets: int = 10) -> dict[str, float]:
     from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
-    world = SumoWorld()
+    world = make_world()
     figures: dict[str, float] = {}
     for name, env in (
         ("curve", CurveSteeringEnv(reward="v3", world=world)),

@@ -12,10 +12,10 @@ def bench_perception(ticks: int = 300) -> dict[str, float]:
     """Drive sensor-mode episodes (a random one and one in heavy rain) and time every tick."""
     from asildrive.episode import Episode
     from asildrive.perception.factory import PerceptionOptions
+    from asildrive.world.factory import make_world
     from asildrive.world.scenario import load_scenario
-    from asildrive.world.sumo.world import SumoWorld
 
-    world = SumoWorld()
+    world = make_world()
     render, perceive = [], []
     stages: dict[str, list[float]] = {}
     for name, seed in BENCH_CASES:

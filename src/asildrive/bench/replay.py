@@ -17,10 +17,10 @@ def bench_replay(frames: int = 200) -> dict[str, float]:
     from asildrive.replay.animate import animation_bytes
     from asildrive.replay.render import FrameRenderer
     from asildrive.replay.run import load_run
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
     with tempfile.TemporaryDirectory() as tmp:
-        run_episode(SumoWorld(), bench_scenario(frames), 0, out_dir=Path(tmp), steps=frames)
+        run_episode(make_world(), bench_scenario(frames), 0, out_dir=Path(tmp), steps=frames)
         run = load_run(Path(tmp))
         t0 = time.perf_counter()
         renderer = FrameRenderer(run, 800)

@@ -27,13 +27,13 @@ def bench_scenario(ticks: int) -> Scenario:
 
 def bench_sim(ticks: int = 2000, seed: int = 0) -> dict[str, float]:
     """One core: world + privileged perception + stack + PID + trace, then SUMO alone."""
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
     cores = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
     if cores:
         os.sched_setaffinity(0, {min(cores)})  # one core, as the goal is stated
     try:
-        return _measure(SumoWorld(), ticks, seed)
+        return _measure(make_world(), ticks, seed)
     finally:
         if cores:
             os.sched_setaffinity(0, cores)
@@ -46,13 +46,8 @@ def _measure(world: Any, ticks: int, seed: int) -> dict[str, float]:
         t0 = time.perf_counter()
         result = run_episode(world, scenario, seed, out_dir=Path(tmp), steps=ticks)
         closed = result.ticks / (time.perf_counter() - t0)
-    world.reset(scenario, seed)
-    actors = len(world._actors())
-    ls = world.ls
-    t0 = time.perf_counter()
-    for _ in range(ticks):
-        ls.simulationStep()
-    bare = ticks / (time.perf_counter() - t0)
+    actors = len(world.reset(scenario, seed).actors)
+    bare = world.bare_steps_per_s(ticks)  # the backend alone, from the state reset left
     return {
         "ticks_per_s": closed,
         "sumo_steps_per_s": bare,

@@ -75,14 +75,11 @@ def run_campaign(
     make_strategy(strategy)
     if perception is not None:
         perception.check()
-    if net is not None:
-        from asildrive.world.sumo.netbuild import check_net
+    from asildrive.world.factory import check_world, make_world
 
-        check_net(net)
+    check_world(net=net)
     load_scenario(scenario, seed).with_overrides(weather=weather)
-    from asildrive.world.sumo.world import SumoWorld
-
-    world = SumoWorld(net)
+    world = make_world(net=net)
     summaries = []
     with Progress(disable=not progress or episodes == 1, transient=True) as bar:
         task = bar.add_task("episodes", total=episodes)

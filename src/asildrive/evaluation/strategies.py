@@ -54,9 +54,9 @@ def run_strategies(
     first_seed: int = 1000,
     steps: int = EPISODE_TICKS,
 ) -> dict[str, Any]:
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
-    world = SumoWorld()
+    world = make_world()
     rows: list[dict[str, Any]] = []
     for label, strategy, rules in CONFIGS:
         for seed in range(first_seed, first_seed + episodes):

@@ -1,4 +1,4 @@
-"""The static map layer of a replay, drawn once per network with OpenCV and cached.
+"""The static map layer of a replay, drawn once per map (a :class:`MapView`) with OpenCV and cached.
 
 Roads (driving and junction lanes), sidewalks, crosswalks (zebra stripes), lane centre markings,
 stop lines at junction entries, buildings and kerbside parking, rasterised north-up at a fixed
@@ -10,12 +10,11 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from pathlib import Path
 
 import cv2
 import numpy as np
 
-from asildrive.world.sumo.network import RoadNetwork, load_network
+from asildrive.world.mapview import LaneKind, MapView
 
 PX_PER_M = 10.0  # 800 px show 80 m
 MARGIN_M = 60.0  # around the network, so a crop near the edge stays inside the image
@@ -78,25 +77,24 @@ def _dashed(
         t += dash_m + gap_m
 
 
-def _draw_lanes(img: np.ndarray, m: MapImage, net: RoadNetwork) -> None:
-    drive, walk = net.surface_lanes()
-    for lane in walk:  # sidewalks and walking areas under the road
-        if lane.getEdge().getFunction() == "walkingarea":
-            cv2.fillPoly(img, [_poly(m, lane.getShape())], SIDEWALK, cv2.LINE_AA, shift=2)
+def _draw_lanes(img: np.ndarray, m: MapImage, net: MapView) -> None:
+    for lane in net.walk_lanes():  # sidewalks and walking areas under the road
+        if lane.kind is LaneKind.WALKING_AREA:
+            cv2.fillPoly(img, [_poly(m, list(lane.shape))], SIDEWALK, cv2.LINE_AA, shift=2)
         else:
-            _line(img, _poly(m, lane.getShape()), SIDEWALK, lane.getWidth() * m.scale)
-    for lane in drive:
-        _line(img, _poly(m, lane.getShape()), ROAD, (lane.getWidth() + 0.2) * m.scale)
+            _line(img, _poly(m, list(lane.shape)), SIDEWALK, lane.width_m * m.scale)
+    for lane in net.road_lanes():
+        _line(img, _poly(m, list(lane.shape)), ROAD, (lane.width_m + 0.2) * m.scale)
 
 
-def _draw_markings(img: np.ndarray, m: MapImage, net: RoadNetwork) -> None:
-    for edge_id in net.road_edges:
-        lane = net.net.getLane(net.driving_lane(edge_id))
-        shape = [tuple(p) for p in lane.getShape()]
-        if net.opposite_edge(edge_id):
-            _dashed(img, m, _offset(shape, lane.getWidth() / 2.0), MARKING, 0.15, 3.0, 3.0)
-        if net.is_real_junction(edge_id):
-            _stop_line(img, m, shape, lane.getWidth())
+def _draw_markings(img: np.ndarray, m: MapImage, net: MapView) -> None:
+    for road in net.roads:
+        lane = net.lane(road.lane_id)
+        shape = list(lane.shape)
+        if road.opposite:
+            _dashed(img, m, _offset(shape, lane.width_m / 2.0), MARKING, 0.15, 3.0, 3.0)
+        if road.real_junction:
+            _stop_line(img, m, shape, lane.width_m)
 
 
 def _stop_line(img: np.ndarray, m: MapImage, shape: list, width: float) -> None:
@@ -106,7 +104,7 @@ def _stop_line(img: np.ndarray, m: MapImage, shape: list, width: float) -> None:
     _line(img, _poly(m, [(x2 - nx, y2 - ny), (x2 + nx, y2 + ny)]), MARKING, 0.4 * m.scale)
 
 
-def _draw_crossings(img: np.ndarray, m: MapImage, net: RoadNetwork) -> None:
+def _draw_crossings(img: np.ndarray, m: MapImage, net: MapView) -> None:
     """Zebra stripes: 0.5 m bars across the walking direction, 0.5 m apart."""
     for c in net.crossings:
         (x1, y1), (x2, y2) = c.shape[0], c.shape[-1]
@@ -124,17 +122,17 @@ def _draw_crossings(img: np.ndarray, m: MapImage, net: RoadNetwork) -> None:
             along += 1.0
 
 
-def _draw_static(img: np.ndarray, m: MapImage, net: RoadNetwork) -> None:
+def _draw_static(img: np.ndarray, m: MapImage, net: MapView) -> None:
     for spot in net.parking:
-        shape = net.lane_shape(spot.lane_id)
-        kerb = _offset(shape, -(net.lane_width(spot.lane_id) / 2.0 + 1.1))
+        lane = net.lane(spot.lane_id)
+        kerb = _offset(list(lane.shape), -(lane.width_m / 2.0 + 1.1))
         _dashed(img, m, kerb, PARKING, 2.2, spot.end_m - spot.start_m, 1e6)
     for poly in net.buildings.polygons:
         cv2.fillPoly(img, [_poly(m, list(poly))], BUILDING, cv2.LINE_AA, shift=2)
 
 
-def render_map(net: RoadNetwork, scale: float = PX_PER_M) -> MapImage:
-    xmin, ymin, xmax, ymax = net.net.getBoundary()
+def render_map(net: MapView, scale: float = PX_PER_M) -> MapImage:
+    xmin, ymin, xmax, ymax = net.boundary
     origin = (xmin - MARGIN_M, ymin - MARGIN_M)
     w = int((xmax - xmin + 2 * MARGIN_M) * scale)
     h = int((ymax - ymin + 2 * MARGIN_M) * scale)
@@ -149,23 +147,20 @@ def render_map(net: RoadNetwork, scale: float = PX_PER_M) -> MapImage:
 
 
 @functools.cache
-def map_image(
-    net_file: str, poly_file: str | None, add_file: str | None, scale: float = PX_PER_M
-) -> MapImage:
-    """The cached layer of one network (drawn on first use, then reused for every frame)."""
-    return render_map(load_network(net_file, poly_file, add_file), scale)
+def map_image(view: MapView, scale: float = PX_PER_M) -> MapImage:
+    """The cached layer of one map (drawn on first use, then reused for every frame)."""
+    return render_map(view, scale)
 
 
 def map_for_meta(meta: dict) -> MapImage:
-    """The map layer a run's ``meta.json`` names (our town when it names none)."""
-    from asildrive.world.sumo.netbuild import town_additionals, town_net, town_polygons
+    """The map layer a run's ``meta.json`` names (our town when it names none), read without
+    a simulator."""
+    from asildrive.replay.run import ReplayError
+    from asildrive.world.base import WorldError
+    from asildrive.world.factory import load_map_view
 
-    net = meta.get("net_file") or str(town_net())
-    own = Path(net) == town_net()
-    poly = meta.get("poly_file") or (str(town_polygons()) if own else None)
-    add = meta.get("add_file") or (str(town_additionals()) if own else None)
-    if not Path(net).exists():
-        from asildrive.replay.run import ReplayError
-
-        raise ReplayError(f"the run's network {net} is missing (meta.json net_file)")
-    return map_image(net, poly, add)
+    try:
+        view = load_map_view(meta)
+    except WorldError as e:
+        raise ReplayError(str(e)) from None
+    return map_image(view)

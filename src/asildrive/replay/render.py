@@ -31,7 +31,8 @@ PARKED = (130, 130, 130)
 EGO = (210, 120, 30)
 PATH = (230, 220, 60)
 OUTLINE = (0, 230, 255)
-LIGHT = {"r": (40, 40, 230), "y": (20, 190, 240), "g": (60, 200, 60)}
+LIGHT = {"r": (40, 40, 230), "y": (20, 190, 240), "g": (60, 200, 60)}  # lights[].state, BGR
+LIGHT.update(red=LIGHT["r"], yellow=LIGHT["y"], green=LIGHT["g"])  # old runs: letters; new: names
 TEXT = (245, 245, 245)
 SAFE = {
     "normal": (90, 200, 90),

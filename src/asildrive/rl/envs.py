@@ -50,9 +50,9 @@ class _StackEnv(gym.Env):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
 
     def __init__(self, steps: int = THRESHOLDS.max_ticks, world: Any = None) -> None:
-        from asildrive.world.sumo.world import SumoWorld
+        from asildrive.world.factory import make_world
 
-        self.world = world or SumoWorld()
+        self.world = world or make_world()
         self.steps = steps
         self._seed = 0
         self.seed_offset = 0  # a vectorised run gives each process its own range of worlds

@@ -1,9 +1,22 @@
 """The simulator boundary: what a world backend (embedded SUMO, CARLA) gives the stack each tick.
 
-A backend implements :class:`Simulator`: ``reset(scenario, seed) -> Observation`` and
-``step(command, decision) -> Observation``. An Observation is ground truth plus events; the
-perception layer turns it into the PerceptionState the agents read. Poses are in the map frame
-(x east, y north, metres; yaw in radians, counter-clockwise from east).
+A backend implements :class:`Simulator`: ``reset(scenario, seed) -> Observation``,
+``step(command, turn) -> Observation`` (the ego's command and the Planning agent's turn for the
+junction ahead), ``respawn``, ``close``, and gives its static map as a :class:`MapView`
+(``map_view``), the files a replay needs (``map_files``) and the scenario hazard's record
+(``hazard_record``). An Observation is ground truth plus events; the perception layer turns it
+into the PerceptionState the agents read. Poses are in the map frame (x east, y north, metres;
+yaw in radians, counter-clockwise from east).
+
+Ids in an Observation (actors, lanes, roads, signals) are opaque: nothing outside the backend
+parses them; what consumers need to know about them is a field (``ActorState.kind``,
+``relations``, the MapView's lane kinds and crossing ids).
+
+Occlusion (``occluded_ids``), lane relations (``relations``) and ``cross_traffic_observable``
+stay ground truth computed by the backend, in these neutral types: they need what only the
+simulator knows (the lane every actor is on, the buildings and parked cars on the sight lines,
+cached per approach), a backend computes them from its own map, and privileged perception
+reads them the way it reads every other true value; sensor perception does not use them.
 """
 
 from __future__ import annotations
@@ -17,7 +30,6 @@ from typing import Protocol
 from asildrive.frozen import Label, frozen
 from asildrive.messages import (
     ControlCommand,
-    Decision,
     IntersectionInfo,
     LaneGeometry,
     LaneRelation,
@@ -25,8 +37,10 @@ from asildrive.messages import (
     RoadInfo,
     SensorFault,
     TrafficLightInfo,
+    TrafficLightState,
     Turn,
 )
+from asildrive.world.mapview import MapView
 from asildrive.world.weather import Weather
 
 
@@ -67,7 +81,7 @@ class ActorState:
     speed_mps: float
     length_m: float
     width_m: float
-    lane_id: str = ""  # SUMO lane / crossing id when known
+    lane_id: str = ""  # the (opaque) lane or crossing it is on, when known
     parked: bool = False
 
 
@@ -81,7 +95,7 @@ class EgoState:
     steer: float  # applied, [-1, 1], > 0 right
     length_m: float
     width_m: float
-    edge_id: str
+    road_id: str  # the (opaque) road it is on
     distance_m: float  # driven since reset
 
     @property
@@ -92,12 +106,12 @@ class EgoState:
 
 @frozen
 class SignalState:
-    """One signal the replay can draw: its stop-line position and state."""
+    """One signal the replay and the camera draw: its stop-line position and state."""
 
-    id: str
+    id: str  # opaque; a MapView SignalHead's key
     x: float
     y: float
-    state: str  # "r", "y", "g" as SUMO's link states, lower-cased
+    state: TrafficLightState  # RED, YELLOW, GREEN; UNKNOWN for any other signal state
 
 
 @frozen
@@ -125,10 +139,30 @@ class Observation:
 
 
 class Simulator(Protocol):
-    """A world backend. One episode: ``reset`` then ``step`` until done."""
+    """A world backend. One episode: ``reset`` (or ``respawn``) then ``step`` until done."""
+
+    @property
+    def map_view(self) -> MapView:
+        """The static map (built once per network)."""
+        ...
 
     def reset(self, scenario: object, seed: int) -> Observation: ...
 
-    def step(self, command: ControlCommand, decision: Decision) -> Observation: ...
+    def respawn(self, scenario: object, seed: int) -> Observation:
+        """A new episode without reloading the simulation where the backend can (the RL
+        reset); a backend that cannot implements it as ``reset``."""
+        ...
+
+    def step(self, command: ControlCommand, turn: Turn) -> Observation: ...
+
+    def map_files(self) -> dict[str, str | None]:
+        """What a replay needs to redraw the map, written into ``meta.json``; the SUMO
+        backend: ``net_file``, ``poly_file``, ``add_file`` (None where it has none)."""
+        ...
+
+    def hazard_record(self) -> dict[str, object]:
+        """The episode's scenario hazard for the summary: ``kind``, ``present``,
+        ``first_tick``, ``detail`` (``{"kind": "none"}`` before any episode)."""
+        ...
 
     def close(self) -> None: ...

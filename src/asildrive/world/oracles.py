@@ -20,6 +20,7 @@ from asildrive.messages import LaneGeometry, ObjectClass, Outcome, TrafficLightI
 from asildrive.messages import TrafficLightState as Light
 from asildrive.world.base import ActorState, EgoState, Event, EventKind
 from asildrive.world.geometry import Point, box_corners, convex_overlap
+from asildrive.world.mapview import MapView
 
 
 @dataclasses.dataclass(frozen=True)
@@ -107,8 +108,9 @@ def body_hides(
 class Oracle:
     """Stateful per-episode judge: edge-triggered events so one infraction counts once."""
 
-    def __init__(self, network: Any) -> None:
-        self.network = network
+    def __init__(self, view: MapView) -> None:
+        self.buildings = view.buildings
+        self.crossing_ids = view.crossing_ids
         self._touching: set[str] = set()
         self._off_road = False
         self._invading = False
@@ -154,7 +156,7 @@ class Oracle:
                 if a.id not in self._touching:
                     events.append(Event(COLLISION_KINDS[kind], tick, f"{kind.value} {a.id}", a.id))
         self._touching = touching
-        building = any(self.network.buildings.contains(x, y) for x, y in box)
+        building = any(self.buildings.contains(x, y) for x, y in box)
         if building and not self._static_contact:
             events.append(Event(EventKind.COLLISION_STATIC, tick, "building"))
         self._static_contact = building
@@ -195,9 +197,9 @@ class Oracle:
     def _crosswalk(self, tick: int, ego: EgoState, actors: Sequence[ActorState]) -> list[Event]:
         events = []
         for a in actors:
-            if a.kind is not ObjectClass.PEDESTRIAN or not a.lane_id.startswith(":"):
+            if a.kind is not ObjectClass.PEDESTRIAN or a.lane_id not in self.crossing_ids:
                 continue
-            if "_c" not in a.lane_id or a.lane_id in self._crossings_judged:
+            if a.lane_id in self._crossings_judged:
                 continue
             near = math.hypot(a.x - ego.x, a.y - ego.y) < 3.0 + ego.length_m / 2.0
             if near and ego.speed_mps > 1.0:

@@ -19,11 +19,11 @@ pytestmark = pytest.mark.skipif(
 
 @pytest.fixture(scope="module")
 def town02(tmp_path_factory):
+    from asildrive.world.factory import make_world
     from asildrive.world.sumo.netbuild import import_opendrive
-    from asildrive.world.sumo.world import SumoWorld
 
     net = import_opendrive(XODR, tmp_path_factory.mktemp("town02") / "Town02.net.xml")
-    return SumoWorld(net)
+    return make_world(net=net)
 
 
 @pytest.mark.parametrize(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from asildrive.messages import ControlCommand, Turn
+from asildrive.messages import ControlCommand, TrafficLightState, Turn
 from asildrive.world.scenario import Scenario, Traffic
 
 EMPTY = Traffic(vehicles=0, pedestrians=0, cyclists=0, parked=0)
@@ -98,10 +98,7 @@ def test_the_planning_turn_reaches_the_sumo_route(world) -> None:
     turns = [x.turn for x in net.exits(edge)]
     wanted = next(t for t in turns if t is not world.route.exit.turn)
 
-    class _Decision:
-        turn = wanted
-
-    world.step(ControlCommand(), _Decision())
+    world.step(ControlCommand(), wanted)
     world.step(ControlCommand(), None)
     assert world.route.exit.turn is wanted
     assert list(world.ls.vehicle.getRoute("ego"))[-1] == world.route.exit.to_edge
@@ -116,4 +113,4 @@ def test_observation_carries_what_replay_needs(world) -> None:
     assert obs.path and len(obs.path[0]) == 2
     assert all(a.length_m > 0 and a.width_m > 0 for a in obs.actors)
     assert set(obs.relations) == {a.id for a in obs.actors}
-    assert all(li.state in "ryguos" for li in obs.lights)
+    assert all(isinstance(li.state, TrafficLightState) for li in obs.lights)

@@ -109,13 +109,13 @@ def export_dataset(
 ) -> DatasetResult:
     """Drive ``episodes`` seeds and write ``images/``, ``labels/`` and ``data.yaml``."""
     from asildrive.episode import Episode
+    from asildrive.world.factory import make_world
     from asildrive.world.scenario import load_scenario
-    from asildrive.world.sumo.world import SumoWorld
 
     c = config or DatasetConfig()
     load_scenario(scenario, seed)  # a wrong name fails before SUMO starts
-    world = SumoWorld()
-    scene = StaticScene.from_network(world.network)
+    world = make_world()
+    scene = StaticScene.from_map(world.map_view)
     renderer = CameraRenderer(scene, CameraSpec())
     for split in ("train", "val"):
         (out_dir / "images" / split).mkdir(parents=True, exist_ok=True)
@@ -130,7 +130,7 @@ def export_dataset(
         while not done:
             obs = episode.obs
             if obs.tick % every == 0:
-                labels = labels_for(obs, renderer.spec, scene.lights, world.network.buildings, c)
+                labels = labels_for(obs, renderer.spec, scene.lights, world.map_view.buildings, c)
                 split = "val" if frames % c.val_every == c.val_every - 1 else "train"
                 _write_frame(
                     out_dir,

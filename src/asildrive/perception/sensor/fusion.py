@@ -91,14 +91,14 @@ class SensorPerception:
 
     @classmethod
     def for_world(cls, world: Any, seed: int, options: PerceptionOptions) -> SensorPerception:
-        rig = SensorRig.for_network(world.network, seed)
+        rig = SensorRig.for_map(world.map_view, seed)
         detector = make_detector(
             options.detector,
             rig.camera_spec,
             seed,
             options.yolo_weights,
             heads=rig.camera.scene.lights,
-            buildings=world.network.buildings,
+            buildings=world.map_view.buildings,
         )
         return cls(rig, detector)
 

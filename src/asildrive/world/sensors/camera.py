@@ -34,7 +34,7 @@ import zlib
 import cv2
 import numpy as np
 
-from asildrive.messages import ObjectClass
+from asildrive.messages import ObjectClass, TrafficLightState
 from asildrive.world.base import ActorState, Observation
 from asildrive.world.sensors.scene import (
     GRASS,
@@ -64,6 +64,7 @@ GLASS = np.array([70, 84, 100], np.float32)
 LIT_WINDOW = np.array([255, 214, 150], np.float32)
 LAMP_ON = {"r": (255, 36, 24), "y": (255, 186, 0), "g": (40, 255, 110)}
 LAMP_OFF = (44, 40, 38)
+LAMP_STATES = (TrafficLightState.RED, TrafficLightState.YELLOW, TrafficLightState.GREEN)  # "ryg"
 HEADLAMP = (255, 246, 222)
 TAIL_LAMP = (215, 24, 18)
 POLE = (96.0, 98.0, 100.0)
@@ -433,8 +434,8 @@ class CameraRenderer:
 
     def _frame_lamps(self, obs: Observation, look: _Look, head_item: np.ndarray) -> _Lamps:
         states = {s.id: s.state for s in obs.lights}
-        shown = [states.get(h.key, "") for h in self.scene.lights]
-        on = np.array([st == name for st in shown for name in "ryg"], dtype=bool)
+        shown = [states.get(h.key) for h in self.scene.lights]
+        on = np.array([st is lamp for st in shown for lamp in LAMP_STATES], dtype=bool)
         lit = np.array([LAMP_ON[name] for _ in shown for name in "ryg"], np.float32).reshape(-1, 3)
         color = np.where(on[:, None], lit, np.array(LAMP_OFF, np.float32))
         vehicles = [(k, a) for k, a in enumerate(obs.actors) if a.kind is ObjectClass.VEHICLE]

@@ -8,12 +8,12 @@ perception (the timestamp). Rendering is timed separately from perception (``ren
 from __future__ import annotations
 
 import time
-from typing import Any
 
 import numpy as np
 
 from asildrive.messages import SensorFault
 from asildrive.world.base import Observation
+from asildrive.world.mapview import MapView
 from asildrive.world.sensors.camera import CameraRenderer
 from asildrive.world.sensors.lidar import LidarSimulator
 from asildrive.world.sensors.scene import StaticScene
@@ -36,17 +36,17 @@ class SensorRig:
         self.render_ms = 0.0  # wall time of the last capture (not part of any trace)
 
     @classmethod
-    def for_network(
+    def for_map(
         cls,
-        network: Any,
+        view: MapView,
         seed: int,
         camera_spec: CameraSpec | None = None,
         lidar_spec: LidarSpec | None = None,
     ) -> SensorRig:
-        scene = StaticScene.from_network(network)
+        scene = StaticScene.from_map(view)
         return cls(
             CameraRenderer(scene, camera_spec or CameraSpec()),
-            LidarSimulator(network.buildings, lidar_spec or LidarSpec()),
+            LidarSimulator(view.buildings, lidar_spec or LidarSpec()),
             seed,
         )
 

@@ -1,4 +1,4 @@
-"""The static scene the camera sees, built once per road network.
+"""The static scene the camera sees, built once per map (a :class:`MapView`).
 
 Ground layers (grass, sidewalks, asphalt, lane markings, zebra crossings, stop lines) are
 rasterised into a north-up RGB texture of the map with a mip pyramid, so that a frame samples
@@ -23,7 +23,7 @@ from collections.abc import Sequence
 import cv2
 import numpy as np
 
-from asildrive.world.sumo.network import RoadNetwork
+from asildrive.world.mapview import LaneKind, MapView
 
 Point = tuple[float, float]
 
@@ -43,7 +43,6 @@ LINE_M = 0.15  # lane line width
 DASH_M, GAP_M = 3.0, 3.0  # centre line
 STOP_LINE_M = 0.5  # depth of a stop line
 ZEBRA_BAR_M, ZEBRA_PERIOD_M, ZEBRA_FILL = 0.5, 1.0, 0.9
-STOP_STATES = frozenset("sw")  # SUMO link states of stop-sign approaches
 
 LIGHT_POLE_M = 3.4  # traffic-light pole height; the head hangs from its top
 LIGHT_HEAD_M = (0.3, 0.36, 1.0)  # depth, width, height of a head
@@ -113,18 +112,18 @@ class StaticScene:
     stop_lines: tuple[StopLine, ...]
 
     @classmethod
-    def from_network(cls, network: RoadNetwork) -> StaticScene:
-        """The scene of ``network`` (cached: one per network object)."""
-        return _scene(network)
+    def from_map(cls, view: MapView) -> StaticScene:
+        """The scene of ``view`` (cached: one per map)."""
+        return _scene(view)
 
 
 @functools.cache
-def _scene(network: RoadNetwork) -> StaticScene:
-    stops = _stop_lines(network)
+def _scene(view: MapView) -> StaticScene:
+    stops = _stop_lines(view)
     return StaticScene(
-        _ground(network, stops),
-        _walls(network.buildings.polygons),
-        _light_heads(network),
+        _ground(view, stops),
+        _walls(view.buildings.polygons),
+        tuple(_head(view, h.lane_id, h.key) for h in view.signal_heads),
         stops,
     )
 
@@ -207,8 +206,8 @@ def dashes(shape: Sequence[Point], on_m: float, off_m: float) -> list[list[Point
     return [sub_polyline(shape, a, a + on_m) for a in starts]
 
 
-def _ground(net: RoadNetwork, stops: tuple[StopLine, ...]) -> GroundTexture:
-    canvas = _Canvas(net.net.getBoundary())
+def _ground(net: MapView, stops: tuple[StopLine, ...]) -> GroundTexture:
+    canvas = _Canvas(net.boundary)
     _draw_surfaces(canvas, net)
     _draw_markings(canvas, net, stops)
     for poly in net.buildings.polygons:
@@ -220,35 +219,33 @@ def _ground(net: RoadNetwork, stops: tuple[StopLine, ...]) -> GroundTexture:
     return GroundTexture(tuple(levels), canvas.origin, canvas.res)
 
 
-def _draw_surfaces(c: _Canvas, net: RoadNetwork) -> None:
-    for node in net.net.getNodes():
-        if node.getType() != "dead_end" and len(node.getShape()) >= 3:
-            c.fill([tuple(p[:2]) for p in node.getShape()], ASPHALT)
-    drive, walk = net.surface_lanes()
-    for lane in walk:
-        shape = [tuple(p[:2]) for p in lane.getShape()]
-        if lane.getEdge().getFunction() == "walkingarea":
+def _draw_surfaces(c: _Canvas, net: MapView) -> None:
+    for junction in net.junctions:
+        c.fill(list(junction.outline), ASPHALT)
+    for lane in net.walk_lanes():
+        shape = list(lane.shape)
+        if lane.kind is LaneKind.WALKING_AREA:
             c.fill(shape, SIDEWALK)
         else:
-            c.strip(shape, SIDEWALK, lane.getWidth())
-    for lane in drive:
-        shape = [tuple(p[:2]) for p in lane.getShape()]
-        c.strip(shape, ASPHALT, lane.getWidth() + 0.02)
-        if lane.getEdge().getFunction() == "internal":
-            c.line(shape, ASPHALT, lane.getWidth())  # round joins inside junctions
+            c.strip(shape, SIDEWALK, lane.width_m)
+    for lane in net.road_lanes():
+        shape = list(lane.shape)
+        c.strip(shape, ASPHALT, lane.width_m + 0.02)
+        if lane.kind is LaneKind.JUNCTION:
+            c.line(shape, ASPHALT, lane.width_m)  # round joins inside junctions
     for spot in net.parking:
-        shape = net.lane_shape(spot.lane_id)
-        kerb = offset_polyline(shape, -(net.lane_width(spot.lane_id) / 2.0 + 1.1))
+        lane = net.lane(spot.lane_id)
+        kerb = offset_polyline(list(lane.shape), -(lane.width_m / 2.0 + 1.1))
         c.strip(sub_polyline(kerb, spot.start_m, spot.end_m), PARKING, 2.2)
 
 
-def _draw_markings(c: _Canvas, net: RoadNetwork, stops: tuple[StopLine, ...]) -> None:
-    for edge_id in net.road_edges:
-        lane_id = net.driving_lane(edge_id)
-        shape, width = net.lane_shape(lane_id), net.lane_width(lane_id)
+def _draw_markings(c: _Canvas, net: MapView, stops: tuple[StopLine, ...]) -> None:
+    for road in net.roads:
+        lane = net.lane(road.lane_id)
+        shape, width = list(lane.shape), lane.width_m
         c.strip(offset_polyline(shape, -width / 2.0), MARKING, LINE_M)
-        opposite = net.opposite_edge(edge_id)
-        if opposite is not None and edge_id < opposite:
+        opposite = road.opposite
+        if opposite is not None and road.id < opposite:
             for piece in dashes(offset_polyline(shape, width / 2.0), DASH_M, GAP_M):
                 c.strip(piece, MARKING, LINE_M)
     for line in stops:
@@ -301,47 +298,24 @@ def _add_grain(img: np.ndarray) -> None:
 # --- stop lines and traffic lights ------------------------------------------------------------
 
 
-def _stop_lines(net: RoadNetwork) -> tuple[StopLine, ...]:
-    """Stop lines at the end of incoming driving lanes of traffic-light and stop approaches."""
+def _stop_lines(net: MapView) -> tuple[StopLine, ...]:
+    """Stop lines at the end of the driving lanes of traffic-light and stop approaches."""
     found = []
-    for edge_id in net.road_edges:
-        edge = net.net.getEdge(edge_id)
-        lane_id = net.driving_lane(edge_id)
-        conns = [c for conns in edge.getOutgoing().values() for c in conns]
-        conns = [c for c in conns if c.getFromLane().getID() == lane_id]
-        if not any(c.getTLSID() or c.getState() in STOP_STATES for c in conns):
+    for road in net.roads:
+        if not road.stop_line:
             continue
-        shape, width = net.lane_shape(lane_id), net.lane_width(lane_id)
+        lane = net.lane(road.lane_id)
+        shape, width = lane.shape, lane.width_m
         (x1, y1), (x2, y2) = shape[-2], shape[-1]
         h = math.atan2(y2 - y1, x2 - x1)
         nx, ny = -math.sin(h) * width / 2.0, math.cos(h) * width / 2.0
-        found.append(StopLine(lane_id, (x2 + nx, y2 + ny), (x2 - nx, y2 - ny), h))
+        found.append(StopLine(lane.id, (x2 + nx, y2 + ny), (x2 - nx, y2 - ny), h))
     return tuple(sorted(found, key=lambda s: s.lane_id))
 
 
-def _light_heads(net: RoadNetwork) -> tuple[LightHead, ...]:
-    """One head per signalled incoming driving lane, showing its straight link (else its first)."""
-    heads = []
-    for tls in net.net.getTrafficLights():
-        by_lane: dict[str, list[tuple[str, int]]] = {}
-        for in_lane, _out, index in tls.getConnections():
-            if in_lane.allows("passenger") and not in_lane.getID().startswith(":"):
-                by_lane.setdefault(in_lane.getID(), []).append((_direction(in_lane, _out), index))
-        for lane_id, links in sorted(by_lane.items()):
-            index = next((i for d, i in links if d == "s"), min(i for _, i in links))
-            heads.append(_head(net, lane_id, f"{tls.getID()}:{index}"))
-    return tuple(heads)
-
-
-def _direction(in_lane: object, out_lane: object) -> str:
-    for conn in in_lane.getOutgoing():
-        if conn.getToLane() is out_lane:
-            return conn.getDirection()
-    return ""
-
-
-def _head(net: RoadNetwork, lane_id: str, key: str) -> LightHead:
-    shape, width = net.lane_shape(lane_id), net.lane_width(lane_id)
+def _head(net: MapView, lane_id: str, key: str) -> LightHead:
+    lane = net.lane(lane_id)
+    shape, width = lane.shape, lane.width_m
     (x1, y1), (x2, y2) = shape[-2], shape[-1]
     h = math.atan2(y2 - y1, x2 - x1)
     side = width / 2.0 + LIGHT_SIDE_M

@@ -14,6 +14,7 @@ import functools
 import math
 import operator
 import random
+import time
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +23,6 @@ import numpy as np
 from asildrive.defaults import TICK_S
 from asildrive.messages import (
     ControlCommand,
-    Decision,
     IntersectionInfo,
     JunctionControl,
     JunctionExit,
@@ -43,6 +43,7 @@ from asildrive.world.scenario import Scenario
 from asildrive.world.sumo import session
 from asildrive.world.sumo.egoroute import EgoRoute
 from asildrive.world.sumo.hazards import Hazard, make_hazard
+from asildrive.world.sumo.mapbuild import map_view
 from asildrive.world.sumo.netbuild import town_additionals, town_net, town_polygons
 from asildrive.world.sumo.network import RoadNetwork, load_network
 from asildrive.world.sumo.traffic import BIKE_TYPE, EGO_TYPE, Traffic, define_types
@@ -66,6 +67,11 @@ class WorldConfig:
 
 
 _DIMS = {BIKE_TYPE: (1.6, 0.65)}
+_SIGNAL = {  # a signal's link state, lower-cased (red-yellow and the rest are not drawn)
+    "r": TrafficLightState.RED,
+    "y": TrafficLightState.YELLOW,
+    "g": TrafficLightState.GREEN,
+}
 _LIGHT = {
     "r": TrafficLightState.RED,
     "y": TrafficLightState.YELLOW,
@@ -91,7 +97,29 @@ class SumoWorld:
             str(poly) if poly else None,
             str(self.add_file) if self.add_file else None,
         )
+        self.map_view = map_view(self.network)
         self.ls: Any = None
+        self.hazard: Hazard | None = None
+
+    def map_files(self) -> dict[str, str | None]:
+        """The network, polygon and additional files (``meta.json``: the replay's map)."""
+        return {
+            "net_file": str(self.net_file) if self.net_file else None,
+            "poly_file": str(self.poly_file) if self.poly_file else None,
+            "add_file": str(self.add_file) if self.add_file else None,
+        }
+
+    def hazard_record(self) -> dict[str, Any]:
+        return self.hazard.record() if self.hazard is not None else {"kind": "none"}
+
+    def bare_steps_per_s(self, steps: int) -> float:
+        """SUMO alone: simulation steps per second from the current state (``bench sim``'s
+        reference), nothing read or synced."""
+        ls = self.ls
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            ls.simulationStep()
+        return steps / (time.perf_counter() - t0)
 
     # --- episode ---------------------------------------------------------------------------
 
@@ -102,7 +130,7 @@ class SumoWorld:
         self.tick, self.time_s = 0, 0.0
         self.weather = self._weather_schedule(scenario)
         define_types(ls)
-        self.hazard: Hazard = make_hazard(scenario, self)
+        self.hazard = make_hazard(scenario, self)
         start = self.hazard.start_edge() or scenario.start_edge or self._random_start()
         self.route = EgoRoute(self.network, start, fixed_route=scenario.route)
         self.traffic = Traffic(
@@ -119,7 +147,7 @@ class SumoWorld:
         ls.simulationStep()
         self._subscribe()
         self._shuffle_signals()
-        self._oracle = oracles.Oracle(self.network)
+        self._oracle = oracles.Oracle(self.map_view)
         self._ego_lost = False
         self._respawns = 0
         self._sight: dict[tuple[str, str], np.ndarray] = {}  # per episode: parked cars differ
@@ -159,7 +187,7 @@ class SumoWorld:
             ls.vehicle.remove(EGO_ID)  # still waiting for insertion
         self.traffic.avoid_edge = start
         self._subscribe()
-        self._oracle = oracles.Oracle(self.network)
+        self._oracle = oracles.Oracle(self.map_view)
         self._ego_lost = False
         self._s_index = 0
         self._projection: tuple = (None, None, None)
@@ -262,10 +290,12 @@ class SumoWorld:
 
     # --- one tick --------------------------------------------------------------------------
 
-    def step(self, command: ControlCommand, decision: Decision | None) -> Observation:
+    def step(self, command: ControlCommand, turn: Turn | None = None) -> Observation:
+        """One tick; ``turn`` is the Planning agent's turn for the junction ahead (None: the
+        route's own)."""
         ls = self.ls
-        if decision is not None:
-            self.route.choose(decision.turn)
+        if turn is not None:
+            self.route.choose(turn)
         w = self.weather.at(self.time_s)
         self.ego.step(command, TICK_S, road_friction(w))
         self._sync_ego()
@@ -502,7 +532,8 @@ class SumoWorld:
                     key = (tl, index, state[index])
                     signal = self._signals.get(key)
                     if signal is None:
-                        signal = SignalState(f"{tl}:{index}", x, y, key[2].lower())
+                        state_of = _SIGNAL.get(key[2].lower(), TrafficLightState.UNKNOWN)
+                        signal = SignalState(f"{tl}:{index}", x, y, state_of)
                         self._signals[key] = signal
                     out.append(signal)
         return tuple(out)

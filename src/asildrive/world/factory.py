@@ -1,0 +1,51 @@
+"""The one place that names a world backend: :func:`make_world` builds a simulator,
+:func:`load_map_view` reads the map of a recorded run without one.
+
+Everything outside ``world/<backend>/`` gets its world here, so a second simulator (CARLA) is
+one more entry in :data:`BACKENDS` and one more branch of :func:`load_map_view`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from asildrive.world.base import Simulator, WorldError
+from asildrive.world.mapview import MapView
+
+BACKENDS = ("sumo",)
+
+
+def make_world(backend: str = "sumo", **options: Any) -> Simulator:
+    """A world of ``backend``; ``options`` are the backend's own (SUMO: ``net``, a network
+    file, our town when None; ``config``, a ``WorldConfig``).
+
+    An unknown backend or a bad option value is a :class:`WorldError` (one line)."""
+    check_world(backend, **options)
+    from asildrive.world.sumo.world import SumoWorld
+
+    net = options.pop("net", None)
+    return SumoWorld(Path(net) if net is not None else None, **options)
+
+
+def check_world(backend: str = "sumo", **options: Any) -> None:
+    """Validate what :func:`make_world` would be given, without starting anything."""
+    if backend not in BACKENDS:
+        raise WorldError(f"unknown world backend {backend!r} (choose from: {', '.join(BACKENDS)})")
+    net = options.get("net")
+    if net is not None:
+        from asildrive.world.sumo.netbuild import check_net
+
+        check_net(Path(net))
+
+
+def load_map_view(meta: Mapping[str, Any]) -> MapView:
+    """The map a run's ``meta.json`` names (its ``backend``, SUMO when it names none: the
+    network files; our town when it names none), read without starting a simulator."""
+    backend = meta.get("backend") or "sumo"
+    if backend == "sumo":
+        from asildrive.world.sumo.mapbuild import map_view_for_files
+
+        return map_view_for_files(meta.get("net_file"), meta.get("poly_file"), meta.get("add_file"))
+    raise WorldError(f"unknown world backend {backend!r} (choose from: {', '.join(BACKENDS)})")
