@@ -3,22 +3,69 @@
 Hazards are placed relative to the ego's route (never by hard-coded map ids), so the templates
 run on any network with the features they need (a crossing, a traffic light, a long edge).
 ``record()`` gives the summary's ``hazard``: kind, whether it was present, its first tick.
+A hazard sees the world only through a :class:`HazardSite`, which the world passes in.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
+import random
+from typing import Any, Protocol
 
 from asildrive.defaults import TICK_S
 from asildrive.messages import ObjectClass, Turn
 from asildrive.world.base import ActorState, Observation
-from asildrive.world.geometry import point_along
+from asildrive.world.geometry import Point, point_along
 from asildrive.world.scenario import Scenario
 from asildrive.world.sumo.egoroute import EgoRoute
+from asildrive.world.sumo.network import RoadNetwork
 from asildrive.world.sumo.traffic import BIKE_TYPE, CAR_TYPE
 
 WALK_SPEED_MPS = 1.0  # [m/s] an unhurried walker, so the crossing lasts ~9 s
+
+
+class HazardSite(Protocol):
+    """What a hazard may use of the world (the world's ``HazardSide``)."""
+
+    network: RoadNetwork
+
+    @property
+    def ls(self) -> Any:
+        """SUMO's handle (libsumo): a hazard adds and steers its own actors there."""
+        ...
+
+    @property
+    def rng(self) -> random.Random:
+        """The episode's seeded rng."""
+        ...
+
+    @property
+    def tick(self) -> int: ...
+
+    @property
+    def time_s(self) -> float: ...
+
+    @property
+    def route(self) -> EgoRoute:
+        """The ego's route (current edge, the exit ahead, the distance to the junction)."""
+        ...
+
+    @property
+    def route_s(self) -> float:
+        """The ego's arc length on its route's path."""
+        ...
+
+    def ego_pose(self) -> tuple[float, float, float]:
+        """The ego's centre and heading: x, y, yaw."""
+        ...
+
+    def follow(self, edges: list[str]) -> None:
+        """Fix the ego's route to ``edges``, from its current edge."""
+        ...
+
+    def cross_probe(self, edge: str) -> Point | None:
+        """The sight lines' cross-traffic probe point up ``edge``."""
+        ...
 
 
 class Hazard:
@@ -26,8 +73,8 @@ class Hazard:
 
     kind = "none"
 
-    def __init__(self, scenario: Scenario, world: Any) -> None:
-        self.scenario, self.world = scenario, world
+    def __init__(self, scenario: Scenario, site: HazardSite) -> None:
+        self.scenario, self.site = scenario, site
         self.params = dict(scenario.hazard_params)
         self.first_tick: int | None = None
         self.detail = ""
@@ -47,7 +94,7 @@ class Hazard:
 
     def mark(self, detail: str) -> None:
         if self.first_tick is None:
-            self.first_tick, self.detail = self.world.tick, detail
+            self.first_tick, self.detail = self.site.tick, detail
 
     def record(self) -> dict[str, Any]:
         return {
@@ -59,19 +106,19 @@ class Hazard:
 
     # helpers
     def long_edges(self, min_length: float) -> list[str]:
-        net = self.world.network
+        net = self.site.network
         edges = [e for e in net.road_edges if net.edge_length(e) >= min_length and net.exits(e)]
         return edges or list(net.road_edges)
 
     def pick(self, edges: list[str]) -> str:
-        return self.world.rng.choice(sorted(edges))
+        return self.site.rng.choice(sorted(edges))
 
     def ahead_of_ego(self, actors: tuple[ActorState, ...], aid: str) -> float | None:
-        ego = self.world.ego
+        cx, cy, yaw = self.site.ego_pose()
         for a in actors:
             if a.id == aid:
-                dx, dy = a.x - ego.center[0], a.y - ego.center[1]
-                if dx * math.cos(ego.yaw) + dy * math.sin(ego.yaw) > 0:
+                dx, dy = a.x - cx, a.y - cy
+                if dx * math.cos(yaw) + dy * math.sin(yaw) > 0:
                     return math.hypot(dx, dy)
         return None
 
@@ -85,20 +132,19 @@ class _Lead(Hazard):
 
     def start_edge(self) -> str | None:
         """A long edge, preferably not ending at a light (a red would stop the lead)."""
-        net = self.world.network
+        net = self.site.network
         edges = self.long_edges(self.params[self.gap_key] + 30.0)
         free = [e for e in edges if not any(x.tls_id for x in net.exits(e))]
         return self.pick(free or edges)
 
     def setup(self) -> None:
-        ls, world = self.world.ls, self.world
-        edge = world.route.current
+        site = self.site
+        ls, edge = site.ls, site.route.current
         far = self._far_route(edge)
-        world.route = EgoRoute(world.network, edge, fixed_route=tuple(far))
-        ls.vehicle.setRoute("ego", world.route.sumo_route())
+        site.follow(far)
         ls.route.add("hazard_route", far)
         length = 1.6 if self.vtype == BIKE_TYPE else 5.0  # SUMO positions are front bumpers
-        pos = min(8.0, world.network.edge_length(edge) * 0.3) + self.params[self.gap_key] + length
+        pos = min(8.0, site.network.edge_length(edge) * 0.3) + self.params[self.gap_key] + length
         ls.vehicle.add(
             self.lead_id,
             "hazard_route",
@@ -113,7 +159,7 @@ class _Lead(Hazard):
         return max(self.scenario.ego_speed_kmh / 3.6, 5.0)
 
     def _far_route(self, edge: str) -> list[str]:
-        net, route = self.world.network, [edge]
+        net, route = self.site.network, [edge]
         while len(route) < 8:
             exits = net.exits(route[-1])
             straight = [e for e in exits if e.turn is Turn.STRAIGHT] or list(exits)
@@ -131,7 +177,7 @@ class LeadBrake(_Lead):
     MOVING_MPS = 4.0
 
     def tick(self) -> None:
-        ls, t = self.world.ls, self.world.time_s
+        ls, t = self.site.ls, self.site.time_s
         if self.lead_id not in ls.vehicle.getIDList():
             return
         release = getattr(self, "_release_s", None)
@@ -189,21 +235,20 @@ class RedLight(Hazard):
     kind = "red_light"
 
     def start_edge(self) -> str | None:
-        net = self.world.network
+        net = self.site.network
         edges = [e for e in self.long_edges(40.0) if any(x.tls_id for x in net.exits(e))]
         return self.pick(edges) if edges else None
 
     def tick(self) -> None:
-        world = self.world
-        ex = world.route.exit
+        route = self.site.route
+        ex = route.exit
         if ex is None or not ex.tls_id or getattr(self, "_forced", False):
             return
-        s = world.route.path.s_list[world._s_index]
-        if world.route.distance_to_junction(s) <= self.params["trigger_m"]:
+        if route.distance_to_junction(self.site.route_s) <= self.params["trigger_m"]:
             self._force_red(ex.tls_id, ex.link_index)
 
     def _force_red(self, tls: str, link: int) -> None:
-        ls = self.world.ls
+        ls = self.site.ls
         logic = ls.trafficlight.getAllProgramLogics(tls)[0]
         for index, phase in enumerate(logic.phases):
             if link < len(phase.state) and phase.state[link] in "rR":
@@ -227,7 +272,7 @@ class PedestrianCrossing(Hazard):
     pid = "hazard_pedestrian"
 
     def start_edge(self) -> str | None:
-        net = self.world.network
+        net = self.site.network
         edges = [
             e
             for e in self.long_edges(45.0)
@@ -236,21 +281,20 @@ class PedestrianCrossing(Hazard):
         return self.pick(edges) if edges else None
 
     def _crossing_over(self, edge: str) -> Any:
-        net = self.world.network
+        net = self.site.network
         return next(
             (c for c in net.crossings_at(net.junction_of(edge)) if edge in c.crossed_edges), None
         )
 
     def setup(self) -> None:
-        self.crossing = self._crossing_over(self.world.route.current)
+        self.crossing = self._crossing_over(self.site.route.current)
         self.walk_s: float | None = None
 
     def tick(self) -> None:
-        world = self.world
         if self.crossing is None:
             return
-        s = world.route.path.s_list[world._s_index]
-        if self.walk_s is None and world.route.distance_to_junction(s) <= self.params["trigger_m"]:
+        distance = self.site.route.distance_to_junction(self.site.route_s)
+        if self.walk_s is None and distance <= self.params["trigger_m"]:
             self.walk_s = 0.0
         if self.walk_s is not None:
             self.walk_s += WALK_SPEED_MPS * TICK_S
@@ -281,7 +325,8 @@ class PedestrianCrossing(Hazard):
     def observe(self, obs: Observation) -> None:
         ped = next((a for a in obs.actors if a.id == self.pid), None)
         if ped is not None:
-            d = math.hypot(ped.x - self.world.ego.center[0], ped.y - self.world.ego.center[1])
+            cx, cy, _ = self.site.ego_pose()
+            d = math.hypot(ped.x - cx, ped.y - cy)
             if d <= 30.0:
                 self.mark(f"pedestrian on the crosswalk {d:.1f} m away")
 
@@ -292,7 +337,7 @@ class OccludedJunction(Hazard):
     kind = "occluded_junction"
 
     def start_edge(self) -> str | None:
-        net = self.world.network
+        net = self.site.network
         edges = [
             e
             for e in self.long_edges(45.0)
@@ -303,13 +348,13 @@ class OccludedJunction(Hazard):
         return self.pick(edges) if edges else None
 
     def _occluded_from(self, edge: str) -> bool:
-        net, world = self.world.network, self.world
+        net = self.site.network
         shape = net.lane_shape(net.driving_lane(edge))
         length = net.edge_length(edge)
         eye = point_along(shape, max(length - 25.0, 0.0))[:2]
         node = net.junction_of(edge)
         for other in net.incoming_edges(node):
-            probe = world._probe(other) if other != edge else None
+            probe = self.site.cross_probe(other) if other != edge else None
             if probe is not None and net.buildings.blocks(eye, probe):
                 return True
         return False
@@ -330,10 +375,10 @@ class BlockedLane(Hazard):
         return self.pick(self.long_edges(self.params["gap_m"] + 20.0))
 
     def setup(self) -> None:
-        world = self.world
-        lane = world.network.driving_lane(world.route.current)
-        along = min(8.0, world.network.edge_length(world.route.current) * 0.3)
-        x, y, yaw = point_along(world.network.lane_shape(lane), along + self.params["gap_m"])
+        net, edge = self.site.network, self.site.route.current
+        lane = net.driving_lane(edge)
+        along = min(8.0, net.edge_length(edge) * 0.3)
+        x, y, yaw = point_along(net.lane_shape(lane), along + self.params["gap_m"])
         self.obstacle = ActorState(
             self.obstacle_id, ObjectClass.STATIC, x, y, yaw, 0.0, 1.5, 2.4, lane
         )
@@ -383,5 +428,5 @@ _HAZARDS: dict[str, type[Hazard]] = {
 }
 
 
-def make_hazard(scenario: Scenario, world: Any) -> Hazard:
-    return _HAZARDS[scenario.hazard](scenario, world)
+def make_hazard(scenario: Scenario, site: HazardSite) -> Hazard:
+    return _HAZARDS[scenario.hazard](scenario, site)

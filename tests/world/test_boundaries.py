@@ -1,0 +1,114 @@
+"""The world's boundaries, read from the sources with ``ast``: only ``world/sumo/`` touches
+SUMO (libsumo, traci, sumolib), only ``world/factory.py`` builds a ``SumoWorld`` or reaches
+into ``world.sumo`` for a world, and no class of the world's backend or sensors outgrows
+:data:`MAX_CLASS_LINES`."""
+
+from __future__ import annotations
+
+import ast
+import functools
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).parents[2] / "src" / "asildrive"
+SUMO = SRC / "world" / "sumo"
+FACTORY = SRC / "world" / "factory.py"
+SIMULATOR_MODULES = frozenset({"libsumo", "traci", "sumolib"})
+MAX_CLASS_LINES = 250
+# world.sumo imports outside the backend that build no world: the CLI's OpenDRIVE import
+# converts a map file into a SUMO network (a tool of the backend, not a world)
+NOT_A_WORLD = {("cli.py", "asildrive.world.sumo.netbuild")}
+
+
+def _modules() -> list[Path]:
+    return sorted(SRC.rglob("*.py"))
+
+
+@functools.cache
+def _tree(path: Path) -> ast.Module:
+    return ast.parse(path.read_text(encoding="utf-8"), str(path))
+
+
+def _imports(tree: ast.Module) -> list[str]:
+    """Every imported module name, function-local imports included."""
+    names: list[str] = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            names.append(node.module)
+    return names
+
+
+def _outside_backend() -> list[Path]:
+    return [p for p in _modules() if SUMO not in p.parents]
+
+
+def test_only_the_sumo_backend_imports_sumo() -> None:
+    bad = [
+        f"{p.relative_to(SRC)}: {name}"
+        for p in _outside_backend()
+        for name in _imports(_tree(p))
+        if name.split(".")[0] in SIMULATOR_MODULES
+    ]
+    assert not bad, bad
+
+
+def test_only_the_factory_builds_a_sumo_world() -> None:
+    bad = []
+    for p in _outside_backend():
+        if p == FACTORY:
+            continue
+        for node in ast.walk(_tree(p)):
+            if isinstance(node, ast.Call):
+                f = node.func
+                name = f.id if isinstance(f, ast.Name) else getattr(f, "attr", "")
+                if name == "SumoWorld":
+                    bad.append(f"{p.relative_to(SRC)}:{node.lineno}")
+    assert not bad, bad
+
+
+def test_only_the_factory_reaches_into_the_backend() -> None:
+    bad = [
+        f"{p.relative_to(SRC)}: {name}"
+        for p in _outside_backend()
+        if p != FACTORY
+        for name in _imports(_tree(p))
+        if name.startswith("asildrive.world.sumo")
+        and (str(p.relative_to(SRC)), name) not in NOT_A_WORLD
+    ]
+    assert not bad, bad
+
+
+def _class_cases() -> list:
+    cases = []
+    for folder in ("sumo", "sensors"):
+        for path in sorted((SRC / "world" / folder).glob("*.py")):
+            marks = ()
+            if path.name == "camera.py":  # being split in its own branch (issue 12)
+                marks = pytest.mark.xfail(
+                    strict=False, reason="CameraRenderer is split in a parallel branch"
+                )
+            cases.append(pytest.param(path, id=f"{folder}/{path.name}", marks=marks))
+    return cases
+
+
+@pytest.mark.parametrize("path", _class_cases())
+def test_no_backend_or_sensor_class_is_over_the_size_cap(path: Path) -> None:
+    big = {
+        node.name: node.end_lineno - node.lineno + 1
+        for node in ast.walk(_tree(path))
+        if isinstance(node, ast.ClassDef) and node.end_lineno - node.lineno + 1 > MAX_CLASS_LINES
+    }
+    assert not big, big
+
+
+def test_an_unknown_backend_is_a_one_line_world_error() -> None:
+    from asildrive.world.base import WorldError
+    from asildrive.world.factory import load_map_view, make_world
+
+    with pytest.raises(WorldError, match=r"unknown world backend 'carla' \(choose from: sumo\)"):
+        make_world("carla")
+    with pytest.raises(WorldError, match="unknown world backend"):
+        load_map_view({"backend": "carla"})
