@@ -112,3 +112,35 @@ def test_an_unknown_backend_is_a_one_line_world_error() -> None:
         make_world("carla")
     with pytest.raises(WorldError, match="unknown world backend"):
         load_map_view({"backend": "carla"})
+
+
+def test_the_world_imports_no_layer_above_it() -> None:
+    """The world (every backend) needs nothing of control, perception or the agents: the
+    vehicle's constants come from ``asildrive.defaults``."""
+    above = ("asildrive.control", "asildrive.perception", "asildrive.agents", "asildrive.rl")
+    bad = [
+        f"{p.relative_to(SRC)}: {name}"
+        for p in sorted((SRC / "world").rglob("*.py"))
+        for name in _imports(_tree(p))
+        if name.startswith(above)
+    ]
+    assert not bad, bad
+
+
+def test_hazards_use_only_their_site() -> None:
+    """A hazard reads the world through :class:`HazardSite` and nothing else of it."""
+    from asildrive.world.sumo.hazards import HazardSite
+
+    allowed = {n for n in vars(HazardSite) if not n.startswith("_")}
+    allowed |= set(HazardSite.__annotations__)
+    used = set()
+    for node in ast.walk(_tree(SUMO / "hazards.py")):
+        if (
+            isinstance(node, ast.Attribute)
+            and isinstance(node.value, ast.Attribute)
+            and node.value.attr == "site"
+        ):
+            used.add(node.attr)
+        if isinstance(node, ast.Attribute) and node.attr in {"world", "_world"}:
+            used.add(f"<{node.attr}>")
+    assert used and used <= allowed, used - allowed

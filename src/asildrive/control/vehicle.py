@@ -1,15 +1,12 @@
-"""Ego vehicle constants (SI units) and the kinematic-bicycle steering feed-forward."""
+"""The kinematic-bicycle steering feed-forward (the vehicle constants live in ``defaults``)."""
 
 from __future__ import annotations
 
 import math
 
-# Tesla Model 3 (CARLA blueprint ``vehicle.tesla.model3``): 2875 mm wheelbase, maker's data.
-WHEELBASE_M = 2.875  # m
-# CARLA 0.9.x default front-wheel ``max_steer_angle`` (carla.WheelPhysicsControl, 70 deg in
-# LibCarla/source/carla/rpc/WheelPhysicsControl.h): steer = +-1 maps to +-70 deg of wheel angle.
-# (CARLA 0.10 / UE5 defaults to 60 deg; read it from the vehicle's physics control when known.)
-MAX_STEER_ANGLE_RAD = math.radians(70.0)  # rad
+from asildrive.defaults import MAX_STEER_ANGLE_RAD, WHEELBASE_M
+
+__all__ = ["MAX_STEER_ANGLE_RAD", "WHEELBASE_M", "steer_from_curvature"]
 
 
 def steer_from_curvature(

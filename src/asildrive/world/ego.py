@@ -13,8 +13,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from asildrive.control.vehicle import MAX_STEER_ANGLE_RAD, WHEELBASE_M
-from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
+from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M, MAX_STEER_ANGLE_RAD, WHEELBASE_M
 from asildrive.messages import ControlCommand
 from asildrive.numeric import GRAVITY_MPS2, clamp, finite_or
 from asildrive.world.geometry import wrap_angle
