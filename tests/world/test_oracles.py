@@ -71,9 +71,7 @@ class Judge:
         junction: IntersectionInfo = NO_JUNCTION,
     ) -> list[EventKind]:
         self.tick += 1
-        events = self.oracle.update(
-            self.tick, ego or _ego(), actors, lane, light, junction, None, 0.0, None
-        )
+        events = self.oracle.update(self.tick, ego or _ego(), actors, lane, light, junction)
         assert all(e.tick == self.tick for e in events)
         return [e.kind for e in events]
 
@@ -189,9 +187,7 @@ def test_collision_is_edge_triggered() -> None:
 
 def test_collision_event_names_the_other_actor() -> None:
     oracle = Oracle(NO_BUILDINGS)
-    events = oracle.update(
-        7, _ego(), (_car("lead", 4.0),), LANE, NO_LIGHT, NO_JUNCTION, None, 0.0, None
-    )
+    events = oracle.update(7, _ego(), (_car("lead", 4.0),), LANE, NO_LIGHT, NO_JUNCTION)
     assert events == [Event(EventKind.COLLISION_VEHICLE, 7, "vehicle lead", "lead")]
 
 

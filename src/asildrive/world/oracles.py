@@ -16,7 +16,13 @@ from typing import Any
 import numpy as np
 
 from asildrive.defaults import EPISODE_TICKS
-from asildrive.messages import LaneGeometry, ObjectClass, Outcome, TrafficLightInfo
+from asildrive.messages import (
+    IntersectionInfo,
+    LaneGeometry,
+    ObjectClass,
+    Outcome,
+    TrafficLightInfo,
+)
 from asildrive.messages import TrafficLightState as Light
 from asildrive.world.base import ActorState, EgoState, Event, EventKind
 from asildrive.world.geometry import Point, box_corners, convex_overlap
@@ -127,10 +133,7 @@ class Oracle:
         actors: Sequence[ActorState],
         lane: LaneGeometry,
         light: TrafficLightInfo,
-        junction: Any,
-        route: Any,
-        s: float,
-        network: Any,
+        junction: IntersectionInfo,
     ) -> list[Event]:
         events = self._collisions(tick, ego, actors)
         events += self._lane(tick, ego, lane)

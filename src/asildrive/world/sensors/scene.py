@@ -3,8 +3,8 @@
 Ground layers (grass, sidewalks, asphalt, lane markings, zebra crossings, stop lines) are
 rasterised into a north-up RGB texture of the map with a mip pyramid, so that a frame samples
 the ground with a few ``cv2.warpPerspective`` calls. Buildings become vertical wall segments
-(extruded footprints) and traffic lights become 3D heads beside the stop lines, keyed
-``"tlsid:linkindex"`` like :class:`asildrive.world.base.SignalState`.
+(extruded footprints) and traffic lights become 3D heads beside the stop lines, keyed by the
+map's signal-head key, the id of the :class:`asildrive.world.base.SignalState` they show.
 
 Marking layout (metres): lane edge lines 0.15 wide, solid, centred on the outer lane boundary;
 the centre line between the two directions 0.15 wide, dashed 3 on / 3 off; stop lines
@@ -72,7 +72,7 @@ class Walls:
 class LightHead:
     """A vehicle traffic-light head beside the stop line of one incoming lane."""
 
-    key: str  # "tlsid:linkindex" of the link whose state it shows
+    key: str  # the (opaque) id of the SignalState whose state it shows
     x: float
     y: float
     yaw: float  # direction the lamps face (towards the approaching traffic)

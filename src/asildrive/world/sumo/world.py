@@ -202,7 +202,7 @@ class SumoWorld:
         junction = observer.junction(track, s)
         light = observer.light(track)
         ego = observer.ego_state(track)
-        events = self._oracle.update(self.tick, ego, actors, lane, light, junction, route, s, net)
+        events = self._oracle.update(self.tick, ego, actors, lane, light, junction)
         obs = Observation(
             tick=self.tick,
             time_s=self.time_s,
