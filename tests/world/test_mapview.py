@@ -43,3 +43,21 @@ def test_the_town_map_holds_what_its_consumers_draw(world) -> None:
 def test_a_run_whose_network_is_gone_is_a_world_error(tmp_path) -> None:
     with pytest.raises(WorldError, match="missing"):
         load_map_view({"net_file": str(tmp_path / "gone.net.xml")})
+
+
+def test_the_sumo_world_implements_the_simulator_protocol(world) -> None:
+    from asildrive.world.base import Simulator
+
+    members = {n for n in vars(Simulator) if not n.startswith("_")}
+    assert members == {
+        "map_view",
+        "reset",
+        "respawn",
+        "step",
+        "map_files",
+        "hazard_record",
+        "close",
+    }
+    assert all(hasattr(world, n) for n in members)
+    assert world.hazard_record() == {"kind": "none"} or world.hazard is not None
+    assert set(world.map_files()) == {"net_file", "poly_file", "add_file"}
