@@ -75,10 +75,7 @@ RUN_SCHEMA = "asildrive.run/1"
 
 def write_meta(out_dir: Path, world: Any, scenario: Scenario, seed: int, driver: Driver) -> None:
     """``meta.json``: what a replay needs besides the trace (the map files), and the driver."""
-    files = {
-        k: str(getattr(world, k)) if getattr(world, k, None) else None
-        for k in ("net_file", "poly_file", "add_file")
-    }
+    files = world.map_files()
     meta = {
         "schema": RUN_SCHEMA,
         "scenario": scenario.name,
@@ -118,7 +115,7 @@ def tick_record(
             "speed_mps": e.speed_mps,
             "length_m": e.length_m,
             "width_m": e.width_m,
-            "edge": e.edge_id,
+            "road_id": e.road_id,
             "distance_m": e.distance_m,
             "steer": e.steer,
         },
@@ -189,7 +186,7 @@ class Episode:
         steps: int | None = None,
         respawn: bool = False,
     ) -> None:
-        self.respawn = respawn and hasattr(world, "respawn")
+        self.respawn = respawn
         self.world, self.driver, self.scenario, self.seed = world, driver, scenario, seed
         self.out_dir = out_dir
         self.limit = steps or scenario.steps
@@ -231,7 +228,7 @@ class Episode:
         if ended or self.ticks >= self.limit:
             self.done = True
             return True
-        self.obs = self.world.step(command, decision)
+        self.obs = self.world.step(command, decision.turn)
         self.state = self.perception.perceive(self.obs)
         return False
 
@@ -259,7 +256,10 @@ class Episode:
 
 
 def route_view(obs: Observation) -> RouteView:
-    """The route ahead as a driver sees it: the next junction's turn and the planned path."""
+    """The route ahead as a driver sees it: the world's route view, or (a backend without one)
+    the next junction's turn and the planned path of the observation."""
+    if obs.route.path:
+        return obs.route
     turns = ()
     if obs.next_turn is not Turn.LANE_FOLLOW:
         turns = (RouteTurn(obs.next_turn, obs.intersection.distance_m),)
@@ -327,7 +327,7 @@ def summarize(
         events, distance, scenario.reference_distance_m(planned)
     )
     lat = sorted(tally.latencies)
-    hazard = world.hazard.record() if hasattr(world, "hazard") else {"kind": "none"}
+    hazard = world.hazard_record()
     return {
         "scenario": scenario.name,
         "seed": seed,

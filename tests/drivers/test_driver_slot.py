@@ -4,6 +4,7 @@ orchestrator's config alone shows in the trace's fusion weights."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -39,12 +40,14 @@ class CruiseDriver:
     def __init__(self) -> None:
         self.config = {"target_kmh": 20.0}
         self.ticks = 0
+        self.routes: list[RouteView] = []
 
     def reset(self, seed: int) -> None:
         self.ticks = 0
 
     def step(self, state: PerceptionState, route: RouteView) -> tuple[Decision, ControlCommand]:
         self.ticks += 1
+        self.routes.append(route)
         stop = state.front_distance_m < 8.0
         target = 0.0 if stop else self.config["target_kmh"]
         offset = state.lane.center_offset_m if math.isfinite(state.lane.center_offset_m) else 0.0
@@ -75,7 +78,8 @@ def test_a_driver_without_the_stack_gets_trace_summary_replay_and_report(
 
     folder = tmp_path / "cruise"
     scenario = load_scenario("random", 3)
-    summary = run_episode(world, CruiseDriver(), None, scenario, 3, out_dir=folder, steps=STEPS)
+    driver = CruiseDriver()
+    summary = run_episode(world, driver, None, scenario, 3, out_dir=folder, steps=STEPS)
     summary = summary.summary
     assert summary["steps"] == STEPS and summary["strategy"] is None
     meta = json.loads((folder / "meta.json").read_text())
@@ -89,6 +93,10 @@ def test_a_driver_without_the_stack_gets_trace_summary_replay_and_report(
     assert advice["agent"] == "cruise" and advice["asil"] == "QM"
     assert advice["reasoning"][0] == "cruise at 20 km/h"
     assert max(t["ego"]["speed_mps"] for t in trace) > 3.0  # it drove
+    lengths = [sum(math.dist(a, b) for a, b in itertools.pairwise(r.path)) for r in driver.routes]
+    assert min(lengths) >= 50.0  # the route path ahead, at least 50 m
+    assert all(t.distance_m >= 0.0 for r in driver.routes for t in r.turns)
+    assert any(r.turns for r in driver.routes)
     frame = FrameRenderer(load_run(folder), 400).render(STEPS // 2)
     assert frame.shape == (400, 400, 3) and frame.std() > 0
     html = write_report(folder).read_text()

@@ -231,7 +231,7 @@ def test_cli_detector_yolo_is_one_line_and_exit_2(tmp_path) -> None:
 
 
 def test_dataset_export_writes_yolo_labels_that_match_the_images(tmp_path) -> None:
-    from asildrive.perception.sensor.dataset import CLASSES, export_dataset
+    from asildrive.evaluation.dataset import CLASSES, export_dataset
 
     result = export_dataset(tmp_path, "red_light_heavy_rain", 1, 1, 200, 20)
     assert result.frames == 10

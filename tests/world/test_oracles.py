@@ -32,7 +32,8 @@ from asildrive.world.oracles import (
     shadowed,
 )
 
-NO_BUILDINGS = types.SimpleNamespace(buildings=Obstacles.of([]))
+CROSSINGS = frozenset({":J1_c0_0", ":J2_c1_0", ":J4_c0_0"})  # the crossings the tests walk on
+NO_BUILDINGS = types.SimpleNamespace(buildings=Obstacles.of([]), crossing_ids=CROSSINGS)
 LANE = LaneGeometry()  # centred, 3.5 m wide
 NO_LIGHT = TrafficLightInfo()
 NO_JUNCTION = IntersectionInfo()
@@ -70,9 +71,7 @@ class Judge:
         junction: IntersectionInfo = NO_JUNCTION,
     ) -> list[EventKind]:
         self.tick += 1
-        events = self.oracle.update(
-            self.tick, ego or _ego(), actors, lane, light, junction, None, 0.0, None
-        )
+        events = self.oracle.update(self.tick, ego or _ego(), actors, lane, light, junction)
         assert all(e.tick == self.tick for e in events)
         return [e.kind for e in events]
 
@@ -188,9 +187,7 @@ def test_collision_is_edge_triggered() -> None:
 
 def test_collision_event_names_the_other_actor() -> None:
     oracle = Oracle(NO_BUILDINGS)
-    events = oracle.update(
-        7, _ego(), (_car("lead", 4.0),), LANE, NO_LIGHT, NO_JUNCTION, None, 0.0, None
-    )
+    events = oracle.update(7, _ego(), (_car("lead", 4.0),), LANE, NO_LIGHT, NO_JUNCTION)
     assert events == [Event(EventKind.COLLISION_VEHICLE, 7, "vehicle lead", "lead")]
 
 
@@ -262,7 +259,8 @@ def test_rotated_boxes_collide_by_their_true_shape() -> None:
 
 def test_building_contact_is_a_static_collision_once() -> None:
     network = types.SimpleNamespace(
-        buildings=Obstacles.of([[(10.0, -10.0), (30.0, -10.0), (30.0, 10.0), (10.0, 10.0)]])
+        buildings=Obstacles.of([[(10.0, -10.0), (30.0, -10.0), (30.0, 10.0), (10.0, 10.0)]]),
+        crossing_ids=frozenset(),
     )
     judge = Judge(network)
     assert judge(ego=_ego(x=5.0)) == []  # front bumper at 7.35 m

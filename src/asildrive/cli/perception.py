@@ -28,7 +28,7 @@ def perception_dataset(
     every: Annotated[int, typer.Option(min=1, help="Keep every N-th tick's frame.")] = 10,
 ) -> None:
     """Camera frames with YOLO-format labels from the embedded world (to train YOLO11)."""
-    from asildrive.perception.sensor.dataset import export_dataset
+    from asildrive.evaluation.dataset import export_dataset
 
     result = export_dataset(out_dir, scenario, seed, episodes, steps, every)
     boxes = ", ".join(f"{k} {v}" for k, v in result.labels.items())

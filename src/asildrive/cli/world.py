@@ -22,7 +22,7 @@ def world_import(
     out_net: Annotated[Path, typer.Option("--out", help="The SUMO network to write.")],
 ) -> None:
     """Convert an OpenDRIVE town into a SUMO network (sidewalks, crossings, signals guessed)."""
-    from asildrive.world.sumo.netbuild import import_opendrive
+    from asildrive.world.factory import import_map
 
-    path = import_opendrive(opendrive, out_net)
+    path = import_map(opendrive, out_net)
     out.print(f"wrote {path}")

@@ -44,9 +44,9 @@ def run_strategies(
     first_seed: int = 1000,
     steps: int = EPISODE_TICKS,
 ) -> dict[str, Any]:
-    from asildrive.world.sumo.world import SumoWorld
+    from asildrive.world.factory import make_world
 
-    world = SumoWorld()
+    world = make_world()
     rows: list[dict[str, Any]] = []
     for label, name, strategy in CONFIGS:
         driver = make_driver(name, strategy=strategy, policies=policies)

@@ -8,7 +8,7 @@ import dataclasses
 
 import numpy as np
 
-from asildrive.messages import ObjectClass
+from asildrive.messages import ObjectClass, TrafficLightState
 from asildrive.world.base import ActorState, Observation
 from asildrive.world.sensors.camera_geometry import CameraGeometry, box_corners_3d
 from asildrive.world.sensors.scene import LIGHT_HEAD_M, LIGHT_POLE_M, LightHead
@@ -18,6 +18,7 @@ VEHICLE_LAMP_RADIUS_M = 0.08
 HEADLAMP_X_M = 2.3  # ego low beams: ahead of the ego centre
 LAMP_ON = {"r": (255, 36, 24), "y": (255, 186, 0), "g": (40, 255, 110)}
 LAMP_OFF = (44, 40, 38)
+LAMP_STATES = (TrafficLightState.RED, TrafficLightState.YELLOW, TrafficLightState.GREEN)  # "ryg"
 HEADLAMP = (255, 246, 222)
 TAIL_LAMP = (215, 24, 18)
 POLE = (96.0, 98.0, 100.0)
@@ -70,8 +71,8 @@ class TrafficLightHeads:
         """The lamps of ``obs``: its vehicles' (lit if ``vehicle_on``), then the heads' three
         each (the one ``obs.lights`` names lit), the heads being items ``head_item``."""
         states = {s.id: s.state for s in obs.lights}
-        shown = [states.get(h.key, "") for h in self.heads]
-        on = np.array([st == name for st in shown for name in "ryg"], dtype=bool)
+        shown = [states.get(h.key) for h in self.heads]
+        on = np.array([st is lamp for st in shown for lamp in LAMP_STATES], dtype=bool)
         lit = np.array([LAMP_ON[name] for _ in shown for name in "ryg"], np.float32).reshape(-1, 3)
         color = np.where(on[:, None], lit, np.array(LAMP_OFF, np.float32))
         vehicles = [(k, a) for k, a in enumerate(obs.actors) if a.kind is ObjectClass.VEHICLE]
