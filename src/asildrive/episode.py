@@ -1,16 +1,17 @@
 """The one tick loop: world -> perception -> driver -> command -> world, with the trace.
 
-``asildrive run``, campaigns, benchmarks and (later) the RL environments all drive episodes
-through :func:`run_episode`, so there is exactly one tick path to test and time.
+``asildrive run``, campaigns, benchmarks and the RL environments all drive episodes through
+:class:`Episode`, whatever the driver (``drivers.base.Driver``: the stack or another policy),
+so there is exactly one tick path to test and time.
 
 Trace schema ``asildrive.trace/1`` (``trace.jsonl``, one JSON object per tick):
 ``v`` (schema version), ``tick``, ``t`` (s), ``perception`` (the PerceptionState), ``decision``
 (the Decision: every recommendation with confidence and reasoning, fusion weights, veto,
 emergency reasons, triggered and governing rules, safe state, watchdog, timing fields),
 ``command`` (ControlCommand), ``events`` (oracle events this tick), and for replay: ``ego``
-(pose, size, speed), ``actors`` (id, kind, pose, size, speed, parked, occluded, perceived:
-whether perception reported it) within 80 m,
-``lights`` (stop-line position and state), ``path`` (the planned path ahead), ``weather``.
+(pose, size, speed, ``road_id``), ``actors`` (id, kind, pose, size, speed, parked, occluded,
+perceived: whether perception reported it) within 80 m, ``lights`` (stop-line position and
+``TrafficLightState``), ``path`` (the planned path ahead), ``weather``.
 Non-finite numbers are written as ``null``. Timing fields (``latency_ms``,
 ``deadline_overrun``, ``overruns_total``) are the only ones that differ between two runs of the
 same scenario and seed.

@@ -290,3 +290,21 @@ def test_yolo_detector_maps_ultralytics_results_to_detections(tmp_path, monkeypa
     assert found[0].box == (10.0, 20.0, 50.0, 60.0) and found[0].confidence == 0.9
     with pytest.raises(DetectorError, match="no such YOLO weights"):
         YoloDetector(tmp_path / "missing.pt")
+
+
+def test_a_frame_the_backend_delivered_is_perceived_not_rendered(world) -> None:
+    import dataclasses
+
+    episode = Episode(world, StackDriver(), SENSOR, load_scenario("random", 1), 1)
+    episode.reset()
+    perception = episode.perception
+    frame = perception.rig.capture(episode.obs)
+    expected = perception.process(frame, episode.obs)
+
+    def no_rendering(obs):  # a CARLA-like backend brings its own camera and LiDAR
+        raise AssertionError("rendered although the observation carries a frame")
+
+    perception.rig.capture = no_rendering
+    got = perception.perceive(dataclasses.replace(episode.obs, sensors=frame))
+    assert got.front_distance_m == expected.front_distance_m
+    assert len(got.objects) == len(expected.objects)

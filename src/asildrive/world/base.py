@@ -43,6 +43,7 @@ from asildrive.messages import (
     Turn,
 )
 from asildrive.world.mapview import MapView
+from asildrive.world.sensors.spec import SensorFrame
 from asildrive.world.weather import Weather
 
 
@@ -139,6 +140,8 @@ class Observation:
     next_turn: Turn = Turn.LANE_FOLLOW
     relations: Mapping[str, LaneRelation] = dataclasses.field(default_factory=dict)
     route: RouteView = RouteView()  # what a driver follows: turns ahead, route path >= 50 m
+    sensors: SensorFrame | None = None  # frames a backend's own sensors delivered (CARLA); None:
+    # sensor perception renders them from this ground truth (the embedded world's rig)
 
 
 class Simulator(Protocol):

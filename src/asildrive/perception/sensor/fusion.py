@@ -103,7 +103,8 @@ class SensorPerception:
         return cls(rig, detector)
 
     def perceive(self, obs: Observation) -> PerceptionState:
-        frame = self.rig.capture(obs)
+        """The backend's own frame when it delivers one, else the rig's rendering of ``obs``."""
+        frame = obs.sensors if obs.sensors is not None else self.rig.capture(obs)
         t0 = time.perf_counter()
         state = self.process(frame, obs)
         self.perception_ms = (time.perf_counter() - t0) * 1000.0
