@@ -1,5 +1,7 @@
 """The redesign of issue 12 keeps behaviour: every regression episode's trace and summary hash
-as on the last commit before it (the hashes file names that commit)."""
+as on the last commit before it (the hashes file names that commit). A later change that alters
+behaviour on purpose regenerates the file (``trace_hashes.py --write``), updates the commit
+below and says why in its commit message."""
 
 from __future__ import annotations
 

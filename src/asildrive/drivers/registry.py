@@ -1,7 +1,8 @@
 """Drivers by name: ``--driver NAME`` and ``asildrive drivers``.
 
-Each entry builds a fresh driver from keyword options (``strategy`` and ``policies`` for the
-stack's variants). A new driver is a module in ``drivers/`` and one :func:`register` call here.
+Each entry builds a fresh driver from keyword options: the CLI passes ``strategy`` and
+``policies`` (the stack's); a driver that has no use for them accepts and ignores them. A new
+driver is a module in ``drivers/`` and one :func:`register` call here.
 """
 
 from __future__ import annotations
