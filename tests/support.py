@@ -4,6 +4,7 @@ both perception modes must pass."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -121,3 +122,31 @@ def assert_stops_for_walker_on_crosswalk(summary: dict, trace: list[dict]) -> No
     ]
     assert on_crosswalk
     assert min(t["perception"]["ego_speed_kmh"] for t in on_crosswalk) < 1.0
+
+
+# --- jobs for the process-pool tests (module level: pickled into spawned workers) -------------
+
+
+@dataclasses.dataclass(frozen=True)
+class PoolJob:
+    name: str
+    marker: Path
+
+    @property
+    def key(self) -> str:
+        return self.name
+
+
+def pool_job_work(job: PoolJob) -> str:
+    """``die``: the worker process dies; ``raise``: the job raises; ``die_once``: dies the first
+    time (a marker file tells), then succeeds; anything else: returns its key in capitals."""
+    import os
+
+    if job.name == "die":
+        os._exit(3)
+    if job.name == "raise":
+        raise ValueError("a bad episode")
+    if job.name == "die_once" and not job.marker.exists():
+        job.marker.write_text("died")
+        os._exit(3)
+    return job.name.upper()

@@ -62,7 +62,11 @@ def run(
         None
     ),
     net: Annotated[Path | None, typer.Option(help="Another SUMO network (.net.xml).")] = None,
-    episodes: Annotated[int, typer.Option(min=1, help="Run K seeds in a row.")] = 1,
+    episodes: Annotated[int, typer.Option(min=1, help="Run K seeds (a campaign).")] = 1,
+    jobs: Annotated[
+        int | None, typer.Option(min=1, help="Worker processes (default: all cores).")
+    ] = None,
+    executor: Annotated[str, typer.Option(help="Where a campaign runs: local.")] = "local",
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
     with_report: Annotated[bool, typer.Option("--report", help="Write report.html too.")] = False,
     policy: Annotated[
@@ -92,6 +96,8 @@ def run(
         weather=weather,
         strategy=strategy,
         driver=driver,
+        jobs=jobs,
+        executor=executor,
         steps=steps,
         net=net,
         progress=not as_json,

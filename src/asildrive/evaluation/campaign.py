@@ -4,17 +4,32 @@ from __future__ import annotations
 
 import dataclasses
 import statistics
+import time
 from collections import Counter
 from pathlib import Path
 from typing import Any
 
 import orjson
 from rich.console import Console
-from rich.progress import Progress
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeRemainingColumn,
+)
 from rich.table import Table
 
 from asildrive.drivers.registry import make_driver
 from asildrive.episode import run_episode
+from asildrive.errors import UserError
+from asildrive.evaluation.executor import (
+    Outcome,
+    Worker,
+    check_executor,
+    default_jobs,
+    run_pool,
+)
 from asildrive.perception.factory import PerceptionOptions, check_options
 from asildrive.world.scenario import load_scenario
 
@@ -37,6 +52,9 @@ class CampaignResult:
             title=f"scenario {self.summaries[0]['scenario']}",
         )
         for s in self.summaries:
+            if s["outcome"] == "error":
+                table.add_row(str(s["seed"]), "-", "error", "", "", "", "", s["error"])
+                continue
             table.add_row(
                 str(s["seed"]),
                 s["weather"],
@@ -54,7 +72,46 @@ class CampaignResult:
             f"{a['episodes']} episode(s): {outcomes}; mean driving score "
             f"{a['mean_driving_score']:.3f}; collisions {a['collisions']}; "
             f"red-light violations {a['red_light_violations']}"
+            + (f"; {a['errors']} episode(s) failed (see campaign.json)" if a["errors"] else "")
         )
+
+
+@dataclasses.dataclass(frozen=True)
+class EpisodeJob:
+    """One episode of a campaign, seeded by its own key: everything a worker needs to drive it."""
+
+    index: int
+    scenario: str
+    seed: int
+    folder: Path
+    driver: str = "stack"
+    strategy: str = "base"
+    policies: Any = None
+    weather: str | None = None
+    steps: int | None = None
+    perception: PerceptionOptions | None = None
+
+    @property
+    def key(self) -> str:
+        return self.folder.name
+
+
+_WORLD: dict[str, Any] = {}  # the one simulation of this worker process
+
+
+def _start_worker(net: Path | None) -> None:
+    """Worker initializer: the process's simulation, built once and reused for every episode."""
+    from asildrive.world.factory import make_world
+
+    _WORLD["world"] = make_world(net=net)
+
+
+def drive(job: EpisodeJob) -> dict[str, Any]:
+    """Run one job in this process's world; its summary."""
+    driver = make_driver(job.driver, strategy=job.strategy, policies=job.policies)
+    sc = load_scenario(job.scenario, job.seed).with_overrides(weather=job.weather, steps=job.steps)
+    world = _WORLD["world"]
+    return run_episode(world, driver, job.perception, sc, job.seed, out_dir=job.folder).summary
 
 
 def run_campaign(
@@ -71,38 +128,145 @@ def run_campaign(
     policies: Path | None = None,
     perception: PerceptionOptions | None = None,
     driver: str = "stack",
+    jobs: int | None = None,
+    executor: str = "local",
 ) -> CampaignResult:
-    """Validate every input first (no SUMO started on a mistake), then drive the episodes.
-    ``strategy`` and ``policies`` configure the stack's drivers."""
-    chosen = make_driver(driver, strategy=strategy, policies=policies)
+    """Validate every input first (no SUMO started on a mistake), then drive the episodes: one
+    in this process, several on ``jobs`` worker processes (default: all cores), resuming a
+    folder that holds part of the same campaign. ``strategy`` and ``policies`` configure the
+    stack's drivers."""
+    check_executor(executor)
+    make_driver(driver, strategy=strategy, policies=policies)
     if perception is not None:
         check_options(perception)
     from asildrive.world.factory import check_world, make_world
 
     check_world(net=net)
     load_scenario(scenario, seed).with_overrides(weather=weather)
-    world = make_world(net=net)
-    summaries = []
-    with Progress(disable=not progress or episodes == 1, transient=True) as bar:
-        task = bar.add_task("episodes", total=episodes)
-        for k in range(episodes):
-            s = seed + k
-            sc = load_scenario(scenario, s).with_overrides(weather=weather, steps=steps)
-            folder = out_dir if episodes == 1 else out_dir / f"ep{k:03d}_seed{s}"
-            summaries.append(run_episode(world, chosen, perception, sc, s, out_dir=folder).summary)
-            bar.advance(task)
+    options = dict(
+        driver=driver,
+        strategy=strategy,
+        policies=policies,
+        weather=weather,
+        steps=steps,
+        perception=perception,
+    )
+    if episodes == 1:
+        _WORLD["world"] = make_world(net=net)
+        summary = drive(EpisodeJob(0, scenario, seed, out_dir, **options))
+        return CampaignResult([summary], aggregate_summaries([summary]))
+    batch = [
+        EpisodeJob(k, scenario, seed + k, out_dir / f"ep{k:03d}_seed{seed + k}", **options)
+        for k in range(episodes)
+    ]
+    summaries = run_batch(out_dir, batch, net, jobs or default_jobs(), progress)
     aggregate = aggregate_summaries(summaries)
-    if episodes > 1:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "campaign.json").write_bytes(
-            orjson.dumps(
-                {"aggregate": aggregate, "episodes": summaries}, option=orjson.OPT_INDENT_2
-            )
-        )
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "campaign.json").write_bytes(
+        orjson.dumps({"aggregate": aggregate, "episodes": summaries}, option=orjson.OPT_INDENT_2)
+    )
     return CampaignResult(summaries, aggregate)
 
 
-def aggregate_summaries(summaries: list[dict[str, Any]]) -> dict[str, Any]:
+def run_batch(
+    out_dir: Path, batch: list[EpisodeJob], net: Path | None, workers: int, progress: bool
+) -> list[dict[str, Any]]:
+    """The summaries of ``batch`` in its order: done episodes read back, the rest driven."""
+    manifest = _manifest(out_dir, batch, net)
+    done = {j.key: _done(j.folder) for j in batch}
+    todo = [j for j in batch if done[j.key] is None]
+    with CampaignProgress(len(batch), len(batch) - len(todo), progress) as bar:
+        worker = Worker(drive, _start_worker, (net,))
+        for outcome in run_pool(todo, worker, workers, bar.update):
+            done[outcome.job.key] = outcome.value if outcome.ok else _error(outcome)
+    manifest.write_bytes(orjson.dumps(_manifest_data(batch, net), option=orjson.OPT_INDENT_2))
+    return [done[j.key] for j in batch]
+
+
+def _done(folder: Path) -> dict[str, Any] | None:
+    """The summary of an episode that finished (its ``summary.json`` is written last)."""
+    path = folder / "summary.json"
+    return orjson.loads(path.read_bytes()) if path.is_file() else None
+
+
+def _error(outcome: Outcome) -> dict[str, Any]:
+    job = outcome.job
+    return {
+        "scenario": job.scenario,
+        "seed": job.seed,
+        "outcome": "error",
+        "error": outcome.error,
+        "attempts": outcome.attempts,
+    }
+
+
+def _manifest_data(batch: list[EpisodeJob], net: Path | None) -> dict[str, Any]:
+    first = batch[0]
+    return {
+        "scenario": first.scenario,
+        "seeds": [j.seed for j in batch],
+        "driver": first.driver,
+        "strategy": first.strategy,
+        "weather": first.weather,
+        "steps": first.steps,
+        "perception": first.perception.mode if first.perception else "privileged",
+        "net": str(net) if net else None,
+    }
+
+
+def _manifest(out_dir: Path, batch: list[EpisodeJob], net: Path | None) -> Path:
+    """``jobs.json``: what the campaign in ``out_dir`` is; a different one there is refused."""
+    path = out_dir / "jobs.json"
+    want = _manifest_data(batch, net)
+    if path.is_file():
+        have = orjson.loads(path.read_bytes())
+        if have != orjson.loads(orjson.dumps(want)):
+            raise UserError(
+                f"{out_dir} holds another campaign ({path.name} differs); "
+                "rerun the same command to resume it, or give another --out"
+            )
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(orjson.dumps(want, option=orjson.OPT_INDENT_2))
+    return path
+
+
+class CampaignProgress:
+    """Episodes done / total, episodes per minute, ETA and failures, in the terminal."""
+
+    def __init__(self, total: int, already: int, enabled: bool) -> None:
+        self.failed = 0
+        self._bar = Progress(
+            TextColumn("{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[rate]}"),
+            TimeRemainingColumn(),
+            disable=not enabled,
+            transient=True,
+        )
+        self._task = self._bar.add_task("episodes", total=total, completed=already, rate="")
+        self._start = time.perf_counter()
+        self._new = 0
+
+    def __enter__(self) -> CampaignProgress:
+        self._bar.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._bar.__exit__(*exc)
+
+    def update(self, outcome: Outcome) -> None:
+        self._new += 1
+        self.failed += not outcome.ok
+        minutes = (time.perf_counter() - self._start) / 60.0
+        rate = f"{self._new / minutes:.0f}/min" if minutes > 0 else ""
+        failed = f" ({self.failed} failed)" if self.failed else ""
+        self._bar.update(self._task, advance=1, rate=rate, description=f"episodes{failed}")
+
+
+def aggregate_summaries(all_summaries: list[dict[str, Any]]) -> dict[str, Any]:
+    """Totals over the episodes that ran; ``errors`` counts those that failed twice."""
+    summaries = [s for s in all_summaries if s["outcome"] != "error"]
     rules: Counter = Counter()
     by_weather: dict[str, Counter] = {}
     for s in summaries:
@@ -110,14 +274,16 @@ def aggregate_summaries(summaries: list[dict[str, Any]]) -> dict[str, Any]:
         by_weather.setdefault(s["weather"], Counter()).update(
             {int(k): v for k, v in s["rule_triggers"].items()}
         )
+    scores = [s["driving_score"] for s in summaries]
     return {
-        "episodes": len(summaries),
-        "outcomes": dict(Counter(s["outcome"] for s in summaries)),
+        "episodes": len(all_summaries),
+        "errors": len(all_summaries) - len(summaries),
+        "outcomes": dict(Counter(s["outcome"] for s in all_summaries)),
         "collisions": sum(s["collisions"]["total"] for s in summaries),
         "red_light_violations": sum(s["red_light_violations"] for s in summaries),
         "crosswalk_yield_failures": sum(s["crosswalk_yield_failures"] for s in summaries),
-        "mean_driving_score": statistics.fmean(s["driving_score"] for s in summaries),
-        "driving_scores": [s["driving_score"] for s in summaries],
+        "mean_driving_score": statistics.fmean(scores) if scores else float("nan"),
+        "driving_scores": scores,
         "distance_m": sum(s["distance_m"] for s in summaries),
         "rule_triggers": {str(k): v for k, v in sorted(rules.items())},
         "rule_triggers_by_weather": {

@@ -1,0 +1,138 @@
+"""Run a batch of independent jobs on a pool of worker processes, each job retried once on a
+fresh worker when it fails, results by key whatever the order they finished in.
+
+libsumo allows one simulation per process, so parallel episodes need processes: each worker
+builds its simulation once (``initializer``) and keeps it for every job it runs. The pool is the
+standard library's ``ProcessPoolExecutor`` (spawned workers, so no parent state such as a
+running SUMO is inherited). At most one job per worker is in flight, so when a worker dies
+(killed, out of memory) the jobs that broke the pool are known: each is rerun alone on a fresh
+one-worker pool, and a job that fails there too is recorded as an error with its message; the
+rest of the batch goes on. A job that raises is treated the same way.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing
+import os
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Generic, Protocol, TypeVar
+
+from asildrive.errors import UserError
+
+J = TypeVar("J", bound="Job")
+
+
+class Job(Protocol):
+    """A unit of work: a unique, sortable ``key`` and picklable fields."""
+
+    @property
+    def key(self) -> str: ...
+
+
+@dataclasses.dataclass(frozen=True)
+class Outcome(Generic[J]):
+    """What became of one job: its value, or the error of its last attempt."""
+
+    job: J
+    value: Any = None
+    error: str | None = None
+    attempts: int = 1
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None
+
+
+@dataclasses.dataclass(frozen=True)
+class Worker:
+    """What runs in each worker process: ``initializer(*initargs)`` once, ``work(job)`` per job.
+    Both must be module-level functions (they are pickled into spawned processes)."""
+
+    work: Callable[[Any], Any]
+    initializer: Callable[..., None] | None = None
+    initargs: tuple[Any, ...] = ()
+
+
+EXECUTORS = ("local",)  # a process pool on this machine
+
+
+def check_executor(name: str) -> None:
+    if name not in EXECUTORS:
+        raise UserError(f"unknown executor {name!r} (choose from: {', '.join(EXECUTORS)})")
+
+
+def default_jobs() -> int:
+    """All cores this process may use."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def run_pool(
+    jobs: Sequence[J],
+    worker: Worker,
+    workers: int,
+    on_done: Callable[[Outcome[J]], None] = lambda outcome: None,
+) -> list[Outcome[J]]:
+    """Run ``jobs`` on ``workers`` processes; the outcomes in the order of ``jobs``."""
+    outcomes: dict[str, Outcome[J]] = {}
+
+    def record(outcome: Outcome[J]) -> None:
+        outcomes[outcome.job.key] = outcome
+        on_done(outcome)
+
+    queue = list(jobs)
+    while queue:
+        suspects, queue = _window(queue, worker, max(1, min(workers, len(queue))), record)
+        for job, _ in suspects:  # each alone on a fresh worker, once more
+            record(_retry(job, worker))
+    return [outcomes[j.key] for j in jobs]
+
+
+def _window(
+    queue: Sequence[J], worker: Worker, size: int, record: Callable[[Outcome[J]], None]
+) -> tuple[list[tuple[J, str]], list[J]]:
+    """Keep ``size`` jobs in flight until the queue is empty or the pool breaks. Finished jobs
+    go to ``record``; returns the suspects (a job that raised, or was in flight when the pool
+    broke, with why) and the jobs not started."""
+    pending = list(queue)
+    suspects: list[tuple[J, str]] = []
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(size, context, worker.initializer, worker.initargs) as pool:
+        flight: dict[Future, J] = {}
+        while pending or flight:
+            while pending and len(flight) < size:
+                job = pending.pop(0)
+                flight[pool.submit(worker.work, job)] = job
+            finished, _ = wait(flight, return_when=FIRST_COMPLETED)
+            for future in finished:
+                job = flight.pop(future)
+                try:
+                    record(Outcome(job, future.result()))
+                except BrokenProcessPool:
+                    suspects.append((job, "its worker process died"))
+                except Exception as exc:  # the job raised in its worker
+                    suspects.append((job, _message(exc)))
+            if any(why == "its worker process died" for _, why in suspects):
+                suspects += [(job, "its worker process died") for job in flight.values()]
+                break
+    return suspects, pending
+
+
+def _retry(job: J, worker: Worker) -> Outcome[J]:
+    """The second and last attempt of a job, alone on a fresh worker."""
+    result: list[Outcome[J]] = []
+    suspects, _ = _window([job], worker, 1, result.append)
+    if result:
+        return dataclasses.replace(result[0], attempts=2)
+    return Outcome(job, error=f"failed twice, last: {suspects[0][1]}", attempts=2)
+
+
+def _message(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0] if text else ''}".rstrip(": ")
+
+
+def by_key(outcomes: Iterable[Outcome[J]]) -> dict[str, Outcome[J]]:
+    return {o.job.key: o for o in outcomes}
