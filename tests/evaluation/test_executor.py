@@ -10,8 +10,9 @@ from pathlib import Path
 import pytest
 
 from asildrive.errors import UserError
+from asildrive.evaluation.batch import check_executor
 from asildrive.evaluation.campaign import run_campaign
-from asildrive.evaluation.executor import Worker, check_executor, run_pool
+from asildrive.evaluation.executor import Worker, run_pool
 from support import PoolJob, pool_job_work
 
 

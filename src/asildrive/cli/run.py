@@ -66,7 +66,12 @@ def run(
     jobs: Annotated[
         int | None, typer.Option(min=1, help="Worker processes (default: all cores).")
     ] = None,
-    executor: Annotated[str, typer.Option(help="Where a campaign runs: local.")] = "local",
+    executor: Annotated[
+        str, typer.Option(help="Where a campaign runs: local (processes) or ray.")
+    ] = "local",
+    address: Annotated[
+        str | None, typer.Option(help="A Ray cluster to join (--executor ray).")
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
     with_report: Annotated[bool, typer.Option("--report", help="Write report.html too.")] = False,
     policy: Annotated[
@@ -98,6 +103,7 @@ def run(
         driver=driver,
         jobs=jobs,
         executor=executor,
+        address=address,
         steps=steps,
         net=net,
         progress=not as_json,

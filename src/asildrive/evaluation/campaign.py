@@ -23,13 +23,8 @@ from rich.table import Table
 from asildrive.drivers.registry import make_driver
 from asildrive.episode import run_episode
 from asildrive.errors import UserError
-from asildrive.evaluation.executor import (
-    Outcome,
-    Worker,
-    check_executor,
-    default_jobs,
-    run_pool,
-)
+from asildrive.evaluation.batch import Where, check_executor
+from asildrive.evaluation.executor import Outcome, Worker, default_jobs
 from asildrive.perception.factory import PerceptionOptions, check_options
 from asildrive.world.scenario import load_scenario
 
@@ -130,6 +125,7 @@ def run_campaign(
     driver: str = "stack",
     jobs: int | None = None,
     executor: str = "local",
+    address: str | None = None,
 ) -> CampaignResult:
     """Validate every input first (no SUMO started on a mistake), then drive the episodes: one
     in this process, several on ``jobs`` worker processes (default: all cores), resuming a
@@ -159,7 +155,8 @@ def run_campaign(
         EpisodeJob(k, scenario, seed + k, out_dir / f"ep{k:03d}_seed{seed + k}", **options)
         for k in range(episodes)
     ]
-    summaries = run_batch(out_dir, batch, net, jobs or default_jobs(), progress)
+    where = Where(executor, jobs or default_jobs(), address)
+    summaries = run_batch(out_dir, batch, net, where, progress)
     aggregate = aggregate_summaries(summaries)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "campaign.json").write_bytes(
@@ -169,7 +166,7 @@ def run_campaign(
 
 
 def run_batch(
-    out_dir: Path, batch: list[EpisodeJob], net: Path | None, workers: int, progress: bool
+    out_dir: Path, batch: list[EpisodeJob], net: Path | None, where: Where, progress: bool
 ) -> list[dict[str, Any]]:
     """The summaries of ``batch`` in its order: done episodes read back, the rest driven."""
     manifest = _manifest(out_dir, batch, net)
@@ -177,7 +174,7 @@ def run_batch(
     todo = [j for j in batch if done[j.key] is None]
     with CampaignProgress(len(batch), len(batch) - len(todo), progress) as bar:
         worker = Worker(drive, _start_worker, (net,))
-        for outcome in run_pool(todo, worker, workers, bar.update):
+        for outcome in where.run(todo, worker, bar.update):
             done[outcome.job.key] = outcome.value if outcome.ok else _error(outcome)
     manifest.write_bytes(orjson.dumps(_manifest_data(batch, net), option=orjson.OPT_INDENT_2))
     return [done[j.key] for j in batch]

@@ -20,8 +20,6 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Generic, Protocol, TypeVar
 
-from asildrive.errors import UserError
-
 J = TypeVar("J", bound="Job")
 
 
@@ -54,14 +52,6 @@ class Worker:
     work: Callable[[Any], Any]
     initializer: Callable[..., None] | None = None
     initargs: tuple[Any, ...] = ()
-
-
-EXECUTORS = ("local",)  # a process pool on this machine
-
-
-def check_executor(name: str) -> None:
-    if name not in EXECUTORS:
-        raise UserError(f"unknown executor {name!r} (choose from: {', '.join(EXECUTORS)})")
 
 
 def default_jobs() -> int:
@@ -113,7 +103,7 @@ def _window(
                 except BrokenProcessPool:
                     suspects.append((job, "its worker process died"))
                 except Exception as exc:  # the job raised in its worker
-                    suspects.append((job, _message(exc)))
+                    suspects.append((job, error_message(exc)))
             if any(why == "its worker process died" for _, why in suspects):
                 suspects += [(job, "its worker process died") for job in flight.values()]
                 break
@@ -129,7 +119,7 @@ def _retry(job: J, worker: Worker) -> Outcome[J]:
     return Outcome(job, error=f"failed twice, last: {suspects[0][1]}", attempts=2)
 
 
-def _message(exc: BaseException) -> str:
+def error_message(exc: BaseException) -> str:
     text = str(exc).strip().splitlines()
     return f"{type(exc).__name__}: {text[0] if text else ''}".rstrip(": ")
 
