@@ -186,10 +186,11 @@ class Episode:
         out_dir: Path | None = None,
         steps: int | None = None,
         respawn: bool = False,
+        trace: bool = True,
     ) -> None:
         self.respawn = respawn
         self.world, self.driver, self.scenario, self.seed = world, driver, scenario, seed
-        self.out_dir = out_dir
+        self.out_dir, self.trace = out_dir, trace
         self.limit = steps or scenario.steps
         self.perception_options = perception or PerceptionOptions()
 
@@ -199,7 +200,10 @@ class Episode:
         self.tally = _Tally()
         self.ticks = 0
         self.done = False
-        self.writer = TraceWriter(self.out_dir / "trace.jsonl") if self.out_dir else None
+        if self.out_dir:
+            self.out_dir.mkdir(parents=True, exist_ok=True)
+        traced = self.out_dir is not None and self.trace
+        self.writer = TraceWriter(self.out_dir / "trace.jsonl") if traced else None
         if self.out_dir:
             write_meta(self.out_dir, self.world, self.scenario, self.seed, self.driver)
         start = self.world.respawn if self.respawn else self.world.reset
@@ -288,9 +292,13 @@ def run_episode(
     *,
     out_dir: Path | None = None,
     steps: int | None = None,
+    trace: bool = True,
 ) -> EpisodeResult:
-    """Drive one episode; writes ``trace.jsonl`` and ``summary.json`` under ``out_dir``."""
-    episode = Episode(world, driver, perception, scenario, seed, out_dir=out_dir, steps=steps)
+    """Drive one episode; writes ``meta.json``, ``trace.jsonl`` (unless ``trace`` is off) and
+    ``summary.json`` under ``out_dir``."""
+    episode = Episode(
+        world, driver, perception, scenario, seed, out_dir=out_dir, steps=steps, trace=trace
+    )
     episode.reset()
     try:
         done = False

@@ -7,8 +7,8 @@ from typing import Annotated
 
 import typer
 
-from asildrive.cli.app import out
-from asildrive.cli.options import StepsOpt
+from asildrive.cli.app import err, out
+from asildrive.cli.options import AddressOpt, ExecutorOpt, JobsOpt, StepsOpt, where
 from asildrive.defaults import EPISODE_TICKS
 from asildrive.errors import UserError
 
@@ -27,7 +27,9 @@ def experiment_curve_rewards(
     episodes: Annotated[int, typer.Option(min=1, help="Episodes per version.")] = 1000,
     versions: Annotated[str, typer.Option(help="Comma-separated versions.")] = "v0,v1,v2,v3",
     seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
-    jobs: Annotated[int, typer.Option(min=1, max=8, help="Versions trained at once.")] = 2,
+    jobs: JobsOpt = None,
+    executor: ExecutorOpt = "local",
+    address: AddressOpt = None,
     steps: StepsOpt = EPISODE_TICKS,
     plot_only: Annotated[bool, typer.Option("--plot-only", help="Figures from the CSVs.")] = (
         False
@@ -45,7 +47,8 @@ def experiment_curve_rewards(
             raise UserError(f"no such results folder: {out_dir}")
         result = plot_curve_rewards(out_dir, names)
     else:
-        run_curve_rewards(out_dir, episodes, versions=names, seed=seed, jobs=jobs, steps=steps)
+        batch = where(executor, jobs, address)
+        run_curve_rewards(out_dir, episodes, versions=names, seed=seed, where=batch, steps=steps)
         result = plot_curve_rewards(out_dir, names)
     out.print(result["table"], markup=False)
     out.print(f"figures and table in {out_dir}")
@@ -62,12 +65,19 @@ def experiment_strategies(
     episodes: Annotated[int, typer.Option(min=1, help="Seeds per strategy.")] = 50,
     seed: Annotated[int, typer.Option(help="First seed.")] = 1000,
     steps: StepsOpt = EPISODE_TICKS,
+    jobs: JobsOpt = None,
+    executor: ExecutorOpt = "local",
+    address: AddressOpt = None,
 ) -> None:
     """Base, Curve, Speed, Hybrid and the stack without rules, on the same seeds by weather."""
     from asildrive.evaluation.strategies import run_strategies
 
     if policies is not None and not policies.is_dir():
         raise UserError(f"no such policies folder: {policies}")
-    result = run_strategies(out_dir, policies, episodes, seed, steps)
+    batch = where(executor, jobs, address)
+    result = run_strategies(out_dir, policies, episodes, seed, steps, batch, progress=True)
     out.print(result["table"], markup=False)
     out.print(f"table in {out_dir}")
+    if result["errors"]:
+        err.print(f"{result['errors']} episode(s) failed: see {out_dir / 'episodes.json'}")
+        raise typer.Exit(1)

@@ -56,3 +56,19 @@ def reviewer_name(name: str | None) -> str:
         return name or getpass.getuser()
     except (KeyError, OSError):
         return "human"
+
+
+JobsOpt = Annotated[
+    int | None, typer.Option(min=1, help="Worker processes or actors (default: all cores).")
+]
+ExecutorOpt = Annotated[str, typer.Option(help="Where a batch runs: local (processes) or ray.")]
+AddressOpt = Annotated[str | None, typer.Option(help="A Ray cluster to join (--executor ray).")]
+
+
+def where(executor: str, jobs: int | None, address: str | None) -> Any:
+    """The batch's executor, checked before anything starts."""
+    from asildrive.evaluation.batch import Where, check_executor
+    from asildrive.evaluation.executor import default_jobs
+
+    check_executor(executor)
+    return Where(executor, jobs or default_jobs(), address)

@@ -122,3 +122,5 @@ def run(
     result.print_table(out)
     if report_path is not None:
         out.print(f"report: {report_path}")
+    if result.aggregate.get("errors"):
+        raise typer.Exit(1)  # the table's last line says how many failed

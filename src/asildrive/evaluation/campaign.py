@@ -85,10 +85,11 @@ class EpisodeJob:
     weather: str | None = None
     steps: int | None = None
     perception: PerceptionOptions | None = None
+    trace: bool = True  # off: meta.json and summary.json only (large experiments)
 
     @property
     def key(self) -> str:
-        return self.folder.name
+        return f"{self.folder.parent.name}/{self.folder.name}"
 
 
 _WORLD: dict[str, Any] = {}  # the one simulation of this worker process
@@ -105,8 +106,10 @@ def drive(job: EpisodeJob) -> dict[str, Any]:
     """Run one job in this process's world; its summary."""
     driver = make_driver(job.driver, strategy=job.strategy, policies=job.policies)
     sc = load_scenario(job.scenario, job.seed).with_overrides(weather=job.weather, steps=job.steps)
-    world = _WORLD["world"]
-    return run_episode(world, driver, job.perception, sc, job.seed, out_dir=job.folder).summary
+    result = run_episode(
+        _WORLD["world"], driver, job.perception, sc, job.seed, out_dir=job.folder, trace=job.trace
+    )
+    return result.summary
 
 
 def run_campaign(
@@ -198,17 +201,20 @@ def _error(outcome: Outcome) -> dict[str, Any]:
 
 
 def _manifest_data(batch: list[EpisodeJob], net: Path | None) -> dict[str, Any]:
-    first = batch[0]
-    return {
-        "scenario": first.scenario,
-        "seeds": [j.seed for j in batch],
-        "driver": first.driver,
-        "strategy": first.strategy,
-        "weather": first.weather,
-        "steps": first.steps,
-        "perception": first.perception.mode if first.perception else "privileged",
-        "net": str(net) if net else None,
-    }
+    def described(j: EpisodeJob) -> dict[str, Any]:
+        return {
+            "key": j.key,
+            "scenario": j.scenario,
+            "seed": j.seed,
+            "driver": j.driver,
+            "strategy": j.strategy,
+            "policies": None if j.policies is None else str(j.policies),
+            "weather": j.weather,
+            "steps": j.steps,
+            "perception": j.perception.mode if j.perception else "privileged",
+        }
+
+    return {"net": str(net) if net else None, "episodes": [described(j) for j in batch]}
 
 
 def _manifest(out_dir: Path, batch: list[EpisodeJob], net: Path | None) -> Path:

@@ -11,10 +11,10 @@ from typing import Any
 import orjson
 
 from asildrive.defaults import EPISODE_TICKS
-from asildrive.drivers.base import Driver
 from asildrive.drivers.registry import make_driver
-from asildrive.episode import run_episode
-from asildrive.world.scenario import random_scenario
+from asildrive.evaluation.batch import Where
+from asildrive.evaluation.campaign import EpisodeJob, run_batch
+from asildrive.evaluation.executor import default_jobs
 from asildrive.world.weather import preset
 
 CONFIGS = (  # (label, driver, strategy)
@@ -33,41 +33,59 @@ def weather_group(name: str) -> str:
     return "rain" if w.precipitation > 0 or w.precipitation_deposits > 0 else "clear"
 
 
-def _episode(world: Any, seed: int, driver: Driver, steps: int) -> dict[str, Any]:
-    return run_episode(world, driver, None, random_scenario(seed), seed, steps=steps).summary
-
-
 def run_strategies(
     out: Path,
     policies: Path | None,
     episodes: int = 50,
     first_seed: int = 1000,
     steps: int = EPISODE_TICKS,
+    where: Where | None = None,
+    progress: bool = False,
 ) -> dict[str, Any]:
-    from asildrive.world.factory import make_world
-
-    world = make_world()
-    rows: list[dict[str, Any]] = []
-    for label, name, strategy in CONFIGS:
-        driver = make_driver(name, strategy=strategy, policies=policies)
-        for seed in range(first_seed, first_seed + episodes):
-            s = _episode(world, seed, driver, steps)
-            rows.append(
-                {
-                    "config": label,
-                    "seed": seed,
-                    "group": weather_group(s["weather"]),
-                    "collisions": s["collisions"]["total"],
-                    "red_light_violations": s["red_light_violations"],
-                    "mean_lane_error_m": s["mean_lane_error_m"],
-                    "driving_score": s["driving_score"],
-                }
-            )
+    """Every (strategy, seed) an episode of one batch (``where``: the process pool by default),
+    each episode's summary in ``out/episodes/<strategy>/`` (resumable), no traces."""
+    for _, name, strategy in CONFIGS:
+        make_driver(name, strategy=strategy, policies=policies)  # fail before any SUMO starts
+    batch = [
+        EpisodeJob(
+            k,
+            "random",
+            seed,
+            out / "episodes" / label / f"seed{seed}",
+            driver=name,
+            strategy=strategy,
+            policies=policies,
+            steps=steps,
+            trace=False,
+        )
+        for k, (label, name, strategy, seed) in enumerate(
+            (label, name, strategy, seed)
+            for label, name, strategy in CONFIGS
+            for seed in range(first_seed, first_seed + episodes)
+        )
+    ]
+    where = where or Where(workers=default_jobs())
+    summaries = run_batch(out, batch, None, where, progress)
+    rows = [_row(job.folder.parent.name, s) for job, s in zip(batch, summaries, strict=True)]
     out.mkdir(parents=True, exist_ok=True)
     (out / "episodes.json").write_bytes(orjson.dumps(rows, option=orjson.OPT_INDENT_2))
     table = strategy_table(rows)
     (out / "table.md").write_text(table)
-    return {"rows": len(rows), "table": table}
+    return {"rows": len(rows), "table": table, "errors": sum("error" in r for r in rows)}
+
+
+def _row(label: str, s: dict[str, Any]) -> dict[str, Any]:
+    if s["outcome"] == "error":
+        return {"config": label, "seed": s["seed"], "error": s["error"]}
+    return {
+        "config": label,
+        "seed": s["seed"],
+        "group": weather_group(s["weather"]),
+        "collisions": s["collisions"]["total"],
+        "red_light_violations": s["red_light_violations"],
+        "mean_lane_error_m": s["mean_lane_error_m"],
+        "driving_score": s["driving_score"],
+    }
 
 
 def strategy_table(rows: list[dict[str, Any]]) -> str:
@@ -78,7 +96,11 @@ def strategy_table(rows: list[dict[str, Any]]) -> str:
     ]
     for label, _, _ in CONFIGS:
         for group in ("clear", "rain", "night", "all"):
-            sel = [r for r in rows if r["config"] == label and group in (r["group"], "all")]
+            sel = [
+                r
+                for r in rows
+                if r["config"] == label and "error" not in r and group in (r["group"], "all")
+            ]
             if not sel:
                 continue
             lines.append(

@@ -14,14 +14,16 @@ diamond. The table sets our figures beside the paper's.
 from __future__ import annotations
 
 import csv
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
+import dataclasses
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from asildrive.defaults import EPISODE_TICKS
+from asildrive.evaluation.batch import Where
+from asildrive.evaluation.executor import Worker
+from asildrive.rl.train import TrainError
 
 VERSIONS = ("v0", "v1", "v2", "v3")
 TRAILING = 50
@@ -59,11 +61,33 @@ LABELS = {
 }
 
 
-def _train_one(args: tuple[str, int, Path, int, int]) -> dict[str, Any]:
-    version, episodes, out, seed, steps = args
+@dataclasses.dataclass(frozen=True)
+class TrainJob:
+    """One training run of the experiment: a reward version and a seed."""
+
+    version: str
+    seed: int
+    episodes: int
+    out: Path
+    steps: int
+
+    @property
+    def key(self) -> str:
+        return self.version
+
+
+def train_one(job: TrainJob) -> dict[str, Any]:
+    """One version's training in this worker (one torch thread: see ``rl.train``)."""
     from asildrive.rl.train import train
 
-    return train("curve", version, episodes, out / version, seed=seed, steps_per_episode=steps)
+    return train(
+        "curve",
+        job.version,
+        job.episodes,
+        job.out / job.version,
+        seed=job.seed,
+        steps_per_episode=job.steps,
+    )
 
 
 def run_curve_rewards(
@@ -72,17 +96,19 @@ def run_curve_rewards(
     *,
     versions: tuple[str, ...] = VERSIONS,
     seed: int = 0,
-    jobs: int = 2,
+    where: Where | None = None,
     steps: int = EPISODE_TICKS,
 ) -> list[dict[str, Any]]:
-    """Train each version (a process each; libsumo allows one simulation per process)."""
+    """Train each version (a worker each; libsumo allows one simulation per process), on the
+    batch executor ``where`` (the process pool by default); a failed run raises."""
     out.mkdir(parents=True, exist_ok=True)
-    work = [(v, episodes, out, seed, steps) for v in versions]
-    context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=max(jobs, 1), mp_context=context) as pool:
-        figures = list(pool.map(_train_one, work))
+    jobs = [TrainJob(v, seed, episodes, out, steps) for v in versions]
+    outcomes = (where or Where(workers=2)).run(jobs, Worker(train_one), lambda o: None)
+    failed = [f"{o.job.version}: {o.error}" for o in outcomes if not o.ok]
+    if failed:
+        raise TrainError("training failed: " + "; ".join(failed))
     plot_curve_rewards(out, versions)
-    return figures
+    return [o.value for o in outcomes]
 
 
 def read_episodes(path: Path) -> dict[str, np.ndarray]:
