@@ -29,3 +29,12 @@ def test_bench_replay_and_env_keys() -> None:
     assert {"frame_p50_ms", "frame_p99_ms", "gif_encode_ms_per_frame"} <= replay.keys()
     env = _json("bench", "env", "--steps", "50", "--json")
     assert {"curve_steps_per_s", "curve_respawn_reset_ms", "speed_reload_reset_ms"} <= env.keys()
+
+
+def test_bench_campaign_keys_and_the_same_aggregate_for_any_worker_count() -> None:
+    one = _json("bench", "campaign", "--episodes", "4", "--jobs", "1", "--steps", "40", "--json")
+    two = _json("bench", "campaign", "--episodes", "4", "--jobs", "2", "--steps", "40", "--json")
+    keys = {"episodes_per_min", "startup_s", "startup_s_per_episode", "ray_start_s", "wall_s"}
+    assert keys <= one.keys() and one["errors"] == 0 and two["errors"] == 0
+    assert one["aggregate_sha"] == two["aggregate_sha"]
+    assert one["episodes_per_min"] > 0 and two["startup_s"] > 0

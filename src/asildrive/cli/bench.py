@@ -1,4 +1,5 @@
-"""``asildrive bench``: benchmarks that print figures (decision, env, replay, perception, sim)."""
+"""``asildrive bench``: benchmarks that print figures (decision, campaign, env, replay,
+perception, sim)."""
 
 from __future__ import annotations
 
@@ -35,6 +36,29 @@ def bench_decision(
     for key in ("p50_ms", "p99_ms", "max_ms", "mean_ms"):
         table.add_row(key, f"{figures[key]:.3f}")
     table.add_row("ticks_per_s", f"{figures['ticks_per_s']:.0f}")
+    out.print(table)
+
+
+@bench_app.command("campaign")
+def bench_campaign(
+    episodes: Annotated[int, typer.Option(min=2, help="Random episodes (seeds 0..N-1).")] = 200,
+    jobs: Annotated[int, typer.Option(min=1, help="Workers.")] = 2,
+    executor: Annotated[str, typer.Option(help="local (processes) or ray.")] = "local",
+    steps: Annotated[int | None, typer.Option(min=1, help="Ticks per episode.")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Episodes per minute of a campaign on the batch executor, start-up apart."""
+    from asildrive.bench.campaign import bench_campaign as run_bench
+    from asildrive.evaluation.batch import check_executor
+
+    check_executor(executor)
+    figures = run_bench(episodes, jobs, executor, steps)
+    if as_json:
+        out.print_json(json.dumps(figures))
+        return
+    table = Table("figure", "value", title=f"campaign on {executor}, {jobs} worker(s)")
+    for key, value in figures.items():
+        table.add_row(key, value if isinstance(value, str) else f"{value:.2f}")
     out.print(table)
 
 

@@ -95,7 +95,7 @@ class EpisodeJob:
 _WORLD: dict[str, Any] = {}  # the one simulation of this worker process
 
 
-def _start_worker(net: Path | None) -> None:
+def start_worker(net: Path | None) -> None:
     """Worker initializer: the process's simulation, built once and reused for every episode."""
     from asildrive.world.factory import make_world
 
@@ -176,7 +176,7 @@ def run_batch(
     done = {j.key: _done(j.folder) for j in batch}
     todo = [j for j in batch if done[j.key] is None]
     with CampaignProgress(len(batch), len(batch) - len(todo), progress) as bar:
-        worker = Worker(drive, _start_worker, (net,))
+        worker = Worker(drive, start_worker, (net,))
         for outcome in where.run(todo, worker, bar.update):
             done[outcome.job.key] = outcome.value if outcome.ok else _error(outcome)
     manifest.write_bytes(orjson.dumps(_manifest_data(batch, net), option=orjson.OPT_INDENT_2))

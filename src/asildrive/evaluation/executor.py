@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import multiprocessing
 import os
+import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -38,6 +39,8 @@ class Outcome(Generic[J]):
     value: Any = None
     error: str | None = None
     attempts: int = 1
+    started: float = 0.0  # [s] wall clock (time.time) when the last attempt began in its worker
+    ended: float = 0.0  # [s] ... and when it returned
 
     @property
     def ok(self) -> bool:
@@ -52,6 +55,13 @@ class Worker:
     work: Callable[[Any], Any]
     initializer: Callable[..., None] | None = None
     initargs: tuple[Any, ...] = ()
+
+
+def timed(work: Callable[[Any], Any], job: Any) -> tuple[Any, float, float]:
+    """``work(job)`` with the wall-clock times it began and ended (in the worker)."""
+    started = time.time()
+    value = work(job)
+    return value, started, time.time()
 
 
 def default_jobs() -> int:
@@ -94,12 +104,13 @@ def _window(
         while pending or flight:
             while pending and len(flight) < size:
                 job = pending.pop(0)
-                flight[pool.submit(worker.work, job)] = job
+                flight[pool.submit(timed, worker.work, job)] = job
             finished, _ = wait(flight, return_when=FIRST_COMPLETED)
             for future in finished:
                 job = flight.pop(future)
                 try:
-                    record(Outcome(job, future.result()))
+                    value, started, ended = future.result()
+                    record(Outcome(job, value, started=started, ended=ended))
                 except BrokenProcessPool:
                     suspects.append((job, "its worker process died"))
                 except Exception as exc:  # the job raised in its worker

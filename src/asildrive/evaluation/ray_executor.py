@@ -10,11 +10,12 @@ actors; nothing here is a scheduler of its own.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Sequence
 from typing import Any
 
 from asildrive.errors import UserError
-from asildrive.evaluation.executor import J, Outcome, Worker, error_message
+from asildrive.evaluation.executor import J, Outcome, Worker, error_message, timed
 
 
 class RayMissingError(UserError):
@@ -65,7 +66,7 @@ class _Runner:
         self.work = worker.work
 
     def run(self, job: Any) -> Any:
-        return self.work(job)
+        return timed(self.work, job)
 
 
 def run_ray(
@@ -77,6 +78,7 @@ def run_ray(
 ) -> list[Outcome[J]]:
     """Run ``jobs`` on ``workers`` Ray actors; the outcomes in the order of ``jobs``."""
     ray = start(workers, address)
+    workers = max(1, min(workers, int(ray.cluster_resources().get("CPU", 1))))
     actors = _Actors(ray, worker)
     outcomes: dict[str, Outcome[J]] = {}
 
@@ -86,12 +88,13 @@ def run_ray(
 
     suspects = _window(ray, actors, list(jobs), max(1, min(workers, len(jobs))), record)
     retried: list[Outcome[J]] = []
-    last = _window(ray, actors, [job for job, _ in suspects], len(suspects) or 1, retried.append)
+    again = [job for job, _ in suspects]  # each on a fresh actor, never more actors than CPUs
+    last = _window(ray, actors, again, max(1, min(workers, len(again))), retried.append)
     why = dict((job.key, message) for job, message in last)
     for job, _ in suspects:
         done = next((o for o in retried if o.job.key == job.key), None)
         if done is not None:
-            record(Outcome(job, done.value, attempts=2))
+            record(dataclasses.replace(done, attempts=2))
         else:
             record(Outcome(job, error=f"failed twice, last: {why[job.key]}", attempts=2))
     return [outcomes[j.key] for j in jobs]
@@ -100,7 +103,9 @@ def run_ray(
 def _window(
     ray: Any, actors: _Actors, queue: list[J], size: int, record: Callable[[Outcome[J]], None]
 ) -> list[tuple[J, str]]:
-    """Keep ``size`` actors busy until the queue is empty; the jobs that failed, with why."""
+    """Keep ``size`` fresh actors busy until the queue is empty (``size`` must not exceed the
+    CPUs the actors may use: an actor waiting for a CPU would hold its job forever); the jobs
+    that failed, with why. The actors are killed at the end."""
     free = [actors.new() for _ in range(min(size, len(queue)))]
     flight: dict[Any, tuple[J, Any]] = {}
     suspects: list[tuple[J, str]] = []
@@ -111,7 +116,8 @@ def _window(
         ready, _ = ray.wait(list(flight), num_returns=1)
         job, actor = flight.pop(ready[0])
         try:
-            record(Outcome(job, ray.get(ready[0])))
+            value, started, ended = ray.get(ready[0])
+            record(Outcome(job, value, started=started, ended=ended))
         except ray.exceptions.RayActorError:
             suspects.append((job, "its worker (a Ray actor) died"))
             actor = actors.new()  # a fresh actor takes the dead one's place
