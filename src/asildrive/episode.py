@@ -200,11 +200,10 @@ class Episode:
         self.tally = _Tally()
         self.ticks = 0
         self.done = False
-        if self.out_dir:
-            self.out_dir.mkdir(parents=True, exist_ok=True)
         traced = self.out_dir is not None and self.trace
         self.writer = TraceWriter(self.out_dir / "trace.jsonl") if traced else None
         if self.out_dir:
+            self.out_dir.mkdir(parents=True, exist_ok=True)
             write_meta(self.out_dir, self.world, self.scenario, self.seed, self.driver)
         start = self.world.respawn if self.respawn else self.world.reset
         self.obs = start(self.scenario, self.seed)

@@ -32,7 +32,7 @@ def bench_campaign(
         ray_s = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
         batch = [
-            EpisodeJob(k, "random", k, Path(tmp) / f"ep{k:04d}", steps=steps, trace=False)
+            EpisodeJob("random", k, Path(tmp) / f"ep{k:04d}", steps=steps, trace=False)
             for k in range(episodes)
         ]
         called = time.time()

@@ -75,7 +75,6 @@ class CampaignResult:
 class EpisodeJob:
     """One episode of a campaign, seeded by its own key: everything a worker needs to drive it."""
 
-    index: int
     scenario: str
     seed: int
     folder: Path
@@ -152,10 +151,10 @@ def run_campaign(
     )
     if episodes == 1:
         _WORLD["world"] = make_world(net=net)
-        summary = drive(EpisodeJob(0, scenario, seed, out_dir, **options))
+        summary = drive(EpisodeJob(scenario, seed, out_dir, **options))
         return CampaignResult([summary], aggregate_summaries([summary]))
     batch = [
-        EpisodeJob(k, scenario, seed + k, out_dir / f"ep{k:03d}_seed{seed + k}", **options)
+        EpisodeJob(scenario, seed + k, out_dir / f"ep{k:03d}_seed{seed + k}", **options)
         for k in range(episodes)
     ]
     where = Where(executor, jobs or default_jobs(), address)
@@ -172,14 +171,13 @@ def run_batch(
     out_dir: Path, batch: list[EpisodeJob], net: Path | None, where: Where, progress: bool
 ) -> list[dict[str, Any]]:
     """The summaries of ``batch`` in its order: done episodes read back, the rest driven."""
-    manifest = _manifest(out_dir, batch, net)
+    _manifest(out_dir, batch, net)
     done = {j.key: _done(j.folder) for j in batch}
     todo = [j for j in batch if done[j.key] is None]
     with CampaignProgress(len(batch), len(batch) - len(todo), progress) as bar:
         worker = Worker(drive, start_worker, (net,))
         for outcome in where.run(todo, worker, bar.update):
             done[outcome.job.key] = outcome.value if outcome.ok else _error(outcome)
-    manifest.write_bytes(orjson.dumps(_manifest_data(batch, net), option=orjson.OPT_INDENT_2))
     return [done[j.key] for j in batch]
 
 
@@ -217,7 +215,7 @@ def _manifest_data(batch: list[EpisodeJob], net: Path | None) -> dict[str, Any]:
     return {"net": str(net) if net else None, "episodes": [described(j) for j in batch]}
 
 
-def _manifest(out_dir: Path, batch: list[EpisodeJob], net: Path | None) -> Path:
+def _manifest(out_dir: Path, batch: list[EpisodeJob], net: Path | None) -> None:
     """``jobs.json``: what the campaign in ``out_dir`` is; a different one there is refused."""
     path = out_dir / "jobs.json"
     want = _manifest_data(batch, net)
@@ -230,7 +228,6 @@ def _manifest(out_dir: Path, batch: list[EpisodeJob], net: Path | None) -> Path:
             )
     out_dir.mkdir(parents=True, exist_ok=True)
     path.write_bytes(orjson.dumps(want, option=orjson.OPT_INDENT_2))
-    return path
 
 
 class CampaignProgress:

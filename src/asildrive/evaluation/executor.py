@@ -16,7 +16,7 @@ import dataclasses
 import multiprocessing
 import os
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Generic, Protocol, TypeVar
@@ -133,7 +133,3 @@ def _retry(job: J, worker: Worker) -> Outcome[J]:
 def error_message(exc: BaseException) -> str:
     text = str(exc).strip().splitlines()
     return f"{type(exc).__name__}: {text[0] if text else ''}".rstrip(": ")
-
-
-def by_key(outcomes: Iterable[Outcome[J]]) -> dict[str, Outcome[J]]:
-    return {o.job.key: o for o in outcomes}

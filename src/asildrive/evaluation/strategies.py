@@ -48,7 +48,6 @@ def run_strategies(
         make_driver(name, strategy=strategy, policies=policies)  # fail before any SUMO starts
     batch = [
         EpisodeJob(
-            k,
             "random",
             seed,
             out / "episodes" / label / f"seed{seed}",
@@ -58,11 +57,8 @@ def run_strategies(
             steps=steps,
             trace=False,
         )
-        for k, (label, name, strategy, seed) in enumerate(
-            (label, name, strategy, seed)
-            for label, name, strategy in CONFIGS
-            for seed in range(first_seed, first_seed + episodes)
-        )
+        for label, name, strategy in CONFIGS
+        for seed in range(first_seed, first_seed + episodes)
     ]
     where = where or Where(workers=default_jobs())
     summaries = run_batch(out, batch, None, where, progress)

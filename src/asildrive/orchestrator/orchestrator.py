@@ -74,7 +74,8 @@ class Orchestrator:
         by_name = {a.name: a for a in self.agents}
         self.safety: SafetyRole = by_name[c.safety_role]  # type: ignore[assignment]
         self.odd: OddRole = by_name[c.odd_role]  # type: ignore[assignment]
-        self._turn_index = [a.name for a in self.agents].index(c.turn_role)
+        names = [a.name for a in self.agents]
+        self._safety_index, self._turn_index = names.index(c.safety_role), names.index(c.turn_role)
         self._arbiter = dataclasses.replace(
             c.arbiter, base_weights={s.name: s.base_weight for s in c.agents}
         )
@@ -151,7 +152,7 @@ class Orchestrator:
         fused: Fused,
         status: WatchdogState,
     ) -> dict[str, Any]:
-        safety_rec = next(r for r in recs if r.agent == self.safety.name)
+        safety_rec = recs[self._safety_index]
         envelope = (
             safety.rules.speed_envelope_kmh if safety_rec.stop else safety_rec.target_speed_kmh
         )
