@@ -8,6 +8,7 @@ from typer.testing import CliRunner
 
 from asildrive.cli import app
 from asildrive.evaluation.strategies import CONFIGS, strategy_table, weather_group
+from asildrive.evaluation.table import read_episodes
 
 
 def test_weather_groups() -> None:
@@ -54,3 +55,6 @@ def test_cli_runs_every_configuration(tmp_path: Path) -> None:
     table = (tmp_path / "table.md").read_text()
     for label, _, _ in CONFIGS:
         assert f"| {label} |" in table
+    rows = read_episodes(tmp_path / "episodes.parquet")
+    assert [r["key"] for r in rows] == [f"{label}/seed1000" for label, _, _ in CONFIGS]
+    assert [r["driver"] for r in rows][-1] == "stack_no_rules"

@@ -48,7 +48,9 @@ def experiment_curve_rewards(
         result = plot_curve_rewards(out_dir, names)
     else:
         batch = where(executor, jobs, address)
-        run_curve_rewards(out_dir, episodes, versions=names, seed=seed, where=batch, steps=steps)
+        run_curve_rewards(
+            out_dir, episodes, versions=names, seed=seed, where=batch, steps=steps, progress=True
+        )
         result = plot_curve_rewards(out_dir, names)
     out.print(result["table"], markup=False)
     out.print(f"figures and table in {out_dir}")

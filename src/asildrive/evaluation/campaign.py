@@ -4,20 +4,12 @@ from __future__ import annotations
 
 import dataclasses
 import statistics
-import time
 from collections import Counter
 from pathlib import Path
 from typing import Any
 
 import orjson
 from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    TextColumn,
-    TimeRemainingColumn,
-)
 from rich.table import Table
 
 from asildrive.drivers.registry import make_driver
@@ -25,6 +17,8 @@ from asildrive.episode import run_episode
 from asildrive.errors import UserError
 from asildrive.evaluation.batch import Where, check_executor
 from asildrive.evaluation.executor import Outcome, Worker, default_jobs
+from asildrive.evaluation.progress import BatchProgress
+from asildrive.evaluation.table import episode_row, write_episodes
 from asildrive.perception.factory import PerceptionOptions, check_options
 from asildrive.world.scenario import load_scenario
 
@@ -170,15 +164,31 @@ def run_campaign(
 def run_batch(
     out_dir: Path, batch: list[EpisodeJob], net: Path | None, where: Where, progress: bool
 ) -> list[dict[str, Any]]:
-    """The summaries of ``batch`` in its order: done episodes read back, the rest driven."""
+    """The summaries of ``batch`` in its order: done episodes read back, the rest driven; the
+    per-episode rows in ``out_dir/episodes.parquet``."""
     _manifest(out_dir, batch, net)
     done = {j.key: _done(j.folder) for j in batch}
     todo = [j for j in batch if done[j.key] is None]
-    with CampaignProgress(len(batch), len(batch) - len(todo), progress) as bar:
+    with BatchProgress(len(batch), len(batch) - len(todo), progress) as bar:
         worker = Worker(drive, start_worker, (net,))
         for outcome in where.run(todo, worker, bar.update):
             done[outcome.job.key] = outcome.value if outcome.ok else _error(outcome)
-    return [done[j.key] for j in batch]
+    summaries = [done[j.key] for j in batch]
+    rows = [episode_row(_identity(j), s) for j, s in zip(batch, summaries, strict=True)]
+    write_episodes(out_dir / "episodes.parquet", rows)
+    return summaries
+
+
+def _identity(job: EpisodeJob) -> dict[str, Any]:
+    return {
+        "key": job.key,
+        "scenario": job.scenario,
+        "seed": job.seed,
+        "driver": job.driver,
+        "strategy": job.strategy,
+        "weather": job.weather,
+        "perception": job.perception.mode if job.perception else "privileged",
+    }
 
 
 def _done(folder: Path) -> dict[str, Any] | None:
@@ -201,15 +211,9 @@ def _error(outcome: Outcome) -> dict[str, Any]:
 def _manifest_data(batch: list[EpisodeJob], net: Path | None) -> dict[str, Any]:
     def described(j: EpisodeJob) -> dict[str, Any]:
         return {
-            "key": j.key,
-            "scenario": j.scenario,
-            "seed": j.seed,
-            "driver": j.driver,
-            "strategy": j.strategy,
+            **_identity(j),
             "policies": None if j.policies is None else str(j.policies),
-            "weather": j.weather,
             "steps": j.steps,
-            "perception": j.perception.mode if j.perception else "privileged",
         }
 
     return {"net": str(net) if net else None, "episodes": [described(j) for j in batch]}
@@ -228,40 +232,6 @@ def _manifest(out_dir: Path, batch: list[EpisodeJob], net: Path | None) -> None:
             )
     out_dir.mkdir(parents=True, exist_ok=True)
     path.write_bytes(orjson.dumps(want, option=orjson.OPT_INDENT_2))
-
-
-class CampaignProgress:
-    """Episodes done / total, episodes per minute, ETA and failures, in the terminal."""
-
-    def __init__(self, total: int, already: int, enabled: bool) -> None:
-        self.failed = 0
-        self._bar = Progress(
-            TextColumn("{task.description}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[rate]}"),
-            TimeRemainingColumn(),
-            disable=not enabled,
-            transient=True,
-        )
-        self._task = self._bar.add_task("episodes", total=total, completed=already, rate="")
-        self._start = time.perf_counter()
-        self._new = 0
-
-    def __enter__(self) -> CampaignProgress:
-        self._bar.__enter__()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self._bar.__exit__(*exc)
-
-    def update(self, outcome: Outcome) -> None:
-        self._new += 1
-        self.failed += not outcome.ok
-        minutes = (time.perf_counter() - self._start) / 60.0
-        rate = f"{self._new / minutes:.0f}/min" if minutes > 0 else ""
-        failed = f" ({self.failed} failed)" if self.failed else ""
-        self._bar.update(self._task, advance=1, rate=rate, description=f"episodes{failed}")
 
 
 def aggregate_summaries(all_summaries: list[dict[str, Any]]) -> dict[str, Any]:

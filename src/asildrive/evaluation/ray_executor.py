@@ -48,16 +48,22 @@ class _Actors:
 
     def __init__(self, ray: Any, worker: Worker) -> None:
         self.ray, self.worker = ray, worker
-        self.remote = ray.remote(num_cpus=1, max_restarts=0)(_Runner)
+        self.remote = ray.remote(num_cpus=1, max_restarts=0)(BatchWorker)
 
     def new(self) -> Any:
         return self.remote.remote(self.worker)
 
     def run(self, actor: Any, job: Any) -> Any:
-        return actor.run.remote(job)
+        return actor.run.options(name=task_name(self.worker, job)).remote(job)
 
 
-class _Runner:
+def task_name(worker: Worker, job: Any) -> str:
+    """The name of a job's task in the Ray dashboard's task view: the work and the job's key
+    (``drive strategies/seed1000``, ``train_one v2``)."""
+    return f"{worker.work.__name__} {job.key}"
+
+
+class BatchWorker:
     """The body of one actor: the worker's initializer once, then its work per job."""
 
     def __init__(self, worker: Worker) -> None:

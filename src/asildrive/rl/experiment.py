@@ -23,6 +23,7 @@ import numpy as np
 from asildrive.defaults import EPISODE_TICKS
 from asildrive.evaluation.batch import Where
 from asildrive.evaluation.executor import Worker
+from asildrive.evaluation.progress import BatchProgress
 from asildrive.rl.train import TrainError
 
 VERSIONS = ("v0", "v1", "v2", "v3")
@@ -98,12 +99,15 @@ def run_curve_rewards(
     seed: int = 0,
     where: Where | None = None,
     steps: int = EPISODE_TICKS,
+    progress: bool = False,
 ) -> list[dict[str, Any]]:
     """Train each version (a worker each; libsumo allows one simulation per process), on the
-    batch executor ``where`` (the process pool by default); a failed run raises."""
+    batch executor ``where`` (the process pool by default), with a bar of the training runs
+    done; a failed run raises."""
     out.mkdir(parents=True, exist_ok=True)
     jobs = [TrainJob(v, seed, episodes, out, steps) for v in versions]
-    outcomes = (where or Where(workers=2)).run(jobs, Worker(train_one), lambda o: None)
+    with BatchProgress(len(jobs), 0, progress, unit="training runs") as bar:
+        outcomes = (where or Where(workers=2)).run(jobs, Worker(train_one), bar.update)
     failed = [f"{o.job.version}: {o.error}" for o in outcomes if not o.ok]
     if failed:
         raise TrainError("training failed: " + "; ".join(failed))
