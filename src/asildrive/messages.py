@@ -452,10 +452,13 @@ class RouteTurn:
 class RouteView:
     """What a driver needs to follow its route: the remaining junction turns, nearest first,
     and the planned path ahead in the map frame (x east, y north, metres), at least 50 m where
-    the route is that long. In a roaming episode the turns are the roaming route's known ones."""
+    the route is that long, and ``pose``: where the ego is on it (its centre x, y and yaw in
+    the same frame: the localisation a path follower needs). On a route (the benchmark) the
+    turns are the route's next junctions; while roaming, the roaming route's known one."""
 
     turns: tuple[RouteTurn, ...] = ()
     path: tuple[tuple[float, float], ...] = ()
+    pose: tuple[float, float, float] | None = None  # x [m], y [m], yaw [rad], map frame
 
 
 TIMING_FIELDS = frozenset({"latency_ms", "deadline_overrun", "overruns_total"})

@@ -133,6 +133,23 @@ class EgoRoute:
         """Along the path from ``s`` to the end of the current edge (its stop line)."""
         return max(self.current_piece().s_end - s, 0.0)
 
+    def turns_ahead(self, s: float, horizon_m: float = 400.0) -> list[tuple[Turn, float]]:
+        """The turns at the junctions ahead with their distances along the route: the exit
+        chosen at the next junction, then (a fixed route) the ones after it, within
+        ``horizon_m``."""
+        if self.exit is None:
+            return []
+        d = self.distance_to_junction(s)
+        turns, edge, exit_ = [(self.exit.turn, d)], self.current, self.exit
+        for nxt in self.fixed[1:] if self.fixed and self.fixed[0] == exit_.to_edge else ():
+            d += self.network.exit_length(exit_) + self.network.edge_length(exit_.to_edge)
+            edge = exit_.to_edge
+            exit_ = next((e for e in self.network.exits(edge) if e.to_edge == nxt), None)
+            if exit_ is None or d > horizon_m:
+                break
+            turns.append((exit_.turn, d))
+        return turns
+
     def in_junction(self, s: float) -> bool:
         return self.piece_at(s).edge_id == ""
 

@@ -117,6 +117,10 @@ class RoadNetwork:
     def edge_length(self, edge_id: str) -> float:
         return float(self.net.getEdge(edge_id).getLength())
 
+    def exit_length(self, exit_: Exit) -> float:
+        """The length of the internal lanes through the junction of ``exit_``."""
+        return sum(float(self.net.getLane(v).getLength()) for v in exit_.via_lanes)
+
     @functools.cache  # noqa: B019
     def opposite_edge(self, edge_id: str) -> str | None:
         """The edge running the other way between the same two junctions."""

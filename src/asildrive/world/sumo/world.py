@@ -21,7 +21,7 @@ from typing import Any
 from asildrive.defaults import TICK_S
 from asildrive.messages import ControlCommand, RoadInfo, RoadType, RouteTurn, RouteView, Turn
 from asildrive.world import oracles
-from asildrive.world.base import Event, Observation, WorldError
+from asildrive.world.base import EgoState, Event, Observation, WorldError
 from asildrive.world.ego import EgoVehicle
 from asildrive.world.geometry import Point
 from asildrive.world.scenario import Scenario
@@ -230,18 +230,18 @@ class SumoWorld:
             events=tuple(events),
             next_turn=route.exit.turn if route.exit else Turn.LANE_FOLLOW,
             relations=observer.relations(route, actors),
-            route=self._route_view(i, s),
+            route=self._route_view(i, s, ego),
         )
         self.hazard.observe(obs)
         return obs
 
-    def _route_view(self, index: int, s: float) -> RouteView:
-        """The junction turn ahead (the roaming route knows one) and the route path ahead."""
+    def _route_view(self, index: int, s: float, ego: EgoState) -> RouteView:
+        """The junction turns ahead (a fixed route's next ones; the roaming route knows one),
+        the route path ahead and the ego's pose."""
         route = self.route
-        turns = ()
-        if route.exit is not None:
-            turns = (RouteTurn(route.exit.turn, route.distance_to_junction(s)),)
-        return RouteView(turns, tuple(route.path.ahead(index, self.config.route_preview_m)))
+        turns = tuple(RouteTurn(turn, d) for turn, d in route.turns_ahead(s))
+        path = tuple(route.path.ahead(index, self.config.route_preview_m))
+        return RouteView(turns, path, (ego.x, ego.y, ego.yaw))
 
     def close(self) -> None:
         session.close()
