@@ -18,6 +18,7 @@ from asildrive.cli import (
     perception,
     refine,
     replay,
+    routes,
     rules,
     run,
     train,
@@ -27,5 +28,17 @@ from asildrive.cli.app import app, main
 
 __all__ = ["app", "main"]
 
-for _module in (decide, train, replay, run, rules, bench, world, experiment, refine, perception):
+for _module in (
+    decide,
+    train,
+    replay,
+    run,
+    routes,
+    rules,
+    bench,
+    world,
+    experiment,
+    refine,
+    perception,
+):
     _module.register(app)

@@ -15,7 +15,7 @@ from asildrive.drivers.registry import make_driver
 from asildrive.evaluation.batch import Where
 from asildrive.evaluation.campaign import EpisodeJob, run_batch
 from asildrive.evaluation.executor import default_jobs
-from asildrive.world.weather import preset
+from asildrive.world.weather import weather_family
 
 CONFIGS = (  # (label, driver, strategy)
     ("base", "stack", "base"),
@@ -26,11 +26,7 @@ CONFIGS = (  # (label, driver, strategy)
 )
 
 
-def weather_group(name: str) -> str:
-    w = preset(name)
-    if w.is_night:
-        return "night"
-    return "rain" if w.precipitation > 0 or w.precipitation_deposits > 0 else "clear"
+weather_group = weather_family  # clear, rain or night
 
 
 def run_strategies(

@@ -25,7 +25,7 @@ import dataclasses
 import enum
 import math
 from collections.abc import Mapping
-from typing import Protocol
+from typing import Any, Protocol
 
 from asildrive.errors import UserError
 from asildrive.frozen import Label, frozen
@@ -86,6 +86,7 @@ class ActorState:
     width_m: float
     lane_id: str = ""  # the (opaque) lane or crossing it is on, when known
     parked: bool = False
+    scripted: bool = False  # a scenario hazard's actor, not background traffic
 
 
 @frozen
@@ -164,6 +165,11 @@ class Simulator(Protocol):
     def map_files(self) -> dict[str, str | None]:
         """What a replay needs to redraw the map, written into ``meta.json``; the SUMO
         backend: ``net_file``, ``poly_file``, ``add_file`` (None where it has none)."""
+        ...
+
+    def plan_route(self, route: Any) -> Any:
+        """A ``world.route.Route`` resolved on this world's map: a ``RoutePlan`` (the roads,
+        the route's line and length, its junctions); a ``RouteError`` where it does not fit."""
         ...
 
     def hazard_record(self) -> dict[str, object]:

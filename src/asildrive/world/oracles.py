@@ -114,7 +114,8 @@ def body_hides(
 class Oracle:
     """Stateful per-episode judge: edge-triggered events so one infraction counts once."""
 
-    def __init__(self, view: MapView) -> None:
+    def __init__(self, view: MapView, collisions_when_standing: bool = False) -> None:
+        self.collisions_when_standing = collisions_when_standing
         self.buildings = view.buildings
         self.crossing_ids = view.crossing_ids
         self._touching: set[str] = set()
@@ -147,7 +148,8 @@ class Oracle:
     def _collisions(self, tick: int, ego: EgoState, actors: Sequence[ActorState]) -> list[Event]:
         box = box_corners(ego.x, ego.y, ego.yaw, ego.length_m, ego.width_m)
         touching, events = set(), []
-        if ego.speed_mps < MOVING_MPS:  # SUMO's walkers do not avoid a standing car
+        standing = ego.speed_mps < MOVING_MPS
+        if standing and not self.collisions_when_standing:  # SUMO's walkers ignore a standing car
             self._touching = {a.id for a in actors if a.id in self._touching}
             return events
         for a in actors:

@@ -43,8 +43,8 @@ HAZARDS = {
     "occluded_junction": {"trigger_m": 45.0},
     "cyclist_ahead": {"gap_m": 35.0, "speed_mps": 4.0},
     "close_lead": {"gap_m": 10.0},
-    "sensor_fault": {"lead_gap_m": 0.0},
-    "blocked_lane": {"gap_m": 45.0},
+    "sensor_fault": {"lead_gap_m": 0.0, "duration_s": 5.0},  # duration: of a route's dropout
+    "blocked_lane": {"gap_m": 45.0, "duration_s": 1e4},  # on routes the works clear after a while
 }
 KEYS = (
     "name",
@@ -109,6 +109,10 @@ class Scenario:
     category: ScenarioCategory = ScenarioCategory.NOMINAL
     target_distance_m: float | None = None  # default: REFERENCE_SPEED_MPS x duration
     source: str = ""
+    route_hazards: tuple[tuple[str, str, Mapping[str, float]], ...] = ()  # (kind, road, params):
+    # on a route, each armed when the ego enters its road (``hazard`` is then "none")
+    collisions_when_standing: bool = False  # count contacts while the ego stands (routes: the
+    # Leaderboard counts every collision; roaming episodes ignore walkers brushing a standing car)
 
     def reference_distance_m(self, steps: int | None = None) -> float:
         """Route-completion reference: the explicit target, else half the limit x duration."""

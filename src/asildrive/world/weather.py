@@ -435,3 +435,15 @@ class WeatherSchedule:
     def environment(self, time_s: float, window_s: float = 5.0) -> Environment:
         """``at(time_s).to_environment(trend(time_s, window_s))``."""
         return self.at(time_s).to_environment(self.trend(time_s, window_s))
+
+
+WEATHER_FAMILIES = ("clear", "rain", "night")  # the benchmark's families: dry day, wet/rain, night
+
+
+def weather_family(name: str) -> str:
+    """``night`` below the horizon, else ``rain`` where it rains or the road is wet, else
+    ``clear``."""
+    w = preset(name)
+    if w.is_night:
+        return "night"
+    return "rain" if w.precipitation > 0 or w.precipitation_deposits > 0 else "clear"

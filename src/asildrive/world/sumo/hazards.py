@@ -8,6 +8,7 @@ A hazard sees the world only through a :class:`HazardSite`, which the world pass
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import random
 from typing import Any, Protocol
@@ -78,6 +79,8 @@ class Hazard:
         self.params = dict(scenario.hazard_params)
         self.first_tick: int | None = None
         self.detail = ""
+        self.armed_s = 0.0  # when it was set up (a route's hazard: when the ego reached its road)
+        self.on_route = False
 
     def start_edge(self) -> str | None:
         return None
@@ -91,6 +94,10 @@ class Hazard:
 
     def extra_actors(self) -> list[ActorState]:
         return []
+
+    def faults(self, time_s: float) -> tuple[Any, ...]:
+        """Sensor faults this hazard injects now (beyond the scenario's own fault windows)."""
+        return ()
 
     def mark(self, detail: str) -> None:
         if self.first_tick is None:
@@ -140,14 +147,17 @@ class _Lead(Hazard):
     def setup(self) -> None:
         site = self.site
         ls, edge = site.ls, site.route.current
-        far = self._far_route(edge)
-        site.follow(far)
-        ls.route.add("hazard_route", far)
+        if site.route.fixed:  # a route: the lead drives the rest of it
+            far = [edge, *site.route.fixed]
+        else:
+            far = self._far_route(edge)
+            site.follow(far)
+        ls.route.add(f"{self.lead_id}_route", far)
         length = 1.6 if self.vtype == BIKE_TYPE else 5.0  # SUMO positions are front bumpers
         pos = min(8.0, site.network.edge_length(edge) * 0.3) + self.params[self.gap_key] + length
         ls.vehicle.add(
             self.lead_id,
-            "hazard_route",
+            f"{self.lead_id}_route",
             typeID=self.vtype,
             departPos=f"{pos:.1f}",
             departSpeed=f"{self._speed():.2f}",
@@ -181,7 +191,7 @@ class LeadBrake(_Lead):
         if self.lead_id not in ls.vehicle.getIDList():
             return
         release = getattr(self, "_release_s", None)
-        if release is None and t >= self.params["at_s"]:
+        if release is None and t >= self.armed_s + self.params["at_s"]:
             v = ls.vehicle.getSpeed(self.lead_id)
             if v >= self.MOVING_MPS:
                 self._release_s = t + v / self.params["decel_mps2"] + 2.0
@@ -319,6 +329,7 @@ class PedestrianCrossing(Hazard):
                 0.5,
                 0.5,
                 self.crossing.id,
+                scripted=True,
             )
         ]
 
@@ -380,11 +391,12 @@ class BlockedLane(Hazard):
         along = min(8.0, net.edge_length(edge) * 0.3)
         x, y, yaw = point_along(net.lane_shape(lane), along + self.params["gap_m"])
         self.obstacle = ActorState(
-            self.obstacle_id, ObjectClass.STATIC, x, y, yaw, 0.0, 1.5, 2.4, lane
+            self.obstacle_id, ObjectClass.STATIC, x, y, yaw, 0.0, 1.5, 2.4, lane, scripted=True
         )
 
     def extra_actors(self) -> list[ActorState]:
-        return [self.obstacle]
+        cleared = self.site.time_s >= self.armed_s + self.params.get("duration_s", 1e4)
+        return [] if cleared else [self.obstacle]
 
     def observe(self, obs: Observation) -> None:
         gap = self.ahead_of_ego(obs.actors, self.obstacle_id)
@@ -406,6 +418,14 @@ class SensorFault(_Lead):
     def setup(self) -> None:
         if self.params[self.gap_key] > 0:
             super().setup()
+
+    def faults(self, time_s: float) -> tuple[Any, ...]:
+        """On a route: a camera dropout of ``duration_s`` from when the hazard is armed."""
+        if not self.on_route or not 0.0 <= time_s - self.armed_s < self.params["duration_s"]:
+            return ()
+        from asildrive.messages import SensorFault as Fault
+
+        return (Fault.CAMERA_DROPOUT,)
 
     def observe(self, obs: Observation) -> None:
         if obs.faults:
@@ -429,4 +449,63 @@ _HAZARDS: dict[str, type[Hazard]] = {
 
 
 def make_hazard(scenario: Scenario, site: HazardSite) -> Hazard:
+    if scenario.route_hazards:
+        return RouteHazards(scenario, site)
     return _HAZARDS[scenario.hazard](scenario, site)
+
+
+class RouteHazards(Hazard):
+    """A route's hazards: each set up when the ego enters its road, then ticked and observed
+    like a scenario's one; the record lists them all (``hazards``), the first present first."""
+
+    kind = "route"
+
+    def __init__(self, scenario: Scenario, site: HazardSite) -> None:
+        super().__init__(scenario, site)
+        self.waiting: list[tuple[str, Hazard]] = []
+        for kind, road, params in scenario.route_hazards:
+            hazard = _HAZARDS[kind](dataclasses.replace(scenario, hazard_params=params), site)
+            hazard.on_route = True
+            self.waiting.append((road, hazard))
+        self.armed: list[Hazard] = []
+
+    def setup(self) -> None:
+        self._arm()
+
+    def _arm(self) -> None:
+        current = self.site.route.current
+        for road, hazard in [w for w in self.waiting if w[0] == current]:
+            self.waiting.remove((road, hazard))
+            hazard.armed_s = self.site.time_s
+            hazard.setup()
+            self.armed.append(hazard)
+
+    def tick(self) -> None:
+        self._arm()
+        for hazard in self.armed:
+            hazard.tick()
+
+    def observe(self, obs: Observation) -> None:
+        for hazard in self.armed:
+            hazard.observe(obs)
+
+    def extra_actors(self) -> list[ActorState]:
+        return [a for hazard in self.armed for a in hazard.extra_actors()]
+
+    def faults(self, time_s: float) -> tuple[Any, ...]:
+        return tuple(f for hazard in self.armed for f in hazard.faults(time_s))
+
+    def record(self) -> dict[str, Any]:
+        records = [h.record() for h in self.armed] + [
+            {"kind": h.kind, "present": False, "first_tick": None, "detail": "not reached"}
+            for _, h in self.waiting
+        ]
+        present = [r for r in records if r["present"]]
+        first = min(present, key=lambda r: r["first_tick"]) if present else None
+        return {
+            "kind": "+".join(r["kind"] for r in records),
+            "present": bool(present),
+            "first_tick": first["first_tick"] if first else None,
+            "detail": "; ".join(f"{r['kind']}: {r['detail']}" for r in records),
+            "hazards": records,
+        }

@@ -241,6 +241,9 @@ def _relation(
 _actor_id = operator.attrgetter("id")
 
 
+HAZARD_PREFIX = "hazard_"  # the ids of scenario hazards' own actors (see .hazards)
+
+
 def _actor(aid: str, values: dict, tc: Any) -> ActorState:
     x, y = values[tc.VAR_POSITION]
     yaw = math.radians(90.0 - values[tc.VAR_ANGLE])
@@ -250,7 +253,9 @@ def _actor(aid: str, values: dict, tc: Any) -> ActorState:
         kind = ObjectClass.CYCLIST if vtype == BIKE_TYPE else ObjectClass.VEHICLE
         length, width = _DIMS.get(vtype, (5.0, 1.8))
         cx, cy = x - length / 2.0 * math.cos(yaw), y - length / 2.0 * math.sin(yaw)
-        return ActorState(aid, kind, cx, cy, yaw, speed, length, width, values[tc.VAR_LANE_ID])
+        lane = values[tc.VAR_LANE_ID]
+        scripted = aid.startswith(HAZARD_PREFIX)
+        return ActorState(aid, kind, cx, cy, yaw, speed, length, width, lane, scripted=scripted)
     return ActorState(
         aid, ObjectClass.PEDESTRIAN, x, y, yaw, speed, 0.5, 0.5, values.get(tc.VAR_ROAD_ID, "")
     )

@@ -24,6 +24,7 @@ from asildrive.world import oracles
 from asildrive.world.base import EgoState, Event, Observation, WorldError
 from asildrive.world.ego import EgoVehicle
 from asildrive.world.geometry import Point
+from asildrive.world.route import Route, RoutePlan
 from asildrive.world.scenario import Scenario
 from asildrive.world.sumo import session, spawn
 from asildrive.world.sumo.egoroute import EgoRoute
@@ -32,6 +33,7 @@ from asildrive.world.sumo.mapbuild import map_view
 from asildrive.world.sumo.netbuild import town_additionals, town_net, town_polygons
 from asildrive.world.sumo.network import RoadNetwork, load_network
 from asildrive.world.sumo.observe import Observer
+from asildrive.world.sumo.routeplan import plan_route
 from asildrive.world.sumo.sight import SightLines
 from asildrive.world.sumo.spawn import EGO_ID
 from asildrive.world.sumo.sync import EgoTrack
@@ -87,6 +89,10 @@ class SumoWorld:
         files = {"net_file": self.net_file, "poly_file": self.poly_file, "add_file": self.add_file}
         return {k: str(v) if v else None for k, v in files.items()}
 
+    def plan_route(self, route: Route) -> RoutePlan:
+        """``route`` resolved on this network (the roads, line, length, junctions)."""
+        return plan_route(self.network, route)
+
     def hazard_record(self) -> dict[str, Any]:
         return self.hazard.record() if self.hazard is not None else {"kind": "none"}
 
@@ -136,7 +142,7 @@ class SumoWorld:
         ls.simulationStep()
         self.observer.subscribe(ls)
         spawn.shuffle_signals(ls, self.rng)
-        self._oracle = oracles.Oracle(self.map_view)
+        self._oracle = oracles.Oracle(self.map_view, scenario.collisions_when_standing)
         self._respawns = 0
         self.sight.new_episode()  # parked cars differ
         return self._observe(())
@@ -224,7 +230,8 @@ class SumoWorld:
                 junction, route.current, self.traffic.parked
             ),
             occluded_ids=self.sight.occluded(actors, track.ego),
-            faults=tuple(f.fault for f in self.scenario.faults if f.active(self.time_s)),
+            faults=tuple(f.fault for f in self.scenario.faults if f.active(self.time_s))
+            + self.hazard.faults(self.time_s),
             lights=observer.lights(track),
             path=tuple(path.ahead(i, self.config.path_preview_m)),
             events=tuple(events),
