@@ -23,7 +23,7 @@ import dataclasses
 import statistics
 from collections import Counter
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import orjson
 
@@ -48,6 +48,16 @@ if TYPE_CHECKING:
 TRACE_SCHEMA = 1
 
 _LINE = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE
+
+
+class EpisodeMonitor(Protocol):
+    """What ends an episode and judges it, when not the roaming rules (a route benchmark's
+    Leaderboard criteria): ``update`` per tick (True: the episode is over), then ``summary``,
+    whose keys are merged into the episode's summary."""
+
+    def update(self, obs: Observation) -> bool: ...
+
+    def summary(self) -> dict[str, Any]: ...
 
 
 @dataclasses.dataclass
@@ -187,8 +197,10 @@ class Episode:
         steps: int | None = None,
         respawn: bool = False,
         trace: bool = True,
+        monitor: EpisodeMonitor | None = None,
     ) -> None:
         self.respawn = respawn
+        self.monitor = monitor
         self.world, self.driver, self.scenario, self.seed = world, driver, scenario, seed
         self.out_dir, self.trace = out_dir, trace
         self.limit = steps or scenario.steps
@@ -226,9 +238,12 @@ class Episode:
             if sensor is not None:
                 record["sensor"] = sensor  # sensor mode: what each perception module measured
             self.writer.write(record)
-        ended = bool({e.kind for e in obs.events} & oracles.ENDING) or self.tally.blocked(
-            obs.tick, TICK_S
-        )
+        if self.monitor is not None:
+            ended = self.monitor.update(obs)
+        else:
+            ended = bool({e.kind for e in obs.events} & oracles.ENDING) or self.tally.blocked(
+                obs.tick, TICK_S
+            )
         if ended or self.ticks >= self.limit:
             self.done = True
             return True
@@ -252,6 +267,8 @@ class Episode:
             self.limit,
         )
         summary["perception"] = self.perception_options.mode
+        if self.monitor is not None:
+            summary.update(self.monitor.summary())
         if self.out_dir:
             (self.out_dir / "summary.json").write_bytes(
                 orjson.dumps(summary, option=orjson.OPT_INDENT_2)
@@ -292,11 +309,20 @@ def run_episode(
     out_dir: Path | None = None,
     steps: int | None = None,
     trace: bool = True,
+    monitor: EpisodeMonitor | None = None,
 ) -> EpisodeResult:
     """Drive one episode; writes ``meta.json``, ``trace.jsonl`` (unless ``trace`` is off) and
     ``summary.json`` under ``out_dir``."""
     episode = Episode(
-        world, driver, perception, scenario, seed, out_dir=out_dir, steps=steps, trace=trace
+        world,
+        driver,
+        perception,
+        scenario,
+        seed,
+        out_dir=out_dir,
+        steps=steps,
+        trace=trace,
+        monitor=monitor,
     )
     episode.reset()
     try:

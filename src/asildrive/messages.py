@@ -154,6 +154,8 @@ class Outcome(Label):
     COMPLETED = "completed"
     BLOCKED = "blocked"
     TIMEOUT = "timeout"
+    ROUTE_DEVIATION = "route_deviation"  # a route episode: more than 30 m off the route
+    ROUTE_TIMEOUT = "route_timeout"  # a route episode: the Leaderboard's route timeout
 
 
 @enum.unique

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from asildrive.cli import (
     bench,
+    benchmark,
     decide,
     experiment,
     perception,
@@ -34,6 +35,7 @@ for _module in (
     replay,
     run,
     routes,
+    benchmark,
     rules,
     bench,
     world,

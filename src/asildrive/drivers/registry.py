@@ -63,3 +63,27 @@ register(
     _stack_no_rules,
     "the same stack with the common-sense rule base switched off (the rules ablation)",
 )
+register(
+    "stack-no-rules",
+    lambda strategy="base", policies=None: StackDriver(
+        StackConfig(strategy=strategy, rules=False, policies=policies), name="stack-no-rules"
+    ),
+    "stack_no_rules under the benchmark's spelling",
+)
+
+
+def _behavior(profile: str) -> Callable[..., Driver]:
+    def build(strategy: str = "base", policies: Any = None) -> Driver:
+        from asildrive.drivers.baselines.behavior import BehaviorDriver
+
+        return BehaviorDriver(profile)
+
+    return build
+
+
+for _profile in ("cautious", "normal", "aggressive"):
+    register(
+        f"behavior-{_profile}",
+        _behavior(_profile),
+        f"CARLA's BehaviorAgent, {_profile} profile (a baseline; ignores stop signs, as published)",
+    )

@@ -162,15 +162,22 @@ def run_campaign(
 
 
 def run_batch(
-    out_dir: Path, batch: list[EpisodeJob], net: Path | None, where: Where, progress: bool
+    out_dir: Path,
+    batch: list[Any],
+    net: Path | None,
+    where: Where,
+    progress: bool,
+    worker: Worker | None = None,
 ) -> list[dict[str, Any]]:
-    """The summaries of ``batch`` in its order: done episodes read back, the rest driven; the
-    per-episode rows in ``out_dir/episodes.parquet``."""
+    """The summaries of ``batch`` in its order: done episodes read back, the rest driven (by
+    ``worker``: :func:`drive` in a world on ``net`` by default); the per-episode rows in
+    ``out_dir/episodes.parquet``. A job has ``key``, ``folder`` and the fields of
+    :class:`EpisodeJob` that identify it."""
     _manifest(out_dir, batch, net)
     done = {j.key: _done(j.folder) for j in batch}
     todo = [j for j in batch if done[j.key] is None]
     with BatchProgress(len(batch), len(batch) - len(todo), progress) as bar:
-        worker = Worker(drive, start_worker, (net,))
+        worker = worker or Worker(drive, start_worker, (net,))
         for outcome in where.run(todo, worker, bar.update):
             done[outcome.job.key] = outcome.value if outcome.ok else _error(outcome)
     summaries = [done[j.key] for j in batch]
@@ -179,7 +186,7 @@ def run_batch(
     return summaries
 
 
-def _identity(job: EpisodeJob) -> dict[str, Any]:
+def _identity(job: Any) -> dict[str, Any]:
     return {
         "key": job.key,
         "scenario": job.scenario,
@@ -208,8 +215,8 @@ def _error(outcome: Outcome) -> dict[str, Any]:
     }
 
 
-def _manifest_data(batch: list[EpisodeJob], net: Path | None) -> dict[str, Any]:
-    def described(j: EpisodeJob) -> dict[str, Any]:
+def _manifest_data(batch: list[Any], net: Path | None) -> dict[str, Any]:
+    def described(j: Any) -> dict[str, Any]:
         return {
             **_identity(j),
             "policies": None if j.policies is None else str(j.policies),
@@ -219,7 +226,7 @@ def _manifest_data(batch: list[EpisodeJob], net: Path | None) -> dict[str, Any]:
     return {"net": str(net) if net else None, "episodes": [described(j) for j in batch]}
 
 
-def _manifest(out_dir: Path, batch: list[EpisodeJob], net: Path | None) -> None:
+def _manifest(out_dir: Path, batch: list[Any], net: Path | None) -> None:
     """``jobs.json``: what the campaign in ``out_dir`` is; a different one there is refused."""
     path = out_dir / "jobs.json"
     want = _manifest_data(batch, net)

@@ -1,0 +1,1 @@
+"""The route benchmark: drivers on routes, scored with the CARLA Leaderboard's metrics."""

@@ -1,0 +1,165 @@
+"""``benchmark.json``: per driver the Leaderboard's figures with 95 % bootstrap intervals over
+routes, and for each pair of drivers the paired bootstrap interval of their driving-score
+difference.
+
+A route's value is the mean over its seeds; intervals resample routes (the unit the
+Leaderboard reports), seeded, so the same summaries give the same file. Driving scores are
+0-100 as the Leaderboard writes them.
+"""
+
+from __future__ import annotations
+
+import itertools
+import statistics
+from collections import Counter
+from collections.abc import Sequence
+from typing import Any
+
+from asildrive.evaluation.leaderboard.score import km_driven
+from asildrive.evaluation.leaderboard.stats import bootstrap_ci, paired_bootstrap_ci
+from asildrive.world.route import Route
+from asildrive.world.weather import weather_family
+
+SCHEMA = "asildrive.benchmark/1"
+INFRACTIONS = (
+    "pedestrian",
+    "vehicle",
+    "static",
+    "red_light",
+    "stop_sign",
+    "scenario_timeout",
+    "yield_emergency",
+    "route_deviation",
+    "blocked",
+    "route_timeout",
+)
+
+
+def _interval(values: Sequence[float]) -> dict[str, float | None]:
+    if not values:
+        return {"mean": None, "ci95": None}
+    mean, lo, hi = bootstrap_ci(list(values))
+    return {"mean": round(mean, 4), "ci95": [round(lo, 4), round(hi, 4)]}
+
+
+def _per_route(rows: list[dict[str, Any]], routes: list[Route], value: Any) -> list[float]:
+    """Each route's mean over its seeds of ``value(row)`` (rows without a value left out)."""
+    out = []
+    for r in routes:
+        vals = [
+            v for row in rows if row["scenario"] == r.name for v in [value(row)] if v is not None
+        ]
+        if vals:
+            out.append(statistics.fmean(vals))
+    return out
+
+
+def _ok(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    return [s for s in rows if s["outcome"] != "error"]
+
+
+def _driver(
+    rows: list[dict[str, Any]], routes: list[Route], lengths: dict[str, float]
+) -> dict[str, Any]:
+    ok = _ok(rows)
+    r = [s["route"] for s in ok]
+    counts: Counter = Counter()
+    for rec in r:
+        counts.update({k: v for k, v in rec["infractions"].items() if k in INFRACTIONS})
+    km = km_driven([lengths[s["scenario"]] for s in ok], [x["completion_pct"] for x in r])
+    at_fault = sum(c["at_fault"] for rec in r for c in rec["collisions"])
+    background = [
+        b[1] for rec in r for b in rec["min_speed_background_mps"] if b is not None and b[1] > 0
+    ]
+    ego = [b[0] for rec in r for b in rec["min_speed_background_mps"] if b is not None and b[1] > 0]
+    return {
+        "episodes": len(rows),
+        "errors": len(rows) - len(ok),
+        "driving_score": _interval(
+            _per_route(ok, routes, lambda s: s["route"]["driving_score_20"])
+        ),
+        "driving_score_lb21": _interval(
+            _per_route(ok, routes, lambda s: s["route"]["driving_score_21"])
+        ),
+        "route_completion": _interval(
+            _per_route(ok, routes, lambda s: s["route"]["completion_pct"])
+        ),
+        "success_rate": _interval(_per_route(ok, routes, lambda s: float(s["route"]["success"]))),
+        "min_speed_ratio": _interval(
+            _per_route(ok, routes, lambda s: _mean(s["route"]["min_speed_pct"], 0.01))
+        ),
+        "comfort": _interval(_per_route(ok, routes, lambda s: s["route"]["comfort"])),
+        "mean_speed_kmh": _interval(
+            _per_route(ok, routes, lambda s: s["route"]["mean_speed_mps"] * 3.6)
+        ),
+        "speed_ratio_to_background": round(sum(ego) / sum(background), 4) if background else None,
+        "ttc_below_1_5_s_per_km": round(sum(x["ttc_below_1_5_s"] for x in r) / km, 4),
+        "km": round(km, 4),
+        "infractions": {k: counts.get(k, 0) for k in INFRACTIONS},
+        "infractions_per_km": {k: round(counts.get(k, 0) / km, 4) for k in INFRACTIONS},
+        "collisions_at_fault": at_fault,
+        "by_weather": {
+            family: _interval(
+                [
+                    s["route"]["driving_score_20"]
+                    for s in ok
+                    if weather_family(s["weather"]) == family
+                ]
+            )["mean"]
+            for family in ("clear", "rain", "night")
+        },
+        "outcomes": dict(sorted(Counter(s["outcome"] for s in rows).items())),
+    }
+
+
+def _mean(values: Sequence[float], scale: float) -> float | None:
+    return statistics.fmean(values) * scale if values else None
+
+
+def _pairs(
+    by_driver: dict[str, list[dict[str, Any]]], drivers: list[str], routes: list[Route]
+) -> dict[str, Any]:
+    pairs = {}
+    for a, b in itertools.combinations(drivers, 2):
+        ra, rb = (
+            _per_route_pairs(by_driver[a], routes),
+            _per_route_pairs(by_driver[b], routes),
+        )
+        common = sorted(set(ra) & set(rb))
+        if not common:
+            continue
+        mean, lo, hi = paired_bootstrap_ci([ra[k] for k in common], [rb[k] for k in common])
+        pairs[f"{a} - {b}"] = {
+            "driving_score_difference": round(mean, 4),
+            "ci95": [round(lo, 4), round(hi, 4)],
+            "routes": len(common),
+            "verdict": "better" if lo > 0 else "worse" if hi < 0 else "tied",
+        }
+    return pairs
+
+
+def _per_route_pairs(rows: list[dict[str, Any]], routes: list[Route]) -> dict[str, float]:
+    out = {}
+    for r in routes:
+        vals = [s["route"]["driving_score_20"] for s in _ok(rows) if s["scenario"] == r.name]
+        if vals:
+            out[r.name] = statistics.fmean(vals)
+    return out
+
+
+def aggregate_benchmark(
+    summaries: list[dict[str, Any]],
+    drivers: list[str],
+    routes: list[Route],
+    lengths: dict[str, float],
+    seeds: int,
+) -> dict[str, Any]:
+    """The benchmark document (see the module docstring)."""
+    by_driver = {d: [s for s in summaries if s.get("driver") == d] for d in drivers}
+    return {
+        "schema": SCHEMA,
+        "routes": [r.name for r in routes],
+        "seeds": list(range(seeds)),
+        "drivers": {d: _driver(by_driver[d], routes, lengths) for d in drivers},
+        "pairs": _pairs(by_driver, drivers, routes),
+    }

@@ -1,0 +1,140 @@
+"""``asildrive benchmark``: every driver on the same routes, seeds and worlds, on the batch
+executor; one resumable episode job per (driver, route, seed), then ``benchmark.json``.
+
+The world of (route, seed) is seeded by the route's name and the seed only, so every driver
+meets the same traffic; an episode's folder is ``episodes/<driver>/<route>_seed<k>``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import zlib
+from pathlib import Path
+from typing import Any
+
+import orjson
+
+from asildrive.defaults import TICK_S
+from asildrive.drivers.registry import make_driver
+from asildrive.episode import run_episode
+from asildrive.evaluation.batch import Where
+from asildrive.evaluation.benchmark.aggregate import aggregate_benchmark
+from asildrive.evaluation.benchmark.monitor import RouteMonitor
+from asildrive.evaluation.campaign import run_batch
+from asildrive.evaluation.executor import Worker
+from asildrive.world.route import Route, network_file, route_scenario
+
+MIN_TIMEOUT_S = 300.0  # Leaderboard 2.0's route timeout: 300 s + advance / (10 % of the limit)
+
+
+@dataclasses.dataclass(frozen=True)
+class RouteJob:
+    """One episode of the benchmark: a driver on a route with a seed, in its own folder."""
+
+    route: Route
+    seed: int
+    driver: str
+    folder: Path
+    net: Path | None  # the route's network file (None: our town)
+    policies: Any = None
+    trace: bool = False
+    strategy: str = "base"
+    perception: Any = None
+    steps: Any = None
+
+    @property
+    def key(self) -> str:
+        return f"{self.folder.parent.name}/{self.folder.name}"
+
+    @property
+    def scenario(self) -> str:
+        return self.route.name
+
+    @property
+    def weather(self) -> str:
+        return self.route.weather
+
+    @property
+    def world_seed(self) -> int:
+        """The traffic's seed: the route and the seed, not the driver (paired episodes)."""
+        return zlib.crc32(f"{self.route.name}/{self.seed}".encode()) % 1_000_000
+
+
+_WORLDS: dict[str, Any] = {}  # this worker's worlds, one per network (libsumo reloads per reset)
+
+
+def _world(net: Path | None) -> Any:
+    key = str(net)
+    if key not in _WORLDS:
+        from asildrive.world.factory import make_world
+
+        _WORLDS[key] = make_world(net=net)
+    return _WORLDS[key]
+
+
+def drive_route(job: RouteJob) -> dict[str, Any]:
+    """Run one route episode in this process; its summary (with the ``route`` record)."""
+    world = _world(job.net)
+    plan = world.plan_route(job.route)
+    longest_s = MIN_TIMEOUT_S + plan.length_m / (0.1 * plan.speed_limit_mps)
+    scenario = route_scenario(job.route, plan, int(longest_s / TICK_S) + 1)
+    driver = make_driver(job.driver, policies=job.policies)
+    result = run_episode(
+        world,
+        driver,
+        None,
+        scenario,
+        job.world_seed,
+        out_dir=job.folder,
+        trace=job.trace,
+        monitor=RouteMonitor(plan),
+    )
+    summary = result.summary
+    summary.update(driver=job.driver, route_seed=job.seed, split=job.route.split)
+    return summary
+
+
+def run_benchmark(
+    out: Path,
+    routes: list[Route],
+    drivers: list[str],
+    seeds: int,
+    *,
+    where: Where,
+    town02: Path | None = None,
+    policies: Path | None = None,
+    trace: bool = False,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Check everything (drivers, networks, every route on its network), then drive the
+    batch; ``benchmark.json`` in ``out``."""
+    for name in drivers:
+        make_driver(name, policies=policies)
+    out.mkdir(parents=True, exist_ok=True)
+    nets = {r.network: network_file(r.network, town02, out) for r in routes}
+    lengths = {}
+    for r in routes:
+        lengths[r.name] = _world(nets[r.network]).plan_route(r).length_m
+    batch = [
+        RouteJob(
+            r,
+            k,
+            d,
+            out / "episodes" / d / f"{r.name}_seed{k}",
+            nets[r.network],
+            policies,
+            trace,
+        )
+        for d in drivers
+        for r in routes
+        for k in range(seeds)
+    ]
+    worker = Worker(drive_route)
+    summaries = run_batch(out, batch, None, where, progress, worker)
+    for job, s in zip(batch, summaries, strict=True):
+        s.setdefault("driver", job.driver)
+        s.setdefault("route_seed", job.seed)
+        s.setdefault("split", job.route.split)
+    doc = aggregate_benchmark(summaries, drivers, routes, lengths, seeds)
+    (out / "benchmark.json").write_bytes(orjson.dumps(doc, option=orjson.OPT_INDENT_2))
+    return doc
