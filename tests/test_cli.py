@@ -254,7 +254,7 @@ def test_drivers_lists_the_registry() -> None:
 def test_run_with_an_unknown_driver_names_the_choices(tmp_path: Path) -> None:
     result = _run("run", "--driver", "nope", "--out", str(tmp_path / "o"))
     assert result.exit_code == 2
-    assert "unknown driver 'nope' (choose from: stack, stack_no_rules)" in result.output
+    assert "unknown driver 'nope' (choose from: stack, stack_no_rules, stack-" in result.output
     assert not (tmp_path / "o").exists()  # nothing started, nothing written
 
 

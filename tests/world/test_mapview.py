@@ -56,6 +56,7 @@ def test_the_sumo_world_implements_the_simulator_protocol(world) -> None:
         "step",
         "map_files",
         "hazard_record",
+        "plan_route",
         "close",
     }
     assert all(hasattr(world, n) for n in members)

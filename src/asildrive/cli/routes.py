@@ -44,16 +44,15 @@ def routes_generate(
     the named hazards and weather families in turn), split into dev and test halves."""
     import yaml
 
-    from asildrive.world.factory import make_world
-    from asildrive.world.route import network_file
-    from asildrive.world.sumo.routegen import generate_routes, routes_document
+    from asildrive.world.factory import generate_routes, make_world
+    from asildrive.world.route import network_file, routes_document
 
     with tempfile.TemporaryDirectory() as tmp:
         path = network_file(net, town02, Path(tmp))
         world = make_world(net=path)
         name = net if path is None or net == "town02" else _relative(Path(net), out_file)
         label = prefix if prefix is not None else (Path(net).name.split(".")[0] + "_")
-        routes = generate_routes(world.network, count, seed, name, label)
+        routes = generate_routes(world, count, seed, name, label)
     command = "asildrive " + shlex.join(sys.argv[1:])
     doc = routes_document(routes, name, command)
     out_file.parent.mkdir(parents=True, exist_ok=True)

@@ -57,3 +57,12 @@ def load_map_view(meta: Mapping[str, Any]) -> MapView:
 
         return map_view_for_files(meta.get("net_file"), meta.get("poly_file"), meta.get("add_file"))
     raise WorldError(f"unknown world backend {backend!r} (choose from: {', '.join(BACKENDS)})")
+
+
+def generate_routes(
+    world: Simulator, count: int, seed: int, network_name: str, prefix: str = "r"
+) -> list[Any]:
+    """``count`` seeded routes on ``world``'s network (``asildrive routes generate``)."""
+    from asildrive.world.sumo.routegen import generate_routes as sumo_routes
+
+    return sumo_routes(world.network, count, seed, network_name, prefix)  # type: ignore[attr-defined]

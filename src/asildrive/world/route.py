@@ -290,3 +290,35 @@ def route_scenario(route: Route, plan: RoutePlan, steps: int) -> Scenario:
         route_hazards=tuple((h.kind, h.road, dict(h.params)) for h in route.hazards),
         collisions_when_standing=True,
     )
+
+
+_NAMES = {v: k for k, v in TURNS.items()}
+
+
+def routes_document(routes: list[Route], network_name: str, command: str) -> dict[str, Any]:
+    """The YAML document of a route set (``schema``, ``network``, ``routes``)."""
+    return {
+        "schema": SCHEMA,
+        "network": network_name,
+        "generated_by": command,
+        "routes": [
+            {
+                "name": r.name,
+                "split": r.split,
+                "start": r.start,
+                "turns": [_NAMES[t] for t in r.turns],
+                "weather": r.weather,
+                **(
+                    {"hazards": [{"kind": h.kind, "road": h.road, **_own(h)} for h in r.hazards]}
+                    if r.hazards
+                    else {}
+                ),
+            }
+            for r in routes
+        ],
+    }
+
+
+def _own(h: RouteHazard) -> dict[str, float]:
+    """The hazard's parameters that differ from the kind's defaults."""
+    return {k: v for k, v in h.params.items() if HAZARDS[h.kind].get(k) != v}

@@ -91,6 +91,7 @@ def drive_route(job: RouteJob) -> dict[str, Any]:
     )
     summary = result.summary
     summary.update(driver=job.driver, route_seed=job.seed, split=job.route.split)
+    (job.folder / "summary.json").write_bytes(orjson.dumps(summary, option=orjson.OPT_INDENT_2))
     return summary
 
 

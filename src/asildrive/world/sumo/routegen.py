@@ -17,7 +17,7 @@ from collections.abc import Callable
 from typing import Any
 
 from asildrive.messages import JunctionControl, Turn
-from asildrive.world.route import SCHEMA, TURNS, Route, RouteError, RouteHazard
+from asildrive.world.route import Route, RouteError, RouteHazard
 from asildrive.world.scenario import HAZARDS
 from asildrive.world.sumo.network import RoadNetwork
 from asildrive.world.sumo.routeplan import plan_route
@@ -30,7 +30,6 @@ TARGET_MAX_M = (
 )
 CANDIDATES_PER_ROUTE = 60
 ROUTE_HAZARDS = tuple(k for k in HAZARDS if k != "none")
-_NAMES = {v: k for k, v in TURNS.items()}
 
 
 def generate_routes(
@@ -174,32 +173,3 @@ _SUITS: dict[str, Callable[[RoadNetwork, str, Any], bool]] = {
     "sensor_fault": _long(30.0),
     "blocked_lane": _long(70.0),
 }
-
-
-def routes_document(routes: list[Route], network_name: str, command: str) -> dict[str, Any]:
-    """The YAML document of a route set (``schema``, ``network``, ``routes``)."""
-    return {
-        "schema": SCHEMA,
-        "network": network_name,
-        "generated_by": command,
-        "routes": [
-            {
-                "name": r.name,
-                "split": r.split,
-                "start": r.start,
-                "turns": [_NAMES[t] for t in r.turns],
-                "weather": r.weather,
-                **(
-                    {"hazards": [{"kind": h.kind, "road": h.road, **_own(h)} for h in r.hazards]}
-                    if r.hazards
-                    else {}
-                ),
-            }
-            for r in routes
-        ],
-    }
-
-
-def _own(h: RouteHazard) -> dict[str, float]:
-    """The hazard's parameters that differ from the kind's defaults."""
-    return {k: v for k, v in h.params.items() if HAZARDS[h.kind].get(k) != v}

@@ -1,0 +1,84 @@
+"""The route benchmark (issue 14): a route episode ends at its goal with the Leaderboard's
+record, the same drivers, routes and seeds give the same benchmark.json, a rerun drives
+nothing, and the CLI refuses mistakes in one line."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from asildrive.cli import app
+from asildrive.evaluation.batch import Where
+from asildrive.evaluation.benchmark.run import run_benchmark
+from asildrive.evaluation.table import read_episodes
+from asildrive.world.route import select_routes
+
+ROUTES = """schema: asildrive.routes/1
+network: town
+routes:
+  - name: short
+    split: test
+    start: e_c1_c2
+    turns: [straight, left, straight]
+    weather: ClearNoon
+    hazards: [{kind: red_light, road: e_c2_e1}]
+"""
+
+
+@pytest.fixture(scope="module")
+def routes(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("routes") / "short.yaml"
+    path.write_text(ROUTES)
+    return path
+
+
+def _run(routes: Path, out: Path) -> dict:
+    run_benchmark(
+        out,
+        select_routes([str(routes)]),
+        ["behavior-normal"],
+        1,
+        where=Where(workers=1),
+        progress=False,
+    )
+    return json.loads((out / "benchmark.json").read_text())
+
+
+def test_a_route_episode_and_the_same_benchmark_twice(routes: Path, tmp_path: Path) -> None:
+    first = _run(routes, tmp_path / "a")
+    summary = json.loads(
+        (
+            tmp_path / "a" / "episodes" / "behavior-normal" / "short_seed0" / "summary.json"
+        ).read_text()
+    )
+    record = summary["route"]
+    assert record["status"] == "completed" and record["completion_pct"] == 100.0
+    assert 300.0 < record["length_m"] < 330.0 and len(record["min_speed_pct"]) == 4
+    assert summary["driving_score"] == round(record["driving_score_20"] / 100.0, 4)
+    assert summary["hazard"]["kind"] == "red_light" and summary["driver"] == "behavior-normal"
+    assert first == _run(routes, tmp_path / "b")
+    d = first["drivers"]["behavior-normal"]
+    assert d["episodes"] == 1 and d["errors"] == 0 and d["route_completion"]["mean"] == 100.0
+    rows = read_episodes(tmp_path / "a" / "episodes.parquet")
+    assert [r["key"] for r in rows] == ["behavior-normal/short_seed0"]
+    mtime = tmp_path / "a" / "episodes" / "behavior-normal" / "short_seed0" / "summary.json"
+    before = mtime.stat().st_mtime_ns
+    assert _run(routes, tmp_path / "a") == first  # resumed: nothing driven again
+    assert mtime.stat().st_mtime_ns == before
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--routes", "nowhere"], "unknown route set 'nowhere'"),
+        (["--routes", "town", "--drivers", "nobody"], "unknown driver 'nobody'"),
+        (["--routes", "town:eval"], "unknown split 'eval'"),
+    ],
+)
+def test_cli_mistakes_are_one_line(tmp_path: Path, args: list[str], message: str) -> None:
+    result = CliRunner().invoke(app, ["benchmark", *args, "--out", str(tmp_path / "b")])
+    assert result.exit_code == 2 and message in result.output
+    assert "Traceback" not in result.output
