@@ -87,3 +87,16 @@ for _profile in ("cautious", "normal", "aggressive"):
         _behavior(_profile),
         f"CARLA's BehaviorAgent, {_profile} profile (a baseline; ignores stop signs, as published)",
     )
+
+
+def _rl_only(strategy: str = "base", policies: Any = None) -> Driver:
+    from asildrive.drivers.rl_only import RlOnlyDriver
+
+    return RlOnlyDriver(policies)
+
+
+register(
+    "rl-only",
+    _rl_only,
+    "the PPO curve and speed policies alone (--policies), no agents, no rules; clamp on",
+)

@@ -137,5 +137,27 @@ def run_benchmark(
         s.setdefault("route_seed", job.seed)
         s.setdefault("split", job.route.split)
     doc = aggregate_benchmark(summaries, drivers, routes, lengths, seeds)
+    doc["worst"] = _worst_again(out, batch, summaries, where, progress)
     (out / "benchmark.json").write_bytes(orjson.dumps(doc, option=orjson.OPT_INDENT_2))
     return doc
+
+
+def _worst_again(
+    out: Path, batch: list[RouteJob], summaries: list[dict[str, Any]], where: Where, progress: bool
+) -> dict[str, str]:
+    """Each driver's worst episode (lowest driving score, then key) driven again with its
+    trace into ``worst/<driver>/`` (the same seed replays it exactly), for the report."""
+    worst: dict[str, tuple[float, str, RouteJob]] = {}
+    for job, s in zip(batch, summaries, strict=True):
+        if s["outcome"] == "error":
+            continue
+        entry = (s["driving_score"], job.key, job)
+        if job.driver not in worst or entry[:2] < worst[job.driver][:2]:
+            worst[job.driver] = entry
+    again = [
+        dataclasses.replace(job, folder=out / "worst" / job.driver / job.folder.name, trace=True)
+        for _, _, job in worst.values()
+    ]
+    if again:
+        run_batch(out / "worst", again, None, where, progress, Worker(drive_route))
+    return {job.driver: str(job.folder.relative_to(out)) for job in again}
