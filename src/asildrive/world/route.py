@@ -22,6 +22,7 @@ plain data. Every problem is a :class:`RouteError` naming the file, line and val
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import os
 from collections.abc import Mapping, Sequence
 from importlib import resources
@@ -264,8 +265,10 @@ def network_file(network: str, town02: Path | None, cache: Path) -> Path | None:
             raise RouteError(f"no such Town02 file: {source}")
         from asildrive.world.factory import import_map
 
-        out = cache / "town02.net.xml"
+        digest = hashlib.sha256(source.read_bytes()).hexdigest()[:12]
+        out = cache / f"town02-{digest}.net.xml"  # another Town02 file: another import
         if not out.is_file():
+            cache.mkdir(parents=True, exist_ok=True)
             import_map(source, out)
         return out
     path = Path(network)

@@ -112,7 +112,7 @@ def run_benchmark(
     for name in drivers:
         make_driver(name, policies=policies)
     out.mkdir(parents=True, exist_ok=True)
-    nets = {r.network: network_file(r.network, town02, out) for r in routes}
+    nets = {r.network: network_file(r.network, town02, out / "networks") for r in routes}
     lengths = {}
     for r in routes:
         lengths[r.name] = _world(nets[r.network]).plan_route(r).length_m
