@@ -10,12 +10,27 @@ import pytest
 
 from asildrive.drivers import StackDriver
 from asildrive.episode import run_episode
+from asildrive.evaluation.batch import Where
+from asildrive.evaluation.benchmark.run import run_benchmark
 from asildrive.evaluation.campaign import aggregate_summaries
+from asildrive.world.route import select_routes
 from asildrive.world.scenario import load_scenario
 
 # (name, scenario, seed, steps): a safe-state change, and many vetoes
 RUNS = (("red", "red_light_heavy_rain", 1, 120), ("veto", "random", 1, 150))
 CAMPAIGN = (("random", 1, 80), ("random", 2, 80), ("heavy_rain", 2, 80))
+# the 313 m route of tests/evaluation/benchmark: two fast drivers finish it in seconds
+BENCHMARK_ROUTES = """schema: asildrive.routes/1
+network: town
+routes:
+  - name: short
+    split: test
+    start: e_c1_c2
+    turns: [straight, left, straight]
+    weather: ClearNoon
+    hazards: [{kind: red_light, road: e_c2_e1}]
+"""
+BENCHMARK_DRIVERS = ["behavior-normal", "behavior-aggressive"]
 
 
 @pytest.fixture(scope="session")
@@ -50,6 +65,17 @@ def recorded_campaign(world, tmp_path_factory: pytest.TempPathFactory) -> Path:
     return root
 
 
+@pytest.fixture(scope="session")
+def recorded_benchmark(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A benchmark folder of ``asildrive benchmark``: two drivers, one route, one seed."""
+    routes = tmp_path_factory.mktemp("routes") / "short.yaml"
+    routes.write_text(BENCHMARK_ROUTES)
+    root = tmp_path_factory.mktemp("benchmark")
+    chosen = select_routes([str(routes)])
+    run_benchmark(root, chosen, BENCHMARK_DRIVERS, 1, where=Where(workers=1), progress=False)
+    return root
+
+
 def copy_of(folder: Path, tmp_path: Path) -> Path:
     target = tmp_path / folder.name
     shutil.copytree(folder, target)
@@ -65,3 +91,8 @@ def run_copy(recorded: dict[str, Path], tmp_path: Path):
 @pytest.fixture
 def campaign_copy(recorded_campaign: Path, tmp_path: Path) -> Path:
     return copy_of(recorded_campaign, tmp_path)
+
+
+@pytest.fixture
+def benchmark_copy(recorded_benchmark: Path, tmp_path: Path) -> Path:
+    return copy_of(recorded_benchmark, tmp_path)

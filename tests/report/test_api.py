@@ -1,4 +1,5 @@
-"""write_report: a run folder or a campaign folder, and one-line errors for the rest."""
+"""write_report: a run, campaign or benchmark folder (see test_benchmark.py), and one-line
+errors for the rest."""
 
 from __future__ import annotations
 
@@ -32,14 +33,16 @@ def test_a_campaign_folder_gets_a_campaign_report(campaign_copy: Path, tmp_path:
 def test_missing_folder(tmp_path: Path) -> None:
     with pytest.raises(ReplayError) as exc:
         write_report(tmp_path / "nope")
-    assert "no such run or campaign folder" in _one_line(exc)
+    assert "no such run, campaign or benchmark folder" in _one_line(exc)
 
 
 def test_not_a_run_folder(tmp_path: Path) -> None:
     (tmp_path / "notes.txt").write_text("hi")
     with pytest.raises(ReplayError) as exc:
         write_report(tmp_path)
-    assert "not a run folder (no trace.jsonl)" in _one_line(exc)
+    text = _one_line(exc)
+    assert "not a run folder (no trace.jsonl)" in text
+    assert "a campaign folder (no campaign.json) nor a benchmark folder (no benchmark.json)" in text
 
 
 def test_empty_trace(tmp_path: Path) -> None:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from asildrive.report import write_campaign_report, write_episode_report
+from asildrive.report import write_benchmark_report, write_campaign_report, write_episode_report
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = pytest.mark.skipif(
@@ -53,4 +53,12 @@ def test_campaign_report_loads_cleanly(campaign_copy: Path, tmp_path: Path) -> N
     page = write_campaign_report(campaign_copy, frames=False, animate=False)
     dom, console = _load(page, tmp_path / "profile")
     assert "<title>campaign " in dom and "<h2>Episodes</h2>" in dom
+    assert console == []
+
+
+def test_benchmark_report_loads_cleanly(benchmark_copy: Path, tmp_path: Path) -> None:
+    page = write_benchmark_report(benchmark_copy, frames=False, animate=False)
+    dom, console = _load(page, tmp_path / "profile")
+    assert "<title>benchmark " in dom and "<h2>Drivers</h2>" in dom
+    assert "<h2>Worst episodes</h2>" in dom
     assert console == []

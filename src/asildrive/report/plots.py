@@ -219,3 +219,32 @@ def weather_heatmap(table: Mapping[str, Mapping[int, float]], ids: Sequence[int]
             )
     fig.colorbar(image, ax=ax, label="ticks / episode", fraction=0.03)
     return png(fig)
+
+
+def grouped_bars(
+    groups: Sequence[str],
+    bars: Mapping[str, Sequence[float | None]],
+    ylabel: str,
+    top: float | None = None,
+) -> bytes:
+    """One cluster per group, one bar per series in it (a missing value: "n/a" on the axis)."""
+    fig = new_figure(3.2 if len(groups) < 6 else 3.8)
+    ax = fig.add_subplot()
+    width = 0.8 / max(len(bars), 1)
+    x = np.arange(len(groups))
+    for n, (name, values) in enumerate(bars.items()):
+        pos = x - 0.4 + width * (n + 0.5)
+        heights = [np.nan if v is None else v for v in values]
+        ax.bar(pos, heights, width, label=name, color=f"C{n}")
+        for p, v in zip(pos, values, strict=True):
+            text = "n/a" if v is None else f"{v:.3g}"
+            ax.text(p, 0 if v is None else v, text, ha="center", va="bottom", fontsize=7)
+    rotate = 25 if len(groups) > 5 else 0
+    ax.set_xticks(x, list(groups), rotation=rotate, ha="right" if rotate else "center")
+    ax.set_ylabel(ylabel)
+    highest = max((v for vs in bars.values() for v in vs if v is not None), default=0.0)
+    ax.set_ylim(0, top if top is not None else max(highest * 1.12, 1.0))
+    ax.set_axisbelow(True)
+    ax.grid(axis="y", alpha=0.3)
+    _legend(ax)
+    return png(fig)

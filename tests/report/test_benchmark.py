@@ -1,0 +1,159 @@
+"""The benchmark page: every driver and pair with the figures of benchmark.json, the plots as
+embedded images, each driver's worst episode with a key frame and working links, notes for
+what is missing, and one line for a broken benchmark.json."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from asildrive.cli import app
+from asildrive.replay.run import ReplayError
+from asildrive.report import write_benchmark_report, write_report
+from asildrive.report.benchmark import (
+    INTERVALS,
+    KIND_LABELS,
+    PLOT_ALTS,
+    episode_rows,
+    score_groups,
+)
+
+
+def _doc(folder: Path) -> dict:
+    return json.loads((folder / "benchmark.json").read_text())
+
+
+def _links(page: str) -> list[str]:
+    return re.findall(r'<a href="([^"]+)">', page)
+
+
+def _page(folder: Path, out: Path | None = None, frames: bool = False) -> str:
+    return write_benchmark_report(folder, out, frames=frames, animate=False).read_text()
+
+
+def test_every_driver_and_pair_with_the_figures_of_benchmark_json(benchmark_copy: Path) -> None:
+    page = _page(benchmark_copy)
+    doc = _doc(benchmark_copy)
+    drivers = doc["drivers"]
+    assert len(drivers) == 2 and len(doc["pairs"]) == 1
+    assert f"<title>benchmark {', '.join(drivers)} · 1 routes x 1 seeds</title>" in page
+    for name, d in drivers.items():
+        assert f"<th>{name}</th>" in page
+        ds = d["driving_score"]
+        lo, hi = ds["ci95"]
+        assert f"<td>{ds['mean']:.2f} [{lo:.2f}, {hi:.2f}]</td>" in page
+        for _label, key, digits in INTERVALS:
+            entry = d[key]
+            lo, hi = entry["ci95"]
+            assert f"<td>{entry['mean']:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]</td>" in page
+        for kind in KIND_LABELS:
+            rate, count = d["infractions_per_km"][kind], d["infractions"][kind]
+            assert f"<td>{rate:.3f} ({count})</td>" in page
+        assert f"<td>{d['collisions_at_fault']}</td>" in page
+        assert f"<td>{d['speed_ratio_to_background']:.3f}</td>" in page
+        outcomes = ", ".join(f"{k} {v}" for k, v in d["outcomes"].items())
+        assert f"<td>{outcomes}</td>" in page
+    for name, p in doc["pairs"].items():
+        lo, hi = p["ci95"]
+        row = (
+            f"<td>{name}</td><td>{p['driving_score_difference']:.2f}</td>"
+            f"<td>[{lo:.2f}, {hi:.2f}]</td><td>{p['routes']}</td>"
+        )
+        assert row in page and p["verdict"] in page
+    assert "http://" not in page and "https://" not in page
+
+
+def test_the_plots_are_embedded_images(benchmark_copy: Path) -> None:
+    page = _page(benchmark_copy)
+    for alt in PLOT_ALTS.values():
+        assert len(re.findall(f'alt="{alt}" src="data:image/png;base64,', page)) == 1
+    doc = _doc(benchmark_copy)
+    rows, why = episode_rows(benchmark_copy)
+    assert why == "" and len(rows) == 2
+    groups = score_groups(rows, list(doc["drivers"]), "family")
+    for name, d in doc["drivers"].items():  # the episodes' scores, as benchmark.json has them
+        for family, mean in d["by_weather"].items():
+            assert (mean is None) == (family not in groups[name])
+            if mean is not None:
+                assert groups[name][family][0] == pytest.approx(mean, abs=0.01)
+                assert f"<td>{groups[name][family][0]:.2f} (1)</td>" in page
+
+
+def test_weather_families_and_light() -> None:
+    rows = [
+        {"driver": "a", "weather": "ClearNoon", "driving_score": 0.5},
+        {"driver": "a", "weather": "HardRainNoon", "driving_score": 0.2},
+        {"driver": "a", "weather": "ClearNight", "driving_score": 0.9},
+        {"driver": "a", "weather": "ClearSunset", "driving_score": 0.7},
+        {"driver": "b", "weather": "NoSuchPreset", "driving_score": 0.1},
+    ]
+    families = score_groups(rows, ["a", "b"], "family")
+    assert families["a"] == {"clear": (60.0, 2), "rain": (20.0, 1), "night": (90.0, 1)}
+    assert families["b"] == {}
+    light = score_groups(rows, ["a", "b"], "light")
+    assert light["a"] == {"day": pytest.approx((140.0 / 3, 3)), "night": (90.0, 1)}
+
+
+def test_worst_episodes_with_a_key_frame_and_links_that_resolve(
+    benchmark_copy: Path, tmp_path: Path
+) -> None:
+    doc = _doc(benchmark_copy)
+    page = _page(benchmark_copy, frames=True)
+    links = _links(page)
+    assert len(links) == 2 * len(doc["drivers"])
+    for name, rel in doc["worst"].items():
+        folder = benchmark_copy / rel
+        assert f"{rel}/" in links and f"{rel}/report.html" in links
+        summary = json.loads((folder / "summary.json").read_text())
+        assert f"<h3>{name}</h3>" in page
+        assert f"<td>{summary['route']['driving_score_20']:.2f}</td>" in page
+        assert f"<td>{summary['route']['status']}</td>" in page
+    for href in links:
+        assert (benchmark_copy / href).exists()
+    frames = re.findall(r'alt="frame at tick \d+" src="data:image/png;base64,', page)
+    assert len(frames) == len(doc["worst"])
+    collided = any(
+        json.loads((benchmark_copy / rel / "summary.json").read_text())["route"]["collisions"]
+        for rel in doc["worst"].values()
+    )
+    assert ("first infraction, collision_" in page) == collided
+    elsewhere = _page(benchmark_copy, tmp_path / "pages" / "b.html")
+    for href in _links(elsewhere):
+        assert not href.startswith("/") and (tmp_path / "pages" / href).resolve().exists()
+
+
+def test_missing_worst_folder_and_plot_input_are_notes(benchmark_copy: Path) -> None:
+    doc = _doc(benchmark_copy)
+    gone, kept = list(doc["worst"])
+    shutil.rmtree(benchmark_copy / doc["worst"][gone])
+    (benchmark_copy / "episodes.parquet").unlink()
+    page = _page(benchmark_copy)
+    assert f"worst episode of {gone}: folder {doc['worst'][gone]} is missing" in page
+    assert "episodes.parquet is missing: no driving score by weather or light" in page
+    assert len(_links(page)) == 2 and f"{doc['worst'][kept]}/" in _links(page)
+    assert f'alt="{PLOT_ALTS["infractions"]}"' in page
+    del doc["worst"]
+    (benchmark_copy / "benchmark.json").write_text(json.dumps(doc))
+    page = write_report(benchmark_copy)  # benchmark.json wins over the other kinds
+    assert f"no worst episode of {kept} in benchmark.json" in page.read_text()
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [("{not json", "benchmark.json: not valid JSON"), ("[]", "not a benchmark file")],
+)
+def test_a_broken_benchmark_json_is_one_line(tmp_path: Path, text: str, message: str) -> None:
+    (tmp_path / "benchmark.json").write_text(text)
+    (tmp_path / "campaign.json").write_text("{}")  # not looked at
+    with pytest.raises(ReplayError) as exc:
+        write_report(tmp_path)
+    assert message in str(exc.value) and "\n" not in str(exc.value)
+    assert str(tmp_path / "benchmark.json") in str(exc.value)
+    result = CliRunner().invoke(app, ["report", str(tmp_path)])
+    assert result.exit_code == 2 and message in result.output
+    assert "Traceback" not in result.output
