@@ -45,7 +45,7 @@ def replay(
 
 
 def report(
-    run_dir: Annotated[Path, typer.Argument(help="A run or campaign folder.")],
+    run_dir: Annotated[Path, typer.Argument(help="A run, campaign or benchmark folder.")],
     out_file: Annotated[Path | None, typer.Option("--out", help="The HTML file.")] = None,
 ) -> None:
     """One self-contained HTML report of an episode, or of a campaign."""

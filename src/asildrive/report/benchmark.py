@@ -212,11 +212,11 @@ def _plots(folder: Path, drivers: dict[str, dict[str, Any]]) -> str:
 
 
 def write_benchmark_report(
-    benchmark_dir: Path, out: Path | None = None, *, frames: bool = True, animate: bool = True
+    benchmark_dir: Path, out: Path | None = None, *, frames: bool = True, animate: bool = False
 ) -> Path:
     """Write the benchmark page (default ``benchmark_dir/report.html``) and the report of each
     driver's worst episode; ``frames``: the worst episodes' key frames (here and in their
-    reports), ``animate``: their reports' animations."""
+    reports), ``animate``: their reports' animations (off: a GIF of a long route is tens of MB)."""
     folder = Path(benchmark_dir)
     if not folder.is_dir():
         raise ReplayError(f"no such benchmark folder: {folder}")
