@@ -1,0 +1,1 @@
+"""Baseline drivers: published driving policies reimplemented on the Driver protocol."""
