@@ -3,6 +3,7 @@ metrics (see ``evaluation/benchmark``)."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Annotated
 
@@ -52,6 +53,8 @@ def benchmark(
     doc = run_benchmark(
         out_dir, chosen, names, seeds, where=batch, town02=town02, policies=policies, trace=trace
     )
+    doc = {"provenance": _provenance(), **doc}
+    (out_dir / "benchmark.json").write_text(json.dumps(doc, indent=2) + "\n")
     _print(doc)
     errors = sum(d["errors"] for d in doc["drivers"].values())
     out.print(f"benchmark.json and episodes.parquet in {out_dir}")
@@ -96,3 +99,18 @@ def _print(doc: dict) -> None:
 
 def _f(value: float | None, digits: int = 1) -> str:
     return "-" if value is None else f"{value:.{digits}f}"
+
+
+def _provenance() -> dict:
+    """The command and the commit a committed result was made with."""
+    import shlex
+    import subprocess
+    import sys
+
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10, check=True
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        commit = None
+    return {"command": "asildrive " + shlex.join(sys.argv[1:]), "commit": commit}

@@ -44,8 +44,8 @@ def routes_generate(
     the named hazards and weather families in turn), split into dev and test halves."""
     import yaml
 
-    from asildrive.world.factory import generate_routes, make_world
-    from asildrive.world.route import network_file, routes_document
+    from asildrive.world.factory import generate_routes, make_world, network_file
+    from asildrive.world.route import routes_document
 
     with tempfile.TemporaryDirectory() as tmp:
         path = network_file(net, town02, Path(tmp))
@@ -68,8 +68,8 @@ def routes_list(
     """The routes of a set: split, length, junctions, hazards, weather."""
     from rich.table import Table
 
-    from asildrive.world.factory import make_world
-    from asildrive.world.route import network_file, select_routes
+    from asildrive.world.factory import make_world, network_file
+    from asildrive.world.route import select_routes
 
     chosen = select_routes([routes])
     table = Table("route", "split", "m", "junctions", "hazards", "weather", title=routes)

@@ -100,3 +100,23 @@ register(
     _rl_only,
     "the PPO curve and speed policies alone (--policies), no agents, no rules; clamp on",
 )
+
+
+def _pdm_lite(strategy: str = "base", policies: Any = None) -> Driver:
+    from asildrive.drivers.baselines.pdm_lite import PdmLiteDriver
+
+    return PdmLiteDriver()
+
+
+def _idm(strategy: str = "base", policies: Any = None) -> Driver:
+    from asildrive.drivers.baselines.idm import IdmDriver
+
+    return IdmDriver()
+
+
+register(
+    "pdm-lite",
+    _pdm_lite,
+    "PDM-Lite, the CARLA Leaderboard 2.0 rule expert: forecast boxes + IDM (a baseline)",
+)
+register("idm", _idm, "nuPlan's IDM planner on the route, its baseline of record (a baseline)")

@@ -7,12 +7,15 @@ one more entry in :data:`BACKENDS` and one more branch of :func:`load_map_view`.
 
 from __future__ import annotations
 
+import hashlib
+import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from asildrive.world.base import Simulator, WorldError
 from asildrive.world.mapview import MapView
+from asildrive.world.route import NETWORKS, TOWN02_ENV, RouteError
 
 BACKENDS = ("sumo",)
 
@@ -66,3 +69,29 @@ def generate_routes(
     from asildrive.world.sumo.routegen import generate_routes as sumo_routes
 
     return sumo_routes(world.network, count, seed, network_name, prefix)  # type: ignore[attr-defined]
+
+
+def network_file(network: str, town02: Path | None, cache: Path) -> Path | None:
+    """The SUMO network a route set names: None for our town; Town02 imported (once, into
+    ``cache``) from ``town02`` or ``$ASILDRIVE_TOWN02``; else the path itself."""
+    if network == "town":
+        return None
+    if network == "town02":
+        source = town02 or (Path(os.environ[TOWN02_ENV]) if os.environ.get(TOWN02_ENV) else None)
+        if source is None:
+            raise RouteError(
+                "the town02 routes need CARLA's Town02: give --town02 FILE.xodr "
+                f"or set {TOWN02_ENV} (it is never shipped)"
+            )
+        if not source.is_file():
+            raise RouteError(f"no such Town02 file: {source}")
+        digest = hashlib.sha256(source.read_bytes()).hexdigest()[:12]
+        out = cache / f"town02-{digest}.net.xml"  # another Town02 file: another import
+        if not out.is_file():
+            cache.mkdir(parents=True, exist_ok=True)
+            import_map(source, out)
+        return out
+    path = Path(network)
+    if not path.is_file():
+        raise RouteError(f"no such network file: {path} (or name one of: {', '.join(NETWORKS)})")
+    return path

@@ -22,8 +22,6 @@ plain data. Every problem is a :class:`RouteError` naming the file, line and val
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import os
 from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
@@ -247,34 +245,6 @@ def _traffic(raw: Any) -> Traffic:
         if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= 400:
             raise RouteError(f"traffic {k} must be an integer in [0, 400], got {v!r}")
     return dataclasses.replace(Traffic(), **raw)
-
-
-def network_file(network: str, town02: Path | None, cache: Path) -> Path | None:
-    """The SUMO network a route set names: None for our town; Town02 imported (once, into
-    ``cache``) from ``town02`` or ``$ASILDRIVE_TOWN02``; else the path itself."""
-    if network == "town":
-        return None
-    if network == "town02":
-        source = town02 or (Path(os.environ[TOWN02_ENV]) if os.environ.get(TOWN02_ENV) else None)
-        if source is None:
-            raise RouteError(
-                "the town02 routes need CARLA's Town02: give --town02 FILE.xodr "
-                f"or set {TOWN02_ENV} (it is never shipped)"
-            )
-        if not source.is_file():
-            raise RouteError(f"no such Town02 file: {source}")
-        from asildrive.world.factory import import_map
-
-        digest = hashlib.sha256(source.read_bytes()).hexdigest()[:12]
-        out = cache / f"town02-{digest}.net.xml"  # another Town02 file: another import
-        if not out.is_file():
-            cache.mkdir(parents=True, exist_ok=True)
-            import_map(source, out)
-        return out
-    path = Path(network)
-    if not path.is_file():
-        raise RouteError(f"no such network file: {path} (or name one of: {', '.join(NETWORKS)})")
-    return path
 
 
 def route_scenario(route: Route, plan: RoutePlan, steps: int) -> Scenario:

@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from asildrive.messages import Turn
-from asildrive.world.route import Route, RouteError, load_route_set, network_file
+from asildrive.world.factory import network_file
+from asildrive.world.route import Route, RouteError, load_route_set
 from asildrive.world.sumo.routegen import MIN_JUNCTIONS, ROUTE_HAZARDS, generate_routes
 from asildrive.world.sumo.routeplan import plan_route
 from asildrive.world.weather import WEATHER_FAMILIES, weather_family

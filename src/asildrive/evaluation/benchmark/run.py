@@ -22,7 +22,8 @@ from asildrive.evaluation.benchmark.aggregate import aggregate_benchmark
 from asildrive.evaluation.benchmark.monitor import RouteMonitor
 from asildrive.evaluation.campaign import run_batch
 from asildrive.evaluation.executor import Worker
-from asildrive.world.route import Route, network_file, route_scenario
+from asildrive.world.factory import network_file
+from asildrive.world.route import Route, route_scenario
 
 MIN_TIMEOUT_S = 300.0  # Leaderboard 2.0's route timeout: 300 s + advance / (10 % of the limit)
 
