@@ -64,3 +64,12 @@ def test_ray_and_the_pool_give_the_same_campaign(tmp_path: Path) -> None:
     on_ray = _campaign(tmp_path / "ray", "--executor", "ray")
     assert on_ray == _campaign(tmp_path / "pool")
     assert on_ray["aggregate"]["errors"] == 0 and len(on_ray["episodes"]) == 3
+
+
+def test_tasks_are_named_by_their_job_for_the_dashboard(tmp_path: Path) -> None:
+    from asildrive.evaluation.campaign import EpisodeJob, drive
+    from asildrive.evaluation.executor import Worker
+    from asildrive.evaluation.ray_executor import task_name
+
+    job = EpisodeJob("random", 7, tmp_path / "c" / "ep007_seed7")
+    assert task_name(Worker(drive), job) == "drive c/ep007_seed7"
