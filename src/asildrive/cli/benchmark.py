@@ -50,10 +50,11 @@ def benchmark(
     chosen = select_routes(routes)
     names = [d.strip() for d in drivers.split(",") if d.strip()]
     batch = where(executor, jobs, address)
+    provenance = _provenance()  # the commit the run starts on
     doc = run_benchmark(
         out_dir, chosen, names, seeds, where=batch, town02=town02, policies=policies, trace=trace
     )
-    doc = {"provenance": _provenance(), **doc}
+    doc = {"provenance": provenance, **doc}
     (out_dir / "benchmark.json").write_text(json.dumps(doc, indent=2) + "\n")
     _print(doc)
     errors = sum(d["errors"] for d in doc["drivers"].values())
