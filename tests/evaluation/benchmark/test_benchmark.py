@@ -62,6 +62,9 @@ def test_a_route_episode_and_the_same_benchmark_twice(routes: Path, tmp_path: Pa
     assert first == _run(routes, tmp_path / "b")
     d = first["drivers"]["behavior-normal"]
     assert d["episodes"] == 1 and d["errors"] == 0 and d["route_completion"]["mean"] == 100.0
+    for key in ("driving_score", "driving_score_lb21", "success_rate", "min_speed_ratio"):
+        assert set(d[key]) == {"mean", "ci95"}, key
+    assert set(d["infractions_per_km_all"]) == {"mean", "ci95"} and "vehicle" in d["infractions"]
     rows = read_episodes(tmp_path / "a" / "episodes.parquet")
     assert [r["key"] for r in rows] == ["behavior-normal/short_seed0"]
     mtime = tmp_path / "a" / "episodes" / "behavior-normal" / "short_seed0" / "summary.json"

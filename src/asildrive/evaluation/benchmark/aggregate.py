@@ -97,6 +97,7 @@ def _driver(
         "km": round(km, 4),
         "infractions": {k: counts.get(k, 0) for k in INFRACTIONS},
         "infractions_per_km": {k: round(counts.get(k, 0) / km, 4) for k in INFRACTIONS},
+        "infractions_per_km_all": _interval(_route_rates(ok, routes, lengths)),
         "collisions_at_fault": at_fault,
         "by_weather": {
             family: _interval(
@@ -110,6 +111,23 @@ def _driver(
         },
         "outcomes": dict(sorted(Counter(s["outcome"] for s in rows).items())),
     }
+
+
+PENALISED = INFRACTIONS[:7]  # the infractions with a penalty (not the route ends)
+
+
+def _route_rates(
+    rows: list[dict[str, Any]], routes: list[Route], lengths: dict[str, float]
+) -> list[float]:
+    """Per route: its penalised infractions over the km driven on it (all seeds)."""
+    rates = []
+    for r in routes:
+        mine = [s["route"] for s in rows if s["scenario"] == r.name]
+        if not mine:
+            continue
+        km = km_driven([lengths[r.name]] * len(mine), [x["completion_pct"] for x in mine])
+        rates.append(sum(x["infractions"].get(k, 0) for x in mine for k in PENALISED) / km)
+    return rates
 
 
 def _mean(values: Sequence[float], scale: float) -> float | None:
