@@ -9,10 +9,9 @@ import statistics
 from pathlib import Path
 from typing import Any
 
-import orjson
-
 from asildrive.replay.run import ReplayError
 from asildrive.report import html, plots
+from asildrive.report.campaign import load_document
 from asildrive.report.worst import worst_section
 
 PLOT_ALTS = {
@@ -47,16 +46,7 @@ KIND_LABELS = {
 
 
 def load_benchmark(folder: Path) -> dict[str, Any]:
-    path = folder / "benchmark.json"
-    try:
-        data = orjson.loads(path.read_bytes())
-    except OSError as exc:
-        raise ReplayError(f"cannot read {path}: {exc.strerror}") from None
-    except orjson.JSONDecodeError:
-        raise ReplayError(f"{path}: not valid JSON") from None
-    if not isinstance(data, dict) or not isinstance(data.get("drivers"), dict):
-        raise ReplayError(f"{path}: not a benchmark file (no 'drivers' mapping)")
-    return data
+    return load_document(folder / "benchmark.json", "drivers", dict, "benchmark")
 
 
 def num(value: Any, digits: int) -> str:

@@ -29,17 +29,22 @@ _INFRACTIONS = (
 )
 
 
-def load_campaign(folder: Path) -> dict[str, Any]:
-    path = folder / "campaign.json"
+def load_document(path: Path, key: str, kind: type, what: str) -> dict[str, Any]:
+    """A JSON object with ``key`` of type ``kind``; one line naming the file otherwise."""
     try:
         data = orjson.loads(path.read_bytes())
     except OSError as exc:
         raise ReplayError(f"cannot read {path}: {exc.strerror}") from None
     except orjson.JSONDecodeError:
         raise ReplayError(f"{path}: not valid JSON") from None
-    if not isinstance(data, dict) or not isinstance(data.get("episodes"), list):
-        raise ReplayError(f"{path}: not a campaign file (no 'episodes' list)")
+    if not isinstance(data, dict) or not isinstance(data.get(key), kind):
+        shape = "list" if kind is list else "mapping"
+        raise ReplayError(f"{path}: not a {what} file (no {key!r} {shape})")
     return data
+
+
+def load_campaign(folder: Path) -> dict[str, Any]:
+    return load_document(folder / "campaign.json", "episodes", list, "campaign")
 
 
 def episode_folder(folder: Path, k: int, summary: dict[str, Any]) -> Path | None:
