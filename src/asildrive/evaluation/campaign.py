@@ -217,10 +217,12 @@ def _error(outcome: Outcome) -> dict[str, Any]:
 
 def _manifest_data(batch: list[Any], net: Path | None) -> dict[str, Any]:
     def described(j: Any) -> dict[str, Any]:
+        extra = {"route": j.spec} if hasattr(j, "spec") else {}  # a route job: the route itself
         return {
             **_identity(j),
             "policies": None if j.policies is None else str(j.policies),
             "steps": j.steps,
+            **extra,
         }
 
     return {"net": str(net) if net else None, "episodes": [described(j) for j in batch]}

@@ -11,6 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from asildrive.cli import app
+from asildrive.errors import UserError
 from asildrive.evaluation.batch import Where
 from asildrive.evaluation.benchmark.run import run_benchmark
 from asildrive.evaluation.table import read_episodes
@@ -71,6 +72,17 @@ def test_a_route_episode_and_the_same_benchmark_twice(routes: Path, tmp_path: Pa
     before = mtime.stat().st_mtime_ns
     assert _run(routes, tmp_path / "a") == first  # resumed: nothing driven again
     assert mtime.stat().st_mtime_ns == before
+    edited = routes.parent / "edited.yaml"
+    edited.write_text(routes.read_text().replace("weather: ClearNoon", "weather: WetNoon"))
+    with pytest.raises(UserError, match="holds another campaign"):  # an edited route
+        run_benchmark(
+            tmp_path / "a",
+            select_routes([str(edited)]),
+            ["behavior-normal"],
+            1,
+            where=Where(workers=1),
+            progress=False,
+        )
 
 
 @pytest.mark.parametrize(

@@ -56,6 +56,19 @@ class RouteJob:
         return self.route.weather
 
     @property
+    def spec(self) -> dict[str, Any]:
+        """What the route is (the manifest compares it: an edited route is another benchmark)."""
+        r = self.route
+        return {
+            "network": r.network,
+            "start": r.start,
+            "turns": [t.value for t in r.turns],
+            "weather": r.weather,
+            "hazards": [[h.kind, h.road, dict(sorted(h.params.items()))] for h in r.hazards],
+            "traffic": dataclasses.asdict(r.traffic),
+        }
+
+    @property
     def world_seed(self) -> int:
         """The traffic's seed: the route and the seed, not the driver (paired episodes)."""
         return zlib.crc32(f"{self.route.name}/{self.seed}".encode()) % 1_000_000
