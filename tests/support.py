@@ -150,3 +150,16 @@ def pool_job_work(job: PoolJob) -> str:
         job.marker.write_text("died")
         os._exit(3)
     return job.name.upper()
+
+
+# A 313 m route of our town with a red light: fast drivers finish it in seconds (benchmark tests)
+SHORT_ROUTE = """schema: asildrive.routes/1
+network: town
+routes:
+  - name: short
+    split: test
+    start: e_c1_c2
+    turns: [straight, left, straight]
+    weather: ClearNoon
+    hazards: [{kind: red_light, road: e_c2_e1}]
+"""

@@ -15,21 +15,12 @@ from asildrive.evaluation.benchmark.run import run_benchmark
 from asildrive.evaluation.campaign import aggregate_summaries
 from asildrive.world.route import select_routes
 from asildrive.world.scenario import load_scenario
+from support import SHORT_ROUTE
 
 # (name, scenario, seed, steps): a safe-state change, and many vetoes
 RUNS = (("red", "red_light_heavy_rain", 1, 120), ("veto", "random", 1, 150))
 CAMPAIGN = (("random", 1, 80), ("random", 2, 80), ("heavy_rain", 2, 80))
-# the 313 m route of tests/evaluation/benchmark: two fast drivers finish it in seconds
-BENCHMARK_ROUTES = """schema: asildrive.routes/1
-network: town
-routes:
-  - name: short
-    split: test
-    start: e_c1_c2
-    turns: [straight, left, straight]
-    weather: ClearNoon
-    hazards: [{kind: red_light, road: e_c2_e1}]
-"""
+BENCHMARK_ROUTES = SHORT_ROUTE  # two fast drivers finish it in seconds
 BENCHMARK_DRIVERS = ["behavior-normal", "behavior-aggressive"]
 
 

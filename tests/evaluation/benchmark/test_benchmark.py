@@ -16,17 +16,9 @@ from asildrive.evaluation.batch import Where
 from asildrive.evaluation.benchmark.run import run_benchmark
 from asildrive.evaluation.table import read_episodes
 from asildrive.world.route import select_routes
+from support import SHORT_ROUTE
 
-ROUTES = """schema: asildrive.routes/1
-network: town
-routes:
-  - name: short
-    split: test
-    start: e_c1_c2
-    turns: [straight, left, straight]
-    weather: ClearNoon
-    hazards: [{kind: red_light, road: e_c2_e1}]
-"""
+ROUTES = SHORT_ROUTE
 
 
 @pytest.fixture(scope="module")

@@ -42,16 +42,25 @@ def _interval(values: Sequence[float]) -> dict[str, float | None]:
     return {"mean": round(mean, 4), "ci95": [round(lo, 4), round(hi, 4)]}
 
 
-def _per_route(rows: list[dict[str, Any]], routes: list[Route], value: Any) -> list[float]:
-    """Each route's mean over its seeds of ``value(row)`` (rows without a value left out)."""
-    out = []
+def _per_route(rows: list[dict[str, Any]], routes: list[Route], value: Any) -> dict[str, float]:
+    """Each route's mean over its seeds of ``value(row)`` (rows without a value left out),
+    in route order."""
+    out = {}
     for r in routes:
-        vals = [
-            v for row in rows if row["scenario"] == r.name for v in [value(row)] if v is not None
-        ]
+        vals = [value(row) for row in rows if row["scenario"] == r.name]
+        vals = [v for v in vals if v is not None]
         if vals:
-            out.append(statistics.fmean(vals))
+            out[r.name] = statistics.fmean(vals)
     return out
+
+
+def _over_routes(rows: list[dict[str, Any]], routes: list[Route], value: Any) -> dict[str, Any]:
+    """The mean over routes of ``value`` (each route's mean over its seeds), with its interval."""
+    return _interval(list(_per_route(rows, routes, value).values()))
+
+
+def _ds20(row: dict[str, Any]) -> float:
+    return row["route"]["driving_score_20"]
 
 
 def _ok(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -75,23 +84,15 @@ def _driver(
     return {
         "episodes": len(rows),
         "errors": len(rows) - len(ok),
-        "driving_score": _interval(
-            _per_route(ok, routes, lambda s: s["route"]["driving_score_20"])
+        "driving_score": _over_routes(ok, routes, _ds20),
+        "driving_score_lb21": _over_routes(ok, routes, lambda s: s["route"]["driving_score_21"]),
+        "route_completion": _over_routes(ok, routes, lambda s: s["route"]["completion_pct"]),
+        "success_rate": _over_routes(ok, routes, lambda s: float(s["route"]["success"])),
+        "min_speed_ratio": _over_routes(
+            ok, routes, lambda s: _mean(s["route"]["min_speed_pct"], 0.01)
         ),
-        "driving_score_lb21": _interval(
-            _per_route(ok, routes, lambda s: s["route"]["driving_score_21"])
-        ),
-        "route_completion": _interval(
-            _per_route(ok, routes, lambda s: s["route"]["completion_pct"])
-        ),
-        "success_rate": _interval(_per_route(ok, routes, lambda s: float(s["route"]["success"]))),
-        "min_speed_ratio": _interval(
-            _per_route(ok, routes, lambda s: _mean(s["route"]["min_speed_pct"], 0.01))
-        ),
-        "comfort": _interval(_per_route(ok, routes, lambda s: s["route"]["comfort"])),
-        "mean_speed_kmh": _interval(
-            _per_route(ok, routes, lambda s: s["route"]["mean_speed_mps"] * 3.6)
-        ),
+        "comfort": _over_routes(ok, routes, lambda s: s["route"]["comfort"]),
+        "mean_speed_kmh": _over_routes(ok, routes, lambda s: s["route"]["mean_speed_mps"] * 3.6),
         "speed_ratio_to_background": round(sum(ego) / sum(background), 4) if background else None,
         "ttc_below_1_5_s_per_km": round(sum(x["ttc_below_1_5_s"] for x in r) / km, 4),
         "km": round(km, 4),
@@ -139,10 +140,8 @@ def _pairs(
 ) -> dict[str, Any]:
     pairs = {}
     for a, b in itertools.combinations(drivers, 2):
-        ra, rb = (
-            _per_route_pairs(by_driver[a], routes),
-            _per_route_pairs(by_driver[b], routes),
-        )
+        ra = _per_route(_ok(by_driver[a]), routes, _ds20)
+        rb = _per_route(_ok(by_driver[b]), routes, _ds20)
         common = sorted(set(ra) & set(rb))
         if not common:
             continue
@@ -154,15 +153,6 @@ def _pairs(
             "verdict": "better" if lo > 0 else "worse" if hi < 0 else "tied",
         }
     return pairs
-
-
-def _per_route_pairs(rows: list[dict[str, Any]], routes: list[Route]) -> dict[str, float]:
-    out = {}
-    for r in routes:
-        vals = [s["route"]["driving_score_20"] for s in _ok(rows) if s["scenario"] == r.name]
-        if vals:
-            out[r.name] = statistics.fmean(vals)
-    return out
 
 
 def aggregate_benchmark(
