@@ -139,6 +139,23 @@ def test_decide_bad_state_file(tmp_path: Path) -> None:
     assert result.exit_code == 2 and "malformed YAML" in result.output
 
 
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (f"ego_speed_kmh: {'9' * 400}\n", "s.yaml[0].ego_speed_kmh: number too large (400 digits)"),
+        ("[]\n", "s.yaml: no perception state in the file"),
+        ("", "s.yaml: no perception state in the file"),
+        (b"ego_speed_kmh: 3\n\xff\xfe\n", "s.yaml: not a text file (byte 17 is not UTF-8)"),
+    ],
+)
+def test_decide_damaged_state_files(tmp_path: Path, text: str | bytes, message: str) -> None:
+    path = tmp_path / "s.yaml"
+    path.write_bytes(text if isinstance(text, bytes) else text.encode())
+    result = _run("decide", str(path))
+    assert result.exit_code == 2 and message in result.output
+    assert len(result.output.strip().splitlines()) == 1
+
+
 @pytest.mark.parametrize("command", [("decide",), ("run", "--out", "o", "--scenario")])
 def test_a_binary_file_is_named_not_a_traceback(command: tuple[str, ...], tmp_path: Path) -> None:
     path = tmp_path / "garbage.yaml"

@@ -47,6 +47,12 @@ def explain(decision: Decision, command: ControlCommand, console: Console) -> No
     )
     for reason in decision.emergency:
         console.print(f"  emergency: {reason}", markup=False)
+    if decision.stop and decision.stop_distance_m is not None:
+        console.print(f"  stop within {decision.stop_distance_m:.1f} m", markup=False)
+    for agent in decision.failed_agents:
+        console.print(f"  failed agent: {agent} (left out of fusion)", markup=False)
+    for problem in decision.input_problems:
+        console.print(f"  input problem: {problem}", markup=False)
     if decision.veto is not None:
         v = decision.veto
         console.print(

@@ -370,6 +370,8 @@ class Recommendation:
     confidence: float = 1.0  # c_i of the fusion, [0, 1]
     reasoning: tuple[str, ...] = ()
     turn: Turn | None = None  # only the Planning agent decides turns
+    speed_cap_kmh: float | None = None  # a hard upper bound fusion may not exceed (a physical
+    # limit: the gap to the lead); None: none
     metrics: Mapping[str, Any] = dataclasses.field(default_factory=dict)  # read-only by convention
 
 
@@ -409,7 +411,11 @@ class Decision:
     odd_status: OddStatus
     decided_by: DecidedBy
     emergency: tuple[str, ...] = ()
+    stop_distance_m: float | None = None  # [m] a stop stands still within this (the nearest
+    # stop line or obstacle ahead); None: no point ahead, a comfortable stop
     veto: Veto | None = None
+    failed_agents: tuple[str, ...] = ()  # agents that raised, gave non-finite advice or did
+    # not answer in time this tick (their advice is left out of fusion)
     recommendations: tuple[Recommendation, ...] = ()
     weights: tuple[AgentWeight, ...] = ()
     conflicts: tuple[str, ...] = ()

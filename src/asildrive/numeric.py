@@ -6,6 +6,19 @@ import math
 
 KMH_PER_MPS = 3.6
 GRAVITY_MPS2 = 9.81
+# Thresholds compare with this tolerance, so a value that is the threshold in exact arithmetic
+# (0.5 * 0.9 + 0.15 + 0.1 = 0.7) is on the threshold, not past it (0.7000000000000001).
+THRESHOLD_TOLERANCE = 1e-9
+
+
+def exceeds(value: float, threshold: float) -> bool:
+    """``value > threshold`` beyond the tolerance (False for NaN)."""
+    return value > threshold + THRESHOLD_TOLERANCE
+
+
+def below(value: float, threshold: float) -> bool:
+    """``value < threshold`` beyond the tolerance (False for NaN)."""
+    return value < threshold - THRESHOLD_TOLERANCE
 
 
 def finite_or(value: float, default: float) -> float:

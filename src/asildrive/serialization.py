@@ -95,8 +95,16 @@ def _float(value: Any, path: str) -> float:
     if isinstance(value, str) and value.lower() in _FLOAT_WORDS:
         return _FLOAT_WORDS[value.lower()]
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise DataError(f"{path}: expected a number, got {value!r}")
-    return float(value)
+        raise DataError(f"{path}: expected a number, got {_short(value)}")
+    try:
+        return float(value)
+    except OverflowError:  # an integer of hundreds of digits
+        raise DataError(f"{path}: number too large ({len(str(value))} digits)") from None
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else f"{text[:57]}..."
 
 
 def _scalar(tp: type, value: Any, path: str) -> Any:

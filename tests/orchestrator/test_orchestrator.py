@@ -89,8 +89,12 @@ def test_watchdog_degrades_then_minimal_risk_stop() -> None:
     assert all(d.target_speed_kmh <= 15.0 for d in bad)  # half the 30 km/h limit
     assert bad[-1].stop and bad[-1].decided_by is DecidedBy.WATCHDOG
     assert "ego_speed_kmh=nan" in bad[0].input_problems
-    recovered = orch.tick(_cruise(1.0))
-    assert recovered.watchdog is WatchdogState.OK and not recovered.stop
+    # the bad ticks leave the 20-tick window one by one: minimal risk until fewer than 5
+    # remain, degraded until none does, then normal driving again (1 s after the last bad tick)
+    after = [orch.tick(_cruise(0.3 + 0.05 * i)).watchdog for i in range(16)]
+    assert after == [WatchdogState.MINIMAL_RISK] * 15 + [WatchdogState.DEGRADED]
+    recovered = [orch.tick(_cruise(1.1 + 0.05 * i)) for i in range(5)]
+    assert [d.watchdog for d in recovered][-1] is WatchdogState.OK and not recovered[-1].stop
 
 
 def test_stale_input_feeds_the_watchdog() -> None:
@@ -124,16 +128,19 @@ def test_deadline_overrun_triggers_watchdog_when_enabled() -> None:
     assert "deadline overrun on the previous tick" in ds[1].input_problems
 
 
-def test_sanitize_replaces_bad_values_from_the_last_good_state() -> None:
+def test_sanitize_reads_bad_values_at_their_worst() -> None:
     good = _cruise(0.0, front_distance_m=42.0)
     bad = _cruise(0.05, front_distance_m=math.inf, ego_speed_kmh=-3.0)
     clean, problems = sanitize(bad, good)
     assert problems == ["ego_speed_kmh=-3.0", "front_distance_m=inf"]
-    assert clean.front_distance_m == 42.0 and clean.ego_speed_kmh == 25.0
+    # an unknown distance is 0 m; the ego speed keeps the last good value (control withholds
+    # throttle while the raw one is unknown)
+    assert clean.front_distance_m == 0.0 and clean.ego_speed_kmh == 25.0
     assert clean.timestamp_s == 0.05
     ghost = DetectedObject(ObjectClass.VEHICLE, math.nan, 5.0, 0.0, 0.0)
     clean, problems = sanitize(_cruise(0.1, objects=(ghost,)), None)
-    assert clean.objects == () and problems == ["objects[0].confidence=nan"]
+    assert problems == ["objects[0].confidence=nan"]
+    assert clean.objects == (dataclasses.replace(ghost, confidence=1.0),)  # kept, certain
     assert problems_of(PerceptionState()) == []
 
 

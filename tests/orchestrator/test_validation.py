@@ -42,15 +42,19 @@ def test_a_valid_state_has_no_problems() -> None:
     assert problems_of(PerceptionState()) == []
 
 
-@pytest.mark.parametrize(("path", "lo", "hi"), RANGES)
-def test_every_state_number_out_of_range_is_reported(path: str, lo: float, hi: float) -> None:
+@pytest.mark.parametrize(("path", "lo", "hi", "worst"), RANGES)
+def test_every_state_number_out_of_range_is_reported(
+    path: str, lo: float, hi: float, worst: object
+) -> None:
     for value in _bad_values(lo, hi):
         state = _replace_path(GOOD, path, value)
         assert [p.split("=")[0] for p in problems_of(state)] == [path], value
 
 
-@pytest.mark.parametrize(("name", "lo", "hi"), OBJECT_RANGES)
-def test_every_object_number_out_of_range_is_reported(name: str, lo: float, hi: float) -> None:
+@pytest.mark.parametrize(("name", "lo", "hi", "worst"), OBJECT_RANGES)
+def test_every_object_number_out_of_range_is_reported(
+    name: str, lo: float, hi: float, worst: float
+) -> None:
     for value in _bad_values(lo, hi):
         bad = dataclasses.replace(CAR, **{name: value})
         state = dataclasses.replace(GOOD, objects=(CAR, bad))

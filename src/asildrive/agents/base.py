@@ -50,6 +50,11 @@ class SafetyAssessment:
     holistic_risk: float
     safe_state: SafeState
     rules: RuleEvaluation
+    # the free space ahead needed to stop behind what the front distance measures, at full
+    # braking: ``v t_r + max(0, v^2 - v_front^2) / (2 mu g eta) + margin`` (v_front: its speed
+    # over ground, 0 for a standing obstacle); the paper's distance risk uses the ego-only
+    # ``emergency_brake_distance_m``, the arbiter's emergency check this one
+    closing_brake_distance_m: float = 0.0
 
 
 class SafetyRole(Agent, Protocol):

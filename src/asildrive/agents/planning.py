@@ -314,6 +314,7 @@ class PlanningAgent:
             confidence=planning_confidence(state.lane.confidence, self.config),
             reasoning=tuple(reasoning),
             turn=turn,
+            speed_cap_kmh=caps.get("following"),  # the lead's gap binds over fusion
             metrics=self._metrics(caps, binding, turn),
         )
 

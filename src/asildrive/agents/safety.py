@@ -27,7 +27,7 @@ from typing import Any
 
 from asildrive.agents.base import SafetyAssessment
 from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
-from asildrive.knowledge.engine import RuleEngine
+from asildrive.knowledge.engine import QUIET, RuleEngine
 from asildrive.knowledge.rules import default_engine
 from asildrive.messages import (
     AgentName,
@@ -42,7 +42,7 @@ from asildrive.messages import (
     TtcSource,
     TtcTier,
 )
-from asildrive.numeric import GRAVITY_MPS2, clamp, finite_or, kmh_to_mps
+from asildrive.numeric import GRAVITY_MPS2, below, clamp, exceeds, finite_or, kmh_to_mps
 
 
 @dataclasses.dataclass(frozen=True, slots=True)
@@ -99,20 +99,36 @@ def friction(wetness: float, config: SafetyConfig) -> float:
     return config.mu_dry - (config.mu_dry - config.mu_wet) * share
 
 
+def full_brake_decel_mps2(wetness: float, config: SafetyConfig) -> float:
+    """Deceleration at full braking on this road: ``mu(wetness) g eta``."""
+    return friction(wetness, config) * GRAVITY_MPS2 * config.brake_efficiency
+
+
 def emergency_brake_distance_m(speed_mps: float, wetness: float, config: SafetyConfig) -> float:
     """Distance to stand still under full braking: ``v t_r + v^2 / (2 mu g eta) + margin``."""
+    return closing_brake_distance_m(speed_mps, 0.0, wetness, config)
+
+
+def closing_brake_distance_m(
+    speed_mps: float, front_speed_mps: float, wetness: float, config: SafetyConfig
+) -> float:
+    """Free space needed to stop behind something moving at ``front_speed_mps`` (0: standing)
+    that brakes as hard as the ego: ``v t_r + max(0, v^2 - v_f^2) / (2 mu g eta) + margin``."""
     v = max(finite_or(speed_mps, 0.0), 0.0)
-    decel = friction(wetness, config) * GRAVITY_MPS2 * config.brake_efficiency
-    return v * config.reaction_time_s + v * v / (2.0 * decel) + config.brake_margin_m
+    front = clamp(finite_or(front_speed_mps, 0.0), 0.0, v)
+    decel = full_brake_decel_mps2(wetness, config)
+    return (
+        v * config.reaction_time_s + (v * v - front * front) / (2.0 * decel) + config.brake_margin_m
+    )
 
 
 def ttc_tier(ttc_s: float, config: SafetyConfig) -> tuple[TtcTier, float]:
-    """The paper's TTC tier and its R_collision."""
-    if ttc_s < config.ttc_emergency_s:
+    """The paper's TTC tier and its R_collision (thresholds with ``numeric``'s tolerance)."""
+    if below(ttc_s, config.ttc_emergency_s):
         return TtcTier.EMERGENCY, config.risk_emergency
-    if ttc_s < config.ttc_warning_s:
+    if below(ttc_s, config.ttc_warning_s):
         return TtcTier.WARNING, config.risk_warning
-    if ttc_s < config.ttc_caution_s:
+    if below(ttc_s, config.ttc_caution_s):
         return TtcTier.CAUTION, config.risk_caution
     return TtcTier.LOW, config.risk_low
 
@@ -143,12 +159,14 @@ def holistic_risk(
 
 
 def safe_state(holistic: float, r_collision: float, config: SafetyConfig) -> SafeState:
-    """Paper 3.2: safe stop when R_collision > 0.9, else by holistic-risk thresholds."""
-    if r_collision > config.safe_stop_collision:
+    """Paper 3.2: safe stop when R_collision > 0.9, else by holistic-risk thresholds. The
+    comparisons use ``numeric``'s tolerance: a risk that is 0.7 in exact arithmetic but
+    0.7000000000000001 in floating point is degraded, not a minimal-risk condition."""
+    if exceeds(r_collision, config.safe_stop_collision):
         return SafeState.SAFE_STOP
-    if holistic > config.degraded_max_risk:
+    if exceeds(holistic, config.degraded_max_risk):
         return SafeState.MINIMAL_RISK
-    if holistic > config.normal_max_risk:
+    if exceeds(holistic, config.normal_max_risk):
         return SafeState.DEGRADED
     return SafeState.NORMAL
 
@@ -217,6 +235,25 @@ def _lead_closing_speed(state: PerceptionState, match_m: float) -> float | None:
     return closing if abs(best_d - state.front_distance_m) <= match_m else None
 
 
+def failed_assessment(state: PerceptionState, config: SafetyConfig) -> SafetyAssessment:
+    """What the arbiter reads when the Safety agent failed this tick: no TTC known, the braking
+    distances of the physics, no rules, a minimal-risk condition (the orchestrator stops)."""
+    v = kmh_to_mps(finite_or(state.ego_speed_kmh, 0.0))
+    brake = emergency_brake_distance_m(v, state.environment.wetness, config)
+    return SafetyAssessment(
+        math.inf,
+        TtcSource.EGO_SPEED,
+        v,
+        TtcTier.LOW,
+        brake,
+        config.risk_low,
+        1.0,
+        SafeState.MINIMAL_RISK,
+        QUIET,
+        brake,
+    )
+
+
 class SafetyAgent:
     """ASIL-D guardian. Memory: the previous front distance and its timestamp."""
 
@@ -261,9 +298,11 @@ class SafetyAgent:
         if conflict < ttc:
             ttc, source = conflict, TtcSource.PATH_CONFLICT
         self._previous = (state.timestamp_s, front)
-        brake = emergency_brake_distance_m(
-            kmh_to_mps(state.ego_speed_kmh), state.environment.wetness, c
-        )
+        v = kmh_to_mps(state.ego_speed_kmh)
+        wetness = state.environment.wetness
+        brake = emergency_brake_distance_m(v, wetness, c)
+        front_speed = 0.0 if source is TtcSource.EGO_SPEED else v - closing
+        closing_brake = closing_brake_distance_m(v, front_speed, wetness, c)
         tier, _ = ttc_tier(ttc, c)
         r_col = collision_risk(ttc, front, brake, c)
         red = state.traffic_light.state is TrafficLightState.RED
@@ -286,6 +325,7 @@ class SafetyAgent:
             holistic,
             safe_state(holistic, r_col, c),
             rules,
+            closing_brake,
         )
 
     def recommend(self, state: PerceptionState) -> Recommendation:

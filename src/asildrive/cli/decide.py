@@ -33,6 +33,8 @@ def _load_states(path: Path) -> list[Any]:
         line = f":{mark.line + 1}" if mark is not None else ""
         raise UserError(f"{path}{line}: malformed YAML") from None
     items = data if isinstance(data, list) else [data]
+    if not items or data is None:
+        raise UserError(f"{path}: no perception state in the file (a mapping or a list of them)")
     return [from_data(PerceptionState, item, f"{path.name}[{i}]") for i, item in enumerate(items)]
 
 

@@ -1,10 +1,15 @@
-"""Longitudinal control: PID on the speed error -> (throttle, brake), plus stop handling."""
+"""Longitudinal control: PID on the speed error -> (throttle, brake), plus stop handling.
+
+A stop brakes with the deceleration its remaining distance needs (``Decision.stop_distance_m``,
+from the current speed and the friction of the reported wetness, an unknown wetness read as a
+wet road), escalating to full; the comfortable ``stop_brake`` is the floor.
+"""
 
 from __future__ import annotations
 
 import dataclasses
-import math
 
+from asildrive.agents.safety import SafetyConfig, full_brake_decel_mps2
 from asildrive.control.pid import PID
 from asildrive.messages import Decision, DrivingMode, PerceptionState
 from asildrive.numeric import KMH_PER_MPS, clamp, finite_or
@@ -27,6 +32,10 @@ class LongitudinalConfig:
     emergency_brake: float = 1.0  # pedal, DrivingMode.EMERGENCY
     blind_brake: float = 0.3  # pedal, when the ego speed is not finite (no throttle)
     max_speed_kmh: float = 250.0  # km/h, targets are clipped to [0, max_speed_kmh]
+    max_valid_speed_kmh: float = 400.0  # km/h, an ego speed outside [0, this] is unknown
+    brake_lag_s: float = 0.2  # s, covered at the current speed before the brake acts
+    brake_gain: float = 1.25  # the needed deceleration's pedal is raised by this (model error)
+    brake_physics: SafetyConfig = dataclasses.field(default_factory=SafetyConfig)  # friction
 
     def __post_init__(self) -> None:
         pedals = (self.max_throttle, self.max_brake, self.stop_brake, self.blind_brake)
@@ -65,6 +74,27 @@ class LongitudinalController:
         slow = (c.slow_speed_kmh - ego_speed_kmh) / (c.slow_speed_kmh - c.standstill_kmh)
         return c.stop_brake + (1.0 - c.stop_brake) * slow
 
+    def needed_brake(
+        self, ego_speed_kmh: float, stop_distance_m: float | None, wetness: float
+    ) -> float:
+        """The pedal that stops within ``stop_distance_m``: the deceleration ``v^2 / 2 d`` (d
+        less what the brake lag covers) over full braking's ``mu g eta``, times ``brake_gain``;
+        1.0 when the distance is used up, 0 without one."""
+        if stop_distance_m is None:
+            return 0.0
+        if stop_distance_m != stop_distance_m:  # NaN: unknown room, full brake
+            return 1.0
+        c = self.config
+        v = max(ego_speed_kmh, 0.0) / KMH_PER_MPS
+        room = stop_distance_m - v * c.brake_lag_s
+        if v <= 0.0:
+            return 0.0
+        if room <= 0.05:
+            return 1.0
+        needed = v * v / (2.0 * room)
+        pedal = c.brake_gain * needed / full_brake_decel_mps2(wetness, c.brake_physics)
+        return clamp(pedal, 0.0, 1.0)
+
     def update(self, state: PerceptionState, decision: Decision, dt: float) -> tuple[float, float]:
         """(throttle, brake) for this tick (``dt`` in s)."""
         c = self.config
@@ -74,10 +104,11 @@ class LongitudinalController:
         # A non-finite target counts as 0 km/h: stop rather than guess.
         target = clamp(finite_or(decision.target_speed_kmh, 0.0), 0.0, c.max_speed_kmh)
         stopping = decision.stop or target <= c.standstill_kmh
-        if not math.isfinite(ego):  # speed unknown: no throttle, keep the PID state
+        if not _known_speed(ego, c.max_valid_speed_kmh):  # no throttle, keep the PID state
             return 0.0, max(c.stop_brake, c.blind_brake) if stopping else c.blind_brake
         if stopping:
-            return self._hold(self.stop_brake(ego))
+            needed = self.needed_brake(ego, decision.stop_distance_m, state.environment.wetness)
+            return self._hold(max(self.stop_brake(ego), needed))
         u = self.pid.update((target - ego) / KMH_PER_MPS, dt)
         if self._braking and u > c.hysteresis:
             self._braking = False
@@ -93,3 +124,10 @@ class LongitudinalController:
     def reset(self) -> None:
         self.pid.reset()
         self._braking = False
+
+
+def _known_speed(speed_kmh: float, max_kmh: float) -> bool:
+    try:
+        return 0.0 <= speed_kmh <= max_kmh  # False for NaN
+    except TypeError:
+        return False

@@ -54,7 +54,8 @@ class RuleEvaluation:
         return tuple(t.rule_id for t in self.triggered)
 
 
-_QUIET = RuleEvaluation((), None, math.inf, False, False, 0.0, DrivingMode.NORMAL)
+# no rule fired
+QUIET = RuleEvaluation((), None, math.inf, False, False, 0.0, DrivingMode.NORMAL)
 
 
 @dataclasses.dataclass(frozen=True, slots=True)
@@ -113,7 +114,7 @@ class RuleEngine:
             c = self._compiled[i]
             r = c.rule
             triggered.append(Triggered(r.id, r.severity, c.effect(facts), unknown, r.rationale))
-        return _summarise(triggered) if triggered else _QUIET
+        return _summarise(triggered) if triggered else QUIET
 
 
 def _summarise(triggered: list[Triggered]) -> RuleEvaluation:

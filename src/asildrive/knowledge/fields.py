@@ -32,6 +32,8 @@ BOOL = "bool"
 ENUM = "enum"
 
 INF = math.inf
+NAN = math.nan
+LEAD_MATCH_M = 2.0  # [m] a lead this close to the front distance is what it measures
 AHEAD_BEARING_DEG = 60.0  # objects within +-60 deg of the heading count as "ahead"
 NEAR_RANGE_M = 30.0  # pedestrians/cyclists counted as "near" within this range
 VEHICLE_COUNT_RANGE_M = 50.0
@@ -179,6 +181,12 @@ _FIELDS: tuple[Field, ...] = (
         _scene("lead_closing_speed_mps"),
     ),
     _num("lead_speed_kmh", "km/h", "the lead's own speed", _scene("lead_speed_kmh")),
+    _num(
+        "front_speed_kmh",
+        "km/h",
+        "own speed of what the front distance measures (0: a standing obstacle, none seen)",
+        _scene("front_speed_kmh"),
+    ),
     _num(
         "time_gap_s",
         "s",
@@ -334,12 +342,15 @@ def scene_facts(state: PerceptionState) -> dict[str, Any]:
 def _add_gaps(scene: dict[str, Any], state: PerceptionState) -> None:
     """Time gap and TTC to the lead: inf when there is none, NaN (unknown) on unknown inputs."""
     lead = scene["lead_distance_m"]
+    front = state.front_distance_m
+    matched = abs(lead - front) <= LEAD_MATCH_M  # the front distance measures the lead
+    unknown = front != front
+    scene["front_speed_kmh"] = scene["lead_speed_kmh"] if matched else NAN if unknown else 0.0
     if lead == INF:
         scene["time_gap_s"] = scene["ttc_s"] = INF
         return
     ego_mps = kmh_to_mps(state.ego_speed_kmh)
     scene["time_gap_s"] = _ratio(lead, ego_mps)
-    front = state.front_distance_m
     nearest = front if front < lead else lead if front == front else front  # NaN stays NaN
     scene["ttc_s"] = _ratio(nearest, scene["lead_closing_speed_mps"])
 

@@ -1,10 +1,13 @@
 """The decision arbiter, top to bottom as the paper describes it (section 3.3).
 
-1. Emergency checks: emergency TTC or a front distance below the emergency braking distance; a
-   red light inside the stopping distance (while a stop before the line is still possible); a
-   pedestrian or cyclist in the path within the stopping distance, or any within 2 m of the
-   front; more sensor faults than the ODD allows. (Invalid or stale input is the watchdog's,
-   see ``watchdog.py``.)
+1. Emergency checks: emergency TTC or a front distance below the distance needed to stop
+   behind what it measures (closing-aware: a lead driving away needs less than a wall); anything
+   in the path inside the standstill clearance (2.5 m: the car holds, standing included); a red
+   light inside the stopping distance (while a stop before the line is still possible at full
+   braking); a pedestrian or cyclist in the path within the stopping distance, or any within
+   2 m of the front; more sensor faults than the ODD allows. (Invalid or stale input is the
+   watchdog's, see ``watchdog.py``.) Every stop carries the distance it must stand still
+   within (:func:`stop_distance_m`), and control brakes as hard as that distance needs.
 2. Veto: an ASIL-D or ASIL-C agent recommending a stop with confidence above the threshold
    forces a stop, whatever the others say.
 3. Fusion: ``w_i = w_base,i * m_ASIL,i * c_i * b_conflict,i``; the fused target speed and
@@ -30,6 +33,7 @@ from asildrive.messages import (
     AgentWeight,
     Asil,
     DrivingMode,
+    JunctionControl,
     LaneRelation,
     ObjectClass,
     PerceptionState,
@@ -63,6 +67,11 @@ class ArbiterConfig:
     stop_margin_m: float = 3.0  # [m] added to stopping distances
     max_sensor_faults: int = 1  # ODD allowance; more is an emergency
     vru_clearance_m: float = 2.0  # [m] a pedestrian/cyclist this close to the front: hold
+    standstill_clearance_m: float = 2.5  # [m] anything in the path this close: hold (no throttle)
+    path_half_width_m: float = 1.3  # [m] |y| of the path ahead (ego half width + margin)
+    stop_buffer_m: float = 1.0  # [m] a stop stands this far short of an obstacle or road user
+    line_buffer_m: float = 0.5  # [m] ... and this far short of a stop line
+    brake_margin_m: float = 1.0  # [m] the Safety agent's margin at standstill (SafetyConfig)
 
 
 @frozen
@@ -77,26 +86,42 @@ def stopping_distance_m(speed_mps: float, decel_mps2: float, margin_m: float) ->
 
 
 def emergency_checks(
-    state: PerceptionState, safety: SafetyAssessment, config: ArbiterConfig
+    state: PerceptionState,
+    safety: SafetyAssessment,
+    config: ArbiterConfig,
+    committed: bool = False,
 ) -> list[Emergency]:
-    """Step 1 of the cascade; an empty list means no emergency."""
+    """Step 1 of the cascade; an empty list means no emergency. ``committed``: the previous
+    tick already stopped for this light's line (it stays a stop point while braking for it,
+    even when the idealised full-brake distance says it is marginal)."""
     found = []
     if safety.ttc_tier is TtcTier.EMERGENCY:
         found.append(Emergency(f"emergency TTC {safety.ttc_s:.2f} s", DrivingMode.EMERGENCY))
-    if state.front_distance_m < safety.emergency_brake_distance_m:
+    if state.front_distance_m < safety.closing_brake_distance_m:
         found.append(
             Emergency(
-                f"front distance {state.front_distance_m:.1f} m below emergency braking distance "
-                f"{safety.emergency_brake_distance_m:.1f} m",
+                f"front distance {state.front_distance_m:.1f} m below the braking distance "
+                f"{safety.closing_brake_distance_m:.1f} m",
                 DrivingMode.EMERGENCY,
             )
         )
+    else:
+        hold = path_distance_m(state, config.standstill_clearance_m, config.path_half_width_m)
+        if hold < config.standstill_clearance_m:
+            found.append(
+                Emergency(
+                    f"{hold:.1f} m free in the path, inside the standstill clearance of "
+                    f"{config.standstill_clearance_m:.1f} m: hold",
+                    DrivingMode.DEFENSIVE,
+                )
+            )
     v = kmh_to_mps(state.ego_speed_kmh)
     stopping = stopping_distance_m(v, config.comfort_decel_mps2, config.stop_margin_m)
     light = state.traffic_light
     if (
         light.state is TrafficLightState.RED
-        and safety.emergency_brake_distance_m <= light.distance_m <= stopping
+        and light.distance_m <= stopping
+        and (committed or _line_makeable(light.distance_m, safety, config))
     ):
         found.append(
             Emergency(
@@ -132,6 +157,65 @@ def emergency_checks(
             )
         )
     return found
+
+
+def _line_makeable(distance_m: float, safety: SafetyAssessment, config: ArbiterConfig) -> bool:
+    """A stop before a line this far ahead is still possible at full braking (the Safety
+    agent's braking distance less the margin it keeps at standstill)."""
+    return distance_m >= safety.emergency_brake_distance_m - config.brake_margin_m
+
+
+def path_distance_m(state: PerceptionState, within_m: float, half_width_m: float) -> float:
+    """The free space in the path: the front distance, or a detected object (any class but a
+    light) nearer than ``within_m`` whose position lies in the straight corridor ahead."""
+    nearest = state.front_distance_m
+    for obj in state.objects:
+        d = obj.distance_m
+        if d >= within_m or d >= nearest or obj.kind is ObjectClass.TRAFFIC_LIGHT:
+            continue
+        b = math.radians(obj.bearing_deg)
+        if d * math.cos(b) >= -0.5 and abs(d * math.sin(b)) <= half_width_m:
+            nearest = d
+    return nearest
+
+
+def stop_distance_m(
+    state: PerceptionState,
+    safety: SafetyAssessment,
+    config: ArbiterConfig,
+    committed: bool = False,
+) -> float:
+    """The distance ahead within which a stop must stand still: the nearest of the obstacle in
+    the path, a pedestrian or cyclist in the path, and the stop line of a red or yellow light
+    or a stop sign that a stop at full braking can still make (one it cannot is no stop point:
+    the car does not stand in the junction for it). Never negative."""
+    points = [path_distance_m(state, math.inf, config.path_half_width_m) - config.stop_buffer_m]
+    vru = _vulnerable_in_path(state, math.inf)
+    if vru is not None:
+        points.append(vru[1] - config.stop_buffer_m)
+    light = state.traffic_light
+    if line_stop(state, safety, config, committed):
+        points.append(light.distance_m - config.line_buffer_m)
+    junction = state.intersection
+    if (
+        junction.control is JunctionControl.STOP
+        and junction.approaching
+        and not junction.at_intersection
+        and _line_makeable(junction.distance_m, safety, config)
+    ):
+        points.append(junction.distance_m - config.line_buffer_m)
+    return max(min(points), 0.0)
+
+
+def line_stop(
+    state: PerceptionState, safety: SafetyAssessment, config: ArbiterConfig, committed: bool
+) -> bool:
+    """A red or yellow light whose line is a stop point: still makeable at full braking, or
+    already being stopped for (``committed``)."""
+    light = state.traffic_light
+    return light.state in (TrafficLightState.RED, TrafficLightState.YELLOW) and (
+        committed or _line_makeable(light.distance_m, safety, config)
+    )
 
 
 _PATH = (LaneRelation.EGO_LANE, LaneRelation.CROSSING)

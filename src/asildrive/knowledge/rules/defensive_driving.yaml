@@ -175,16 +175,20 @@ rules:
   - id: 142
     name: emergency_brake_envelope
     category: defensive_driving
-    condition: "ego_speed_kmh > 5 and front_distance_m < 2 + (ego_speed_kmh / 3.6) * (ego_speed_kmh / 3.6) / 10"
+    # the distance to stop at 5 m/s^2 behind what the front distance measures, braking as hard
+    # (v^2 - v_front^2) / 10, plus 2 m: a lead driving away at the ego's speed needs only the 2 m
+    condition: "ego_speed_kmh > 5 and front_distance_m < 2 + max(0, (ego_speed_kmh / 3.6) * (ego_speed_kmh / 3.6) - (min(front_speed_kmh, ego_speed_kmh) / 3.6) * (min(front_speed_kmh, ego_speed_kmh) / 3.6)) / 10"
     action: {type: emergency_stop}
     severity: critical
-    rationale: When the free space ahead is shorter than the emergency braking distance, brake at full force.
+    rationale: When the free space ahead is shorter than the distance needed to stop behind what is there, brake at full force.
     provenance: {source: human, model: "", reviewed: human}
     examples:
       fires:
-        - {ego_speed_kmh: 30, front_distance_m: 7}
+        - {ego_speed_kmh: 30, front_distance_m: 7, front_speed_kmh: 0}
+        - {ego_speed_kmh: 50, front_distance_m: 12, front_speed_kmh: 20}
       quiet:
-        - {ego_speed_kmh: 30, front_distance_m: 10}
+        - {ego_speed_kmh: 30, front_distance_m: 10, front_speed_kmh: 0}
+        - {ego_speed_kmh: 50, front_distance_m: 20, front_speed_kmh: 50}
 
   - id: 143
     name: obstacle_close_ahead_brake
