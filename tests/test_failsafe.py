@@ -4,6 +4,7 @@ and a simple closed loop around the stack (our ego's longitudinal model, no simu
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 import time
 
@@ -36,6 +37,7 @@ from asildrive.world.ego import EgoVehicle
 
 TICK = 0.05
 SAFETY = SafetyConfig()
+
 
 def _bad(low: float, high: float) -> tuple[object, ...]:
     """Every bad-value kind for a number valid in [low, high]."""
@@ -125,7 +127,9 @@ def test_a_stop_brakes_as_hard_as_its_distance_needs() -> None:
 
 @pytest.mark.parametrize("speed_kmh", [0.0, 3.0])
 @pytest.mark.parametrize("front_m", [0.0, 0.5, 1.0, 1.5, 2.0, 2.4])
-def test_no_throttle_with_an_obstacle_inside_the_clearance(speed_kmh: float, front_m: float) -> None:
+def test_no_throttle_with_an_obstacle_inside_the_clearance(
+    speed_kmh: float, front_m: float
+) -> None:
     state = PerceptionState(timestamp_s=1.0, ego_speed_kmh=speed_kmh, front_distance_m=front_m)
     decision, command = DecisionStack().step(state)
     assert decision.stop and command.throttle == 0.0 and command.brake > 0.0
@@ -268,7 +272,7 @@ def test_a_lead_pulling_away_gives_one_smooth_start_not_a_toggle() -> None:
         assert decision.target_speed_kmh <= (decision.recommendations[2].speed_cap_kmh or 1e9)
         ego.step(command, TICK, 0.9)
         pedals.append("t" if command.throttle > 0 else "b")
-    switches = sum(a != b for a, b in zip(pedals, pedals[1:], strict=False))
+    switches = sum(a != b for a, b in itertools.pairwise(pedals))
     assert switches <= 2 and pedals[-1] == "t", "".join(pedals)
 
 
@@ -287,9 +291,7 @@ def test_a_lead_at_the_same_speed_is_followed_not_braked_for_at_full() -> None:
 
 
 def test_the_following_cap_binds_over_fusion() -> None:
-    state = PerceptionState(
-        timestamp_s=1.0, objects=(_lead(3.5, 0.0, 0.5),), front_distance_m=3.5
-    )
+    state = PerceptionState(timestamp_s=1.0, objects=(_lead(3.5, 0.0, 0.5),), front_distance_m=3.5)
     decision = Orchestrator().tick(state)
     planning = next(r for r in decision.recommendations if r.agent == "planning")
     assert planning.speed_cap_kmh == 0.0 and decision.target_speed_kmh == 0.0
