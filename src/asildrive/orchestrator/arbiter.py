@@ -167,16 +167,23 @@ def _line_makeable(distance_m: float, safety: SafetyAssessment, config: ArbiterC
 
 def path_distance_m(state: PerceptionState, within_m: float, half_width_m: float) -> float:
     """The free space in the path: the front distance, or a detected object (any class but a
-    light) nearer than ``within_m`` whose position lies in the straight corridor ahead."""
+    light) nearer than ``within_m`` in the ego lane or in no known lane, ahead (within +-60
+    deg: the range is to its nearest point, the bearing to its centre, so one beside the bumper
+    is not in the path) and in the straight corridor ahead. An object in a known other lane
+    (a parked car, the next lane) is the front distance's to judge."""
     nearest = state.front_distance_m
     for obj in state.objects:
         d = obj.distance_m
         if d >= within_m or d >= nearest or obj.kind is ObjectClass.TRAFFIC_LIGHT:
             continue
-        b = math.radians(obj.bearing_deg)
-        if d * math.cos(b) >= -0.5 and abs(d * math.sin(b)) <= half_width_m:
-            nearest = d
+        if obj.lane in _OWN_LANE and abs(obj.bearing_deg) <= _AHEAD_DEG:
+            if abs(d * math.sin(math.radians(obj.bearing_deg))) <= half_width_m:
+                nearest = d
     return nearest
+
+
+_AHEAD_DEG = 60.0
+_OWN_LANE = (LaneRelation.EGO_LANE, LaneRelation.UNKNOWN)
 
 
 def stop_distance_m(
