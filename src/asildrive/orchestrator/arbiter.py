@@ -176,9 +176,9 @@ def path_distance_m(state: PerceptionState, within_m: float, half_width_m: float
         d = obj.distance_m
         if d >= within_m or d >= nearest or obj.kind is ObjectClass.TRAFFIC_LIGHT:
             continue
-        if obj.lane in _OWN_LANE and abs(obj.bearing_deg) <= _AHEAD_DEG:
-            if abs(d * math.sin(math.radians(obj.bearing_deg))) <= half_width_m:
-                nearest = d
+        ahead = obj.lane in _OWN_LANE and abs(obj.bearing_deg) <= _AHEAD_DEG
+        if ahead and abs(d * math.sin(math.radians(obj.bearing_deg))) <= half_width_m:
+            nearest = d
     return nearest
 
 

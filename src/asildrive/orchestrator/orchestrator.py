@@ -52,6 +52,8 @@ from asildrive.orchestrator.arbiter import (
 from asildrive.orchestrator.validation import sanitize
 from asildrive.orchestrator.watchdog import Watchdog
 
+STANDSTILL_TARGET_KMH = 0.5  # [km/h] a target this low is a stop for control (its standstill)
+
 
 @dataclasses.dataclass(frozen=True)
 class OrchestratorConfig:
@@ -167,7 +169,7 @@ class Orchestrator:
         """Every agent's answer (the Safety agent's: its assessment and advice), or a
         :class:`_Failure` for one that raised, gave non-finite advice or did not answer."""
         calls = [self._call(i, clean, rules_state) for i in range(len(self.agents))]
-        if self._pool is None:
+        if self._pool is None:  # the default: on this thread, deterministic
             return [_answer(agent, call) for agent, call in zip(self.agents, calls, strict=True)]
         return self._threaded(calls)
 
@@ -222,16 +224,21 @@ class Orchestrator:
         veto = find_veto(live, self._arbiter)
         base = self._base(state, safety, recs, live, fused, status)
         base["failed_agents"] = failed
+        fields = base
         if emergencies:
             mode = max((e.mode for e in emergencies), key=lambda m: m.rank)
             emergency = tuple(e.reason for e in emergencies)
-            return _stopped(base, mode, DecidedBy.EMERGENCY, emergency=emergency)
-        if status is WatchdogState.MINIMAL_RISK or self.safety.name in failed:
-            return _stopped(base, DrivingMode.MINIMAL_RISK, DecidedBy.WATCHDOG)
-        if veto is not None:
+            fields = _stopped(base, mode, DecidedBy.EMERGENCY, emergency=emergency)
+        elif status is WatchdogState.MINIMAL_RISK or self.safety.name in failed:
+            fields = _stopped(base, DrivingMode.MINIMAL_RISK, DecidedBy.WATCHDOG)
+        elif veto is not None:
             vetoing = next(r for r in recs if r.agent == veto.agent)
-            return _stopped(base, vetoing.mode, DecidedBy.VETO, veto=veto)
-        return base
+            fields = _stopped(base, vetoing.mode, DecidedBy.VETO, veto=veto)
+        if fields["stop"] or fields["target_speed_kmh"] <= STANDSTILL_TARGET_KMH:
+            # where to stand still: only a stop (or a target of 0) needs it
+            committed = self._line_committed
+            fields["stop_distance_m"] = stop_distance_m(state, safety, self._arbiter, committed)
+        return fields
 
     def _base(
         self,
@@ -258,7 +265,6 @@ class Orchestrator:
             target_speed_kmh=max(target, 0.0),
             steering_offset_m=fused.steering_offset_m,
             stop=False,
-            stop_distance_m=stop_distance_m(state, safety, self._arbiter, self._line_committed),
             mode=fused.mode,
             turn=recs[self._turn_index].turn or Turn.LANE_FOLLOW,
             safe_state=_safe_state(safety, status),
@@ -329,8 +335,28 @@ def _answer(agent: Agent, call: Callable[[], Any]) -> Any:
     return answer if problem is None else _Failure.of(agent, problem)
 
 
+_INF = math.inf
+
+
 def _unusable(rec: object) -> str | None:
-    """Why an agent's advice cannot be fused (None: it can)."""
+    """Why an agent's advice cannot be fused (None: it can). The common case is one chained
+    comparison (False for NaN); the message is built only for advice that fails it."""
+    if type(rec) is Recommendation:
+        try:
+            cap = rec.speed_cap_kmh
+            if (
+                0.0 <= rec.confidence <= 1.0
+                and -_INF < rec.steering_offset_m < _INF
+                and (rec.stop or -_INF < rec.target_speed_kmh < _INF)
+                and (cap is None or -_INF < cap < _INF)
+            ):
+                return None
+        except TypeError:
+            pass
+    return _why_unusable(rec)
+
+
+def _why_unusable(rec: object) -> str:
     if not isinstance(rec, Recommendation):
         return f"returned {type(rec).__name__}, not a Recommendation"
     numbers = {
@@ -341,10 +367,8 @@ def _unusable(rec: object) -> str | None:
     }
     for name, value in numbers.items():
         if not isinstance(value, (int, float)) or not math.isfinite(value):
-            return f"non-finite {name} {value!r}"
-    if not 0.0 <= rec.confidence <= 1.0:
-        return f"confidence {rec.confidence!r} outside [0, 1]"
-    return None
+            return f"non-finite {name} {value!r}"[:200]
+    return f"confidence {rec.confidence!r} outside [0, 1]"
 
 
 def _with_objects(state: PerceptionState, clean: PerceptionState) -> PerceptionState:
