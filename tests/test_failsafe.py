@@ -301,16 +301,20 @@ def test_the_following_cap_binds_over_fusion() -> None:
 
 
 class _Faulty:
-    """Wraps a real agent and misbehaves: raise, NaN advice or a hang."""
+    """Wraps a real agent and misbehaves: raise, NaN advice or a hang (on its first
+    ``times`` calls, then it behaves)."""
 
-    def __init__(self, agent: object, how: str) -> None:
-        self._agent, self.how = agent, how
+    def __init__(self, agent: object, how: str, times: int = 1_000_000) -> None:
+        self._agent, self.how, self.times = agent, how, times
         self.name, self.asil = agent.name, agent.asil  # type: ignore[attr-defined]
 
     def __getattr__(self, name: str) -> object:
         return getattr(self._agent, name)
 
     def _misbehave(self, rec: Recommendation) -> Recommendation:
+        self.times -= 1
+        if self.times < 0:
+            return rec
         if self.how == "raise":
             raise RuntimeError("boom")
         if self.how == "hang":
@@ -328,9 +332,11 @@ class _Faulty:
         self._agent.reset()  # type: ignore[attr-defined]
 
 
-def _orchestrator(victim: str, how: str, timeout_s: float | None = None) -> Orchestrator:
+def _orchestrator(
+    victim: str, how: str, timeout_s: float | None = None, times: int = 1_000_000
+) -> Orchestrator:
     specs = tuple(
-        AgentSpec(s.name, s.asil, s.base_weight, lambda c, s=s: _Faulty(s.make(c), how))
+        AgentSpec(s.name, s.asil, s.base_weight, lambda c, s=s: _Faulty(s.make(c), how, times))
         if s.name == victim
         else s
         for s in DEFAULT_AGENTS
@@ -370,5 +376,19 @@ def test_a_hung_agent_cannot_hold_the_tick(victim: str) -> None:
             assert time.perf_counter() - start < 0.1  # 2x the 50 ms deadline
             assert decision.failed_agents == (victim,)
             assert decision.stop is (victim == "safety")
+    finally:
+        orch.close()
+
+
+def test_a_hung_agent_is_asked_again_once_it_has_returned() -> None:
+    orch = _orchestrator("behavior", "hang", timeout_s=0.04, times=1)  # hangs 1 s, once
+    try:
+        first = orch.tick(CRUISE)
+        assert first.failed_agents == ("behavior",)
+        time.sleep(1.1)  # it returns; its late answer is dropped
+        later = [
+            orch.tick(dataclasses.replace(CRUISE, timestamp_s=2.0 + k * TICK)) for k in range(2)
+        ]
+        assert later[0].failed_agents == () and later[1].failed_agents == ()
     finally:
         orch.close()

@@ -187,6 +187,8 @@ class Orchestrator:
 
     def _threaded(self, calls: list[Callable]) -> list[Any]:
         assert self._pool is not None and self.config.agent_timeout_s is not None
+        for i in [i for i, f in self._busy.items() if f.done()]:
+            del self._busy[i]  # a hung agent that has returned: its late answer is dropped
         futures: dict[int, Future] = {}
         for i, call in enumerate(calls):
             if i not in self._busy:  # a hung agent is not asked again until it returns
