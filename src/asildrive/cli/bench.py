@@ -1,10 +1,11 @@
 """``asildrive bench``: benchmarks that print figures (decision, campaign, env, replay,
-perception, sim)."""
+perception, sim, soak)."""
 
 from __future__ import annotations
 
 import json
-from typing import Annotated
+from pathlib import Path
+from typing import Annotated, Any
 
 import typer
 from rich.table import Table
@@ -133,3 +134,86 @@ def bench_sim(
     for key, value in figures.items():
         table.add_row(key, f"{value:.1f}" if isinstance(value, float) else str(value))
     out.print(table)
+
+
+@bench_app.command("soak")
+def bench_soak(
+    ticks: Annotated[int, typer.Option(min=100, help="Ticks in all, across episodes.")] = 100_000,
+    seed: Annotated[int, typer.Option(help="Seed of the first episode (then +1 each).")] = 0,
+    sample_every: Annotated[
+        int | None, typer.Option(min=10, help="Ticks between samples (default: ticks / 200).")
+    ] = None,
+    trace: Annotated[bool, typer.Option(help="Write each episode's trace (then remove it).")] = (
+        True
+    ),
+    out_file: Annotated[Path | None, typer.Option("--out", help="Write the figures as JSON.")] = (
+        None
+    ),
+    as_json: JsonOpt = False,
+) -> None:
+    """Leaks and drift over many ticks in one process: RSS, file descriptors, threads, children
+    and tick p99 after a warm-up; exit code 1 when a criterion fails."""
+    from asildrive.bench.soak import soak
+
+    if out_file is not None and out_file.is_dir():
+        from asildrive.errors import UserError
+
+        raise UserError(f"--out {out_file} is a folder; give a FILE.json")
+
+    def show(sample: Any) -> None:  # a bench.soak.Sample
+        if not as_json:
+            out.print(
+                f"tick {sample.tick:>7}  episodes {sample.episode:>4}  rss {sample.rss_mb:.1f} MB"
+                f"  fds {sample.fds}  threads {sample.threads}  p99 {sample.p99_ms:.2f} ms",
+                highlight=False,
+            )
+
+    figures = soak(ticks, seed, sample_every, trace, progress=show)
+    if out_file is not None:
+        out_file.parent.mkdir(parents=True, exist_ok=True)
+        out_file.write_text(json.dumps(figures, indent=2) + "\n")
+    if as_json:
+        out.print_json(json.dumps({k: v for k, v in figures.items() if k != "samples"}))
+    else:
+        _soak_table(figures)
+    if not figures["pass"]:
+        raise typer.Exit(1)
+
+
+def _soak_table(f: dict) -> None:
+    def num(value: float | None, digits: int = 1) -> str:
+        return "-" if value is None else f"{value:.{digits}f}"
+
+    def verdict(ok: bool | None) -> str:
+        return {True: "pass", False: "FAIL", None: "-"}[ok]
+
+    rss, p99 = f["rss"], f["tick_p99"]
+    table = Table(
+        "criterion",
+        "after warm-up",
+        "end",
+        "figure",
+        "verdict",
+        title=f"soak: {f['ticks']} ticks, {f['episodes']} episodes, warm-up {f['warmup_ticks']}",
+    )
+    table.add_row(
+        "RSS [MB]",
+        num(rss["after_warmup_mb"]),
+        num(rss["end_mb"]),
+        f"max deviation {num(rss['max_deviation_pct'], 2)} % (<= {rss['limit_pct']:.0f} %)",
+        verdict(rss["pass"]),
+    )
+    for name in ("fds", "threads", "children"):
+        c = f[name]
+        table.add_row(
+            name, str(c["after_warmup"]), str(c["end"]), f"max {c['max']}", verdict(c["pass"])
+        )
+    table.add_row(
+        "tick p99 [ms]",
+        num(p99["first_ms"], 2),
+        num(p99["last_ms"], 2),
+        f"drift x{num(p99['drift_ratio'], 2)} (<= {p99['limit']})",
+        verdict(p99["pass"]),
+    )
+    out.print(table)
+    out.print(f"{'pass' if f['pass'] else 'FAIL'}; commit {f['commit']}")

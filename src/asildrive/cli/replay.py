@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from asildrive.cli.app import out
+from asildrive.cli.app import err, out
 
 
 def register(app: typer.Typer) -> None:
@@ -35,6 +35,8 @@ def replay(
     from asildrive.replay.run import first_tick_of_rules, load_run
 
     run = load_run(run_dir)
+    for notice in run.notices:
+        warn(notice)
     if rule and frame is None:
         frame = run.ticks[first_tick_of_rules(run, rule)]["tick"]
     if frame is not None:
@@ -51,5 +53,10 @@ def report(
     """One self-contained HTML report of an episode, or of a campaign."""
     from asildrive.report import write_report
 
-    path = write_report(run_dir, out_file)
+    path = write_report(run_dir, out_file, warn=warn)
     out.print(f"wrote {path}")
+
+
+def warn(text: str) -> None:
+    """One line on stderr: what a damaged or unfinished input means for the output."""
+    err.print(f"warning: {text}", markup=False, soft_wrap=True)

@@ -20,7 +20,20 @@ from asildrive.evaluation.executor import Outcome, Worker, default_jobs
 from asildrive.evaluation.progress import BatchProgress
 from asildrive.evaluation.table import episode_row, write_episodes
 from asildrive.perception.factory import PerceptionOptions, check_options
+from asildrive.serialization import INT, LIST, NUMBER, OBJECT, STR, DataError, read_json
 from asildrive.world.scenario import load_scenario
+
+# what a finished episode's summary.json must hold to be aggregated (the rest is read with .get)
+SUMMARY_SHAPE = {
+    "outcome": STR,
+    "weather": STR,
+    "distance_m": (NUMBER, None),
+    "driving_score": (NUMBER, None),
+    "collisions": {"total": INT},
+    "red_light_violations": INT,
+    "crosswalk_yield_failures": INT,
+    "rule_triggers": OBJECT,
+}
 
 
 @dataclasses.dataclass
@@ -199,9 +212,17 @@ def _identity(job: Any) -> dict[str, Any]:
 
 
 def _done(folder: Path) -> dict[str, Any] | None:
-    """The summary of an episode that finished (its ``summary.json`` is written last)."""
+    """The summary of an episode that finished (its ``summary.json`` is written last). A damaged
+    one is an error before anything is driven: nothing in the folder is overwritten."""
     path = folder / "summary.json"
-    return orjson.loads(path.read_bytes()) if path.is_file() else None
+    if not path.is_file():
+        return None
+    try:
+        return read_json(path, "an episode summary", shape=SUMMARY_SHAPE)
+    except DataError as exc:
+        raise DataError(
+            f"{exc} (nothing was changed; move {folder} away to drive that episode again)"
+        ) from None
 
 
 def _error(outcome: Outcome) -> dict[str, Any]:
@@ -233,12 +254,18 @@ def _manifest(out_dir: Path, batch: list[Any], net: Path | None) -> None:
     path = out_dir / "jobs.json"
     want = _manifest_data(batch, net)
     if path.is_file():
-        have = orjson.loads(path.read_bytes())
+        try:
+            have = read_json(path, "a batch manifest", shape={"episodes": LIST})
+        except DataError as exc:
+            raise DataError(
+                f"{exc} (it says what {out_dir} holds: nothing was changed; give another --out)"
+            ) from None
         if have != orjson.loads(orjson.dumps(want)):
             raise UserError(
                 f"{out_dir} holds another campaign ({path.name} differs); "
                 "rerun the same command to resume it, or give another --out"
             )
+        return  # the same campaign: its manifest stays as it is
     out_dir.mkdir(parents=True, exist_ok=True)
     path.write_bytes(orjson.dumps(want, option=orjson.OPT_INDENT_2))
 

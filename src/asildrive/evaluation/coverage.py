@@ -6,9 +6,8 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-import orjson
-
 from asildrive.knowledge.rules import default_engine
+from asildrive.serialization import read_json
 from asildrive.world.base import WorldError
 
 # facts the embedded world never varies, and what that means for a rule that needs them
@@ -32,10 +31,7 @@ def summaries_under(paths: list[Path]) -> list[dict[str, Any]]:
         if not files:
             raise WorldError(f"no summary.json under {path}")
         for f in files:
-            try:
-                found.append(orjson.loads(f.read_bytes()))
-            except orjson.JSONDecodeError:
-                raise WorldError(f"{f}: not a summary (invalid JSON)") from None
+            found.append(read_json(f, "an episode summary", error=WorldError))
     return found
 
 

@@ -1,4 +1,9 @@
-"""A recorded run folder: ``meta.json``, ``trace.jsonl``, ``summary.json`` (see episode.py)."""
+"""A recorded run folder: ``meta.json``, ``trace.jsonl``, ``summary.json`` (see episode.py).
+
+A damaged file is a one-line error naming it (and the line, see :mod:`asildrive.replay.trace`);
+a run that did not finish (its trace cut in the last line, or no ``summary.json``) loads the
+ticks it has, and :attr:`Run.notices` says where it ends.
+"""
 
 from __future__ import annotations
 
@@ -6,14 +11,11 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-import orjson
-
 from asildrive.defaults import TICK_S
-from asildrive.world.base import WorldError
+from asildrive.replay.trace import ReplayError, TraceError, Truncation, read_trace
+from asildrive.serialization import read_json
 
-
-class ReplayError(WorldError):
-    """A run folder that cannot be replayed: one line, exit code 2."""
+__all__ = ["ReplayError", "Run", "TraceError", "first_tick_of_rules", "load_run"]
 
 
 @dataclasses.dataclass
@@ -22,6 +24,20 @@ class Run:
     meta: dict[str, Any]
     summary: dict[str, Any]
     ticks: list[dict[str, Any]]
+    truncated: Truncation | None = None  # the trace is cut after its last complete tick
+
+    @property
+    def notices(self) -> list[str]:
+        """What a reader should know about an unfinished run (one line each, no 'warning:')."""
+        if self.truncated is not None:
+            return [str(self.truncated)]
+        if not (self.folder / "summary.json").exists():
+            last = self.ticks[-1]["tick"]
+            return [
+                f"{self.folder / 'summary.json'}: missing (the run did not finish; the trace "
+                f"ends after tick {last})"
+            ]
+        return []
 
     @property
     def dt(self) -> float:
@@ -33,15 +49,6 @@ class Run:
         if not first <= tick <= last:
             raise ReplayError(f"tick {tick} is not in {self.folder} (ticks {first}..{last})")
         return tick - first
-
-
-def _json(path: Path) -> Any:
-    try:
-        return orjson.loads(path.read_bytes())
-    except OSError as exc:
-        raise ReplayError(f"cannot read {path}: {exc.strerror}") from None
-    except orjson.JSONDecodeError:
-        raise ReplayError(f"{path}: not valid JSON") from None
 
 
 def load_run(folder: Path) -> Run:
@@ -57,17 +64,17 @@ def load_run(folder: Path) -> Run:
             else ""
         )
         raise ReplayError(f"no trace.jsonl in {folder}{hint}")
-    ticks = []
-    for n, line in enumerate(trace.read_bytes().splitlines(), start=1):
-        try:
-            ticks.append(orjson.loads(line))
-        except orjson.JSONDecodeError:
-            raise ReplayError(f"{trace}:{n}: not a trace line (invalid JSON)") from None
-    if not ticks:
-        raise ReplayError(f"{trace} is empty")
-    meta = _json(folder / "meta.json") if (folder / "meta.json").exists() else {}
-    summary = _json(folder / "summary.json") if (folder / "summary.json").exists() else {}
-    return Run(folder, meta, summary, ticks)
+    recorded = read_trace(trace)
+    meta_file, summary_file = folder / "meta.json", folder / "summary.json"
+    meta = (
+        read_json(meta_file, "a run's meta file", error=ReplayError) if meta_file.exists() else {}
+    )
+    summary = (
+        read_json(summary_file, "an episode summary", error=ReplayError)
+        if summary_file.exists()
+        else {}
+    )
+    return Run(folder, meta, summary, recorded.ticks, recorded.truncated)
 
 
 def first_tick_of_rules(run: Run, rule_ids: list[int]) -> int:

@@ -6,6 +6,7 @@ episode (see ``report/worst.py``)."""
 from __future__ import annotations
 
 import statistics
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -202,7 +203,12 @@ def _plots(folder: Path, drivers: dict[str, dict[str, Any]]) -> str:
 
 
 def write_benchmark_report(
-    benchmark_dir: Path, out: Path | None = None, *, frames: bool = True, animate: bool = False
+    benchmark_dir: Path,
+    out: Path | None = None,
+    *,
+    frames: bool = True,
+    animate: bool = False,
+    warn: Callable[[str], None] | None = None,
 ) -> Path:
     """Write the benchmark page (default ``benchmark_dir/report.html``) and the report of each
     driver's worst episode; ``frames``: the worst episodes' key frames (here and in their
@@ -221,7 +227,7 @@ def write_benchmark_report(
         _drivers_table(drivers),
         _pairs_table(doc.get("pairs") or {}),
         _plots(folder, drivers),
-        worst_section(folder, out, doc, frames=frames, animate=animate),
+        worst_section(folder, out, doc, frames=frames, animate=animate, warn=warn),
     ]
     out.write_text(html.page(title, sub, sections), encoding="utf-8")
     return out

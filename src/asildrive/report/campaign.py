@@ -5,10 +5,9 @@ from __future__ import annotations
 import os
 import statistics
 from collections import Counter
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
-
-import orjson
 
 from asildrive.replay.run import ReplayError
 from asildrive.report import html, plots
@@ -30,16 +29,19 @@ _INFRACTIONS = (
 
 
 def load_document(path: Path, key: str, kind: type, what: str) -> dict[str, Any]:
-    """A JSON object with ``key`` of type ``kind``; one line naming the file otherwise."""
-    try:
-        data = orjson.loads(path.read_bytes())
-    except OSError as exc:
-        raise ReplayError(f"cannot read {path}: {exc.strerror}") from None
-    except orjson.JSONDecodeError:
-        raise ReplayError(f"{path}: not valid JSON") from None
-    if not isinstance(data, dict) or not isinstance(data.get(key), kind):
-        shape = "list" if kind is list else "mapping"
+    """A JSON object with ``key`` of type ``kind`` whose items are objects; one line naming the
+    file (and the line) otherwise."""
+    from asildrive.serialization import read_json
+
+    data = read_json(path, f"a {what} file", error=ReplayError)
+    shape = "list" if kind is list else "mapping"
+    if not isinstance(data.get(key), kind):
         raise ReplayError(f"{path}: not a {what} file (no {key!r} {shape})")
+    items = data[key] if kind is list else list(data[key].values())
+    bad = next((i for i, item in enumerate(items) if not isinstance(item, dict)), None)
+    if bad is not None:
+        name = bad if kind is list else repr(list(data[key])[bad])
+        raise ReplayError(f"{path}: not a {what} file ({key} {name} is not an object)")
     return data
 
 
@@ -170,9 +172,15 @@ def _episode_rows(folder: Path, out: Path, episodes: list[dict[str, Any]], **kw:
 
 
 def write_campaign_report(
-    campaign_dir: Path, out: Path | None = None, *, frames: bool = True, animate: bool = True
+    campaign_dir: Path,
+    out: Path | None = None,
+    *,
+    frames: bool = True,
+    animate: bool = True,
+    warn: Callable[[str], None] | None = None,
 ) -> Path:
-    """Write the campaign page (default ``campaign_dir/report.html``) and every episode's report."""
+    """Write the campaign page (default ``campaign_dir/report.html``) and every episode's report;
+    ``warn`` gets the notice of each unfinished episode."""
     folder = Path(campaign_dir)
     if not folder.is_dir():
         raise ReplayError(f"no such campaign folder: {folder}")
@@ -186,7 +194,7 @@ def write_campaign_report(
         _infractions(episodes),
         _scores(episodes),
         _rules(episodes),
-        _episode_rows(folder, out, episodes, frames=frames, animate=animate),
+        _episode_rows(folder, out, episodes, frames=frames, animate=animate, warn=warn),
     ]
     out.write_text(html.page(title, str(folder), sections), encoding="utf-8")
     return out

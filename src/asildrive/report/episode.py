@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -171,8 +172,9 @@ def episode_html(run: Run, *, frames: bool = True, animate: bool = True) -> str:
     s = series(run.ticks)
     ticks = run.ticks
     sub = f"{run.folder} · ticks {ticks[0].get('tick')}..{ticks[-1].get('tick')} · {_driver(run)}"
+    unfinished = "".join(html.note(f"unfinished run: {n}") for n in run.notices)
     sections = [
-        "<h2>Summary</h2>" + html.kv_table(summary_rows(run)),
+        unfinished + "<h2>Summary</h2>" + html.kv_table(summary_rows(run)),
         _plots_section(s),
         _rule_section(run, s),
     ]
@@ -182,10 +184,18 @@ def episode_html(run: Run, *, frames: bool = True, animate: bool = True) -> str:
 
 
 def write_episode_report(
-    run_dir: Path, out: Path | None = None, *, frames: bool = True, animate: bool = True
+    run_dir: Path,
+    out: Path | None = None,
+    *,
+    frames: bool = True,
+    animate: bool = True,
+    warn: Callable[[str], None] | None = None,
 ) -> Path:
-    """Write one self-contained HTML report of a run folder (default ``run_dir/report.html``)."""
+    """Write one self-contained HTML report of a run folder (default ``run_dir/report.html``);
+    ``warn`` gets each notice of an unfinished run (a cut trace, no summary) too."""
     run = load_run(Path(run_dir))
+    for notice in run.notices if warn else ():
+        warn(notice)
     out = Path(out) if out else run.folder / "report.html"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(episode_html(run, frames=frames, animate=animate), encoding="utf-8")

@@ -96,6 +96,8 @@ def _one(name: str, rel: Any, folder: Path, out: Path, **kw: Any) -> str:
     try:
         run = load_run(run_dir)
     except ReplayError as exc:
+        if kw.get("warn"):
+            kw["warn"](f"{exc} (the worst episode of {name} is left out of the report)")
         return head + html.note(f"worst episode of {name}: {exc}")
     page = write_episode_report(run_dir, **kw)
     links = (
@@ -106,12 +108,12 @@ def _one(name: str, rel: Any, folder: Path, out: Path, **kw: Any) -> str:
 
 
 def worst_section(
-    folder: Path, out: Path, doc: dict[str, Any], *, frames: bool, animate: bool
+    folder: Path, out: Path, doc: dict[str, Any], *, frames: bool, animate: bool, warn: Any = None
 ) -> str:
-    """Each driver's worst episode, a note where it is missing."""
+    """Each driver's worst episode, a note where it is missing or damaged."""
     worst = doc.get("worst") if isinstance(doc.get("worst"), dict) else {}
     parts = [
-        _one(name, worst.get(name), folder, out, frames=frames, animate=animate)
+        _one(name, worst.get(name), folder, out, frames=frames, animate=animate, warn=warn)
         for name in doc["drivers"]
     ]
     return "<h2>Worst episodes</h2>" + "".join(parts)

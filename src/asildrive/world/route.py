@@ -30,6 +30,7 @@ from typing import Any
 import yaml
 
 from asildrive.messages import Turn
+from asildrive.serialization import read_text
 from asildrive.world.base import WorldError
 from asildrive.world.scenario import HAZARDS, TRAFFIC_KEYS, Scenario, Traffic
 from asildrive.world.weather import preset_names
@@ -140,17 +141,16 @@ def load_route_set(name_or_path: str) -> RouteSet:
 
 
 def parse_route_file(path: Path) -> RouteSet:
+    text = read_text(path, RouteError)
     try:
-        text = path.read_text(encoding="utf-8")
         data = yaml.compose(text)
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RouteError(f"cannot read route file {path}: {exc}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f":{mark.line + 1}" if mark is not None else ""
         raise RouteError(f"{path}{line}: malformed YAML: {getattr(exc, 'problem', '')}") from None
     if not isinstance(data, yaml.MappingNode):
-        raise RouteError(f"{path}: a route file is a mapping with schema, network, routes")
+        empty = "empty file; " if data is None else ""
+        raise RouteError(f"{path}: {empty}a route file is a mapping with schema, network, routes")
     doc = yaml.safe_load(text)
     lines = _route_lines(data)
     if doc.get("schema") != SCHEMA:

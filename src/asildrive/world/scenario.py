@@ -30,6 +30,7 @@ import yaml
 
 from asildrive.defaults import EPISODE_TICKS, TICK_S
 from asildrive.messages import ScenarioCategory, SensorFault
+from asildrive.serialization import read_text
 from asildrive.world.base import WorldError
 from asildrive.world.weather import UnknownPresetError, preset, preset_names
 
@@ -157,10 +158,7 @@ def load_scenario(name_or_path: str, seed: int = 0) -> Scenario:
 
 
 def parse_scenario_file(path: Path) -> Scenario:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"cannot read scenario {path}: {exc}") from None
+    text = read_text(path, ScenarioError)
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
@@ -169,7 +167,10 @@ def parse_scenario_file(path: Path) -> Scenario:
         problem = getattr(exc, "problem", None) or "malformed YAML"
         raise ScenarioError(f"{path}{line}: malformed YAML: {problem}") from None
     if not isinstance(data, Mapping):
-        raise ScenarioError(f"{path}: a scenario must be a mapping with keys: {', '.join(KEYS)}")
+        empty = "empty file; " if data is None else ""
+        raise ScenarioError(
+            f"{path}: {empty}a scenario must be a mapping with keys: {', '.join(KEYS)}"
+        )
     try:
         return _scenario(data, str(path))
     except ScenarioError as exc:

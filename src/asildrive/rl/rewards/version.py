@@ -20,6 +20,7 @@ import yaml
 
 from asildrive.errors import UserError
 from asildrive.rl.rewards.terms import GROUPS, TERMS, StepContext
+from asildrive.serialization import read_text
 
 KEYS = ("version", "parent", "description", "groups", "terms", "provenance")
 
@@ -107,14 +108,16 @@ def load_version(name_or_path: str, search: Sequence[Path] = ()) -> RewardVersio
 
 
 def parse_version(path: Path) -> RewardVersion:
+    text = read_text(path, RewardVersionError)
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RewardVersionError(f"cannot read {path}: {exc}") from None
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f":{mark.line + 1}" if mark is not None else ""
-        raise RewardVersionError(f"{path}{line}: malformed YAML") from None
+        problem = getattr(exc, "problem", None) or "?"
+        raise RewardVersionError(f"{path}{line}: malformed YAML: {problem}") from None
+    if data is None:
+        raise RewardVersionError(f"{path}: empty file, not a reward version")
     try:
         return _version(data, str(path))
     except RewardVersionError as exc:
