@@ -96,7 +96,13 @@ def shape_problem(value: Any, shape: Any, path: str = "") -> str | None:
     if isinstance(shape, tuple):  # alternatives, None: null
         if value is None and None in shape:
             return None
-        shape = next(s for s in shape if s is not None)
+        options = [s for s in shape if s is not None]
+        problems = [shape_problem(value, s, path) for s in options]
+        if None in problems:
+            return None
+        if all(isinstance(s, str) for s in options):  # scalars: name every choice
+            return f"{_named(path)}{orjson.dumps(value).decode()[:40]}, expected {_want(shape)}"
+        return problems[0]
     if isinstance(shape, dict):
         return _object_problem(value, shape, path)
     if isinstance(shape, list):

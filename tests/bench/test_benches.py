@@ -38,3 +38,20 @@ def test_bench_campaign_keys_and_the_same_aggregate_for_any_worker_count() -> No
     assert keys <= one.keys() and one["errors"] == 0 and two["errors"] == 0
     assert one["aggregate_sha"] == two["aggregate_sha"]
     assert one["episodes_per_min"] > 0 and two["startup_s"] > 0
+
+
+def test_bench_soak_writes_its_figures(tmp_path) -> None:
+    out = tmp_path / "soak.json"
+    result = CliRunner().invoke(
+        app, ["bench", "soak", "--ticks", "400", "--sample-every", "50", "--out", str(out)]
+    )
+    assert result.exit_code in (0, 1), result.output  # 1: a criterion failed (not asserted)
+    doc = json.loads(out.read_text())
+    assert doc["ticks"] == 400 and doc["episodes"] >= 1 and doc["seeds"][0] == 0
+    assert doc["command"].startswith("asildrive ") and "commit" in doc
+    assert doc["warmup_ticks"] == 50 and len(doc["samples"]) == 400 // 50 + 1
+    for name in ("rss", "fds", "threads", "children", "tick_p99"):
+        assert isinstance(doc[name]["pass"], bool), name
+    assert doc["rss"]["max_deviation_pct"] >= 0 and doc["fds"]["end"] > 0
+    assert doc["tick_p99"]["drift_ratio"] > 0 and isinstance(doc["pass"], bool)
+    assert ("FAIL" in result.output) == (result.exit_code == 1)

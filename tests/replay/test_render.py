@@ -105,7 +105,8 @@ def test_replay_user_mistakes(run, tmp_path: Path, args: tuple, message: str) ->
     assert "Traceback" not in result.output
 
 
-def test_a_corrupt_trace_is_a_one_line_error(tmp_path: Path) -> None:
-    (tmp_path / "trace.jsonl").write_text('{"tick": 0}\nnot json\n')
+def test_a_corrupt_trace_is_a_one_line_error(run, tmp_path: Path) -> None:
+    first = (run.folder / "trace.jsonl").read_text().splitlines()[0]
+    (tmp_path / "trace.jsonl").write_text(f"{first}\nnot json\n")
     with pytest.raises(ReplayError, match=r"trace\.jsonl:2: not a trace line"):
         load_run(tmp_path)

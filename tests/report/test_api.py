@@ -49,11 +49,11 @@ def test_empty_trace(tmp_path: Path) -> None:
     (tmp_path / "trace.jsonl").write_text("")
     with pytest.raises(ReplayError) as exc:
         write_report(tmp_path)
-    assert "is empty" in _one_line(exc)
+    assert "trace.jsonl: empty (no tick was recorded)" in _one_line(exc)
 
 
 def test_broken_campaign_json(tmp_path: Path) -> None:
     (tmp_path / "campaign.json").write_text("{not json")
     with pytest.raises(ReplayError) as exc:
         write_report(tmp_path)
-    assert "not valid JSON" in _one_line(exc)
+    assert "campaign.json:1: not a campaign file: not valid JSON" in _one_line(exc)

@@ -145,7 +145,11 @@ def test_missing_worst_folder_and_plot_input_are_notes(benchmark_copy: Path) -> 
 
 @pytest.mark.parametrize(
     ("text", "message"),
-    [("{not json", "benchmark.json: not valid JSON"), ("[]", "not a benchmark file")],
+    [
+        ("{not json", "benchmark.json:1: not a benchmark file: not valid JSON"),
+        ("[]", "benchmark.json: not a benchmark file (a list, expected an object)"),
+        ('{"drivers": {"stack": 1}}', "not a benchmark file (drivers 'stack' is not an object)"),
+    ],
 )
 def test_a_broken_benchmark_json_is_one_line(tmp_path: Path, text: str, message: str) -> None:
     (tmp_path / "benchmark.json").write_text(text)

@@ -47,7 +47,8 @@ class Run:
         """Position in ``ticks`` of trace tick ``tick``; one-line error when out of range."""
         first, last = self.ticks[0]["tick"], self.ticks[-1]["tick"]
         if not first <= tick <= last:
-            raise ReplayError(f"tick {tick} is not in {self.folder} (ticks {first}..{last})")
+            cut = "; the trace is cut there, the run did not finish" if self.truncated else ""
+            raise ReplayError(f"tick {tick} is not in {self.folder} (ticks {first}..{last}{cut})")
         return tick - first
 
 

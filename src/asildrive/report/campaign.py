@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import statistics
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -49,14 +49,23 @@ def load_campaign(folder: Path) -> dict[str, Any]:
     return load_document(folder / "campaign.json", "episodes", list, "campaign")
 
 
-def episode_folder(folder: Path, k: int, summary: dict[str, Any]) -> Path | None:
-    """The run folder of the k-th episode (``epKKK_seedS``), None when it is missing."""
+def episode_folder(
+    folder: Path, k: int, summary: dict[str, Any], others: Iterable[str] = ()
+) -> Path | None:
+    """The run folder of the k-th episode (``epKKK_seedS``), None when it is missing; another
+    ``ep*_seedS`` folder stands in unless it is one of ``others`` (the other episodes' own
+    folders: two episodes of one seed, different scenarios)."""
     seed = summary.get("seed")
     exact = folder / f"ep{k:03d}_seed{seed}"
     if (exact / "trace.jsonl").exists():
         return exact
-    found = sorted(folder.glob(f"ep*_seed{seed}/trace.jsonl"))
-    return found[0].parent if found else None
+    taken = set(others)
+    found = [
+        p.parent
+        for p in sorted(folder.glob(f"ep*_seed{seed}/trace.jsonl"))
+        if p.parent.name not in taken
+    ]
+    return found[0] if found else None
 
 
 def _outcomes(episodes: list[dict[str, Any]]) -> str:
@@ -131,8 +140,9 @@ def _rules(episodes: list[dict[str, Any]]) -> str:
 
 def _episode_rows(folder: Path, out: Path, episodes: list[dict[str, Any]], **kw: Any) -> str:
     rows = []
+    own = [f"ep{k:03d}_seed{e.get('seed')}" for k, e in enumerate(episodes)]
     for k, e in enumerate(episodes):
-        run_dir = episode_folder(folder, k, e)
+        run_dir = episode_folder(folder, k, e, own[:k] + own[k + 1 :])
         if run_dir is None:
             link = "run folder missing"
         else:
