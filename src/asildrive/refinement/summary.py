@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from asildrive.errors import UserError
+from asildrive.serialization import read_json
 
 METRICS = (
     "steering_oscillations",
@@ -47,13 +48,23 @@ def read_rows(train_dir: Path) -> list[dict[str, str]]:
     rows = list(csv.DictReader(lines))
     if not rows or "outcome" not in rows[0]:
         raise SummaryError(f"{path} holds no training episodes")
+    if not text.endswith("\n") and None in rows[-1].values():  # stopped while writing it
+        rows = rows[:-1]
+        if not rows:
+            raise SummaryError(f"{path} holds no complete training episode")
+    if not all(str(r.get("episode", "")).isdigit() for r in rows):
+        raise SummaryError(f"{path}: a row without an episode number (damaged?)")
     return rows
 
 
 def summarize(train_dir: Path, last: int = 200) -> dict[str, Any]:
     rows = read_rows(train_dir)[-last:]
     info_path = Path(train_dir) / "train.json"
-    info = json.loads(info_path.read_text()) if info_path.exists() else {}
+    info = (
+        read_json(info_path, "a train folder's train.json", error=SummaryError)
+        if info_path.exists()
+        else {}
+    )
     summary: dict[str, Any] = {
         "schema": SCHEMA,
         "train_dir": str(train_dir),

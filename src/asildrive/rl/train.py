@@ -22,6 +22,7 @@ from typing import Any
 
 from asildrive.defaults import EPISODE_TICKS
 from asildrive.errors import UserError
+from asildrive.serialization import read_text
 
 CONTROLLERS = ("curve", "speed")
 CSV_FIELDS = (
@@ -84,9 +85,31 @@ def _make_env(controller: str, reward: str, seed: int, steps: int) -> Any:
 
 
 def _done_rows(path: Path) -> int:
+    """The episodes ``episodes.csv`` holds; a cut last row (a killed run) is refused, not
+    appended to."""
     if not path.exists():
         return 0
-    return sum(1 for line in path.read_text().splitlines() if line and line[0].isdigit())
+    text = read_text(path, TrainError)
+    if text and not text.endswith("\n"):
+        line = text.count("\n") + 1
+        raise TrainError(
+            f"{path}:{line}: the last row is cut (the run was stopped while writing it); nothing "
+            "was changed: delete that line to resume, or give another --out"
+        )
+    return sum(1 for line in text.splitlines() if line and line[0].isdigit())
+
+
+def _load_model(path: Path, env: Any) -> Any:
+    """The PPO model to resume; a damaged ``model.zip`` is one line, the folder unchanged."""
+    from stable_baselines3 import PPO
+
+    try:
+        return PPO.load(path, env=env, device="cpu")
+    except Exception as exc:  # zipfile, torch and pickle errors of a damaged file
+        raise TrainError(
+            f"{path}: not a PPO model that can be resumed ({type(exc).__name__}); nothing was "
+            "changed: move it away to train from scratch, or give another --out"
+        ) from None
 
 
 def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) -> Any:
@@ -204,10 +227,10 @@ def train(
         else _vector_env(controller, env_reward, seed + done, steps_per_episode, envs)
     )
     command = f"asildrive train --controller {controller} --reward {reward} --episodes {episodes}"
+    resumed = (out_dir / "model.zip").exists() and done
+    model = _load_model(out_dir / "model.zip", env) if resumed else None
     callback = _logger(csv_path, command, seed, episodes, done)
-    if (out_dir / "model.zip").exists() and done:
-        model = PPO.load(out_dir / "model.zip", env=env, device="cpu")
-    else:
+    if model is None:
         model = PPO(
             "MlpPolicy",
             env,
