@@ -109,3 +109,16 @@ def test_an_episode_moved_away_is_driven_again_and_the_others_kept(
     again = json.loads((campaign / "ep001_seed6" / "summary.json").read_text())
     moved = json.loads((tmp_path / "damaged" / "summary.json").read_text())
     assert again["seed"] == moved["seed"] == 6 and again["distance_m"] == moved["distance_m"]
+
+
+def test_a_route_episode_needs_its_route_record(campaign: Path) -> None:
+    from asildrive.evaluation.benchmark.run import ROUTE_SUMMARY_SHAPE, RouteJob
+    from asildrive.evaluation.campaign import SUMMARY_SHAPE, _done
+    from asildrive.serialization import DataError
+
+    assert RouteJob.summary_shape is ROUTE_SUMMARY_SHAPE
+    folder = campaign / "ep000_seed5"  # a campaign episode: no route record
+    assert _done(folder, SUMMARY_SHAPE)["seed"] == 5
+    with pytest.raises(DataError, match=r"summary\.json: not an episode summary \(no 'route'\)"):
+        _done(folder, ROUTE_SUMMARY_SHAPE)
+    assert _done(campaign / "nope", ROUTE_SUMMARY_SHAPE) is None

@@ -187,7 +187,7 @@ def run_batch(
     ``out_dir/episodes.parquet``. A job has ``key``, ``folder`` and the fields of
     :class:`EpisodeJob` that identify it."""
     _manifest(out_dir, batch, net)
-    done = {j.key: _done(j.folder) for j in batch}
+    done = {j.key: _done(j.folder, getattr(j, "summary_shape", SUMMARY_SHAPE)) for j in batch}
     todo = [j for j in batch if done[j.key] is None]
     with BatchProgress(len(batch), len(batch) - len(todo), progress) as bar:
         worker = worker or Worker(drive, start_worker, (net,))
@@ -211,14 +211,14 @@ def _identity(job: Any) -> dict[str, Any]:
     }
 
 
-def _done(folder: Path) -> dict[str, Any] | None:
+def _done(folder: Path, shape: dict[str, Any] = SUMMARY_SHAPE) -> dict[str, Any] | None:
     """The summary of an episode that finished (its ``summary.json`` is written last). A damaged
     one is an error before anything is driven: nothing in the folder is overwritten."""
     path = folder / "summary.json"
     if not path.is_file():
         return None
     try:
-        return read_json(path, "an episode summary", shape=SUMMARY_SHAPE)
+        return read_json(path, "an episode summary", shape=shape)
     except DataError as exc:
         raise DataError(
             f"{exc} (nothing was changed; move {folder} away to drive that episode again)"

@@ -20,12 +20,31 @@ from asildrive.episode import run_episode
 from asildrive.evaluation.batch import Where
 from asildrive.evaluation.benchmark.aggregate import aggregate_benchmark
 from asildrive.evaluation.benchmark.monitor import RouteMonitor
-from asildrive.evaluation.campaign import run_batch
+from asildrive.evaluation.campaign import SUMMARY_SHAPE, run_batch
 from asildrive.evaluation.executor import Worker
+from asildrive.serialization import BOOL, LIST, NUMBER, OBJECT, STR
 from asildrive.world.factory import network_file
 from asildrive.world.route import Route, route_scenario
 
 MIN_TIMEOUT_S = 300.0  # Leaderboard 2.0's route timeout: 300 s + advance / (10 % of the limit)
+# what a finished route episode's summary.json must hold to be aggregated (resume checks it)
+ROUTE_SUMMARY_SHAPE = {
+    **SUMMARY_SHAPE,
+    "scenario": STR,
+    "route": {
+        "completion_pct": NUMBER,
+        "infractions": OBJECT,
+        "collisions": [{"at_fault": BOOL}],
+        "min_speed_pct": LIST,
+        "min_speed_background_mps": LIST,
+        "driving_score_20": NUMBER,
+        "driving_score_21": NUMBER,
+        "success": BOOL,
+        "mean_speed_mps": NUMBER,
+        "ttc_below_1_5_s": (NUMBER, None),
+        "comfort": (NUMBER, None),
+    },
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -42,6 +61,8 @@ class RouteJob:
     strategy: str = "base"
     perception: Any = None
     steps: Any = None
+
+    summary_shape = ROUTE_SUMMARY_SHAPE  # run_batch checks a done episode's summary with it
 
     @property
     def key(self) -> str:
