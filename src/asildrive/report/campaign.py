@@ -5,10 +5,9 @@ from __future__ import annotations
 import os
 import statistics
 from collections import Counter
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
-
-import orjson
 
 from asildrive.replay.run import ReplayError
 from asildrive.report import html, plots
@@ -30,16 +29,19 @@ _INFRACTIONS = (
 
 
 def load_document(path: Path, key: str, kind: type, what: str) -> dict[str, Any]:
-    """A JSON object with ``key`` of type ``kind``; one line naming the file otherwise."""
-    try:
-        data = orjson.loads(path.read_bytes())
-    except OSError as exc:
-        raise ReplayError(f"cannot read {path}: {exc.strerror}") from None
-    except orjson.JSONDecodeError:
-        raise ReplayError(f"{path}: not valid JSON") from None
-    if not isinstance(data, dict) or not isinstance(data.get(key), kind):
-        shape = "list" if kind is list else "mapping"
+    """A JSON object with ``key`` of type ``kind`` whose items are objects; one line naming the
+    file (and the line) otherwise."""
+    from asildrive.serialization import read_json
+
+    data = read_json(path, f"a {what} file", error=ReplayError)
+    shape = "list" if kind is list else "mapping"
+    if not isinstance(data.get(key), kind):
         raise ReplayError(f"{path}: not a {what} file (no {key!r} {shape})")
+    items = data[key] if kind is list else list(data[key].values())
+    bad = next((i for i, item in enumerate(items) if not isinstance(item, dict)), None)
+    if bad is not None:
+        name = bad if kind is list else repr(list(data[key])[bad])
+        raise ReplayError(f"{path}: not a {what} file ({key} {name} is not an object)")
     return data
 
 
@@ -47,14 +49,23 @@ def load_campaign(folder: Path) -> dict[str, Any]:
     return load_document(folder / "campaign.json", "episodes", list, "campaign")
 
 
-def episode_folder(folder: Path, k: int, summary: dict[str, Any]) -> Path | None:
-    """The run folder of the k-th episode (``epKKK_seedS``), None when it is missing."""
+def episode_folder(
+    folder: Path, k: int, summary: dict[str, Any], others: Iterable[str] = ()
+) -> Path | None:
+    """The run folder of the k-th episode (``epKKK_seedS``), None when it is missing; another
+    ``ep*_seedS`` folder stands in unless it is one of ``others`` (the other episodes' own
+    folders: two episodes of one seed, different scenarios)."""
     seed = summary.get("seed")
     exact = folder / f"ep{k:03d}_seed{seed}"
     if (exact / "trace.jsonl").exists():
         return exact
-    found = sorted(folder.glob(f"ep*_seed{seed}/trace.jsonl"))
-    return found[0].parent if found else None
+    taken = set(others)
+    found = [
+        p.parent
+        for p in sorted(folder.glob(f"ep*_seed{seed}/trace.jsonl"))
+        if p.parent.name not in taken
+    ]
+    return found[0] if found else None
 
 
 def _outcomes(episodes: list[dict[str, Any]]) -> str:
@@ -129,8 +140,9 @@ def _rules(episodes: list[dict[str, Any]]) -> str:
 
 def _episode_rows(folder: Path, out: Path, episodes: list[dict[str, Any]], **kw: Any) -> str:
     rows = []
+    own = [f"ep{k:03d}_seed{e.get('seed')}" for k, e in enumerate(episodes)]
     for k, e in enumerate(episodes):
-        run_dir = episode_folder(folder, k, e)
+        run_dir = episode_folder(folder, k, e, own[:k] + own[k + 1 :])
         if run_dir is None:
             link = "run folder missing"
         else:
@@ -170,9 +182,15 @@ def _episode_rows(folder: Path, out: Path, episodes: list[dict[str, Any]], **kw:
 
 
 def write_campaign_report(
-    campaign_dir: Path, out: Path | None = None, *, frames: bool = True, animate: bool = True
+    campaign_dir: Path,
+    out: Path | None = None,
+    *,
+    frames: bool = True,
+    animate: bool = True,
+    warn: Callable[[str], None] | None = None,
 ) -> Path:
-    """Write the campaign page (default ``campaign_dir/report.html``) and every episode's report."""
+    """Write the campaign page (default ``campaign_dir/report.html``) and every episode's report;
+    ``warn`` gets the notice of each unfinished episode."""
     folder = Path(campaign_dir)
     if not folder.is_dir():
         raise ReplayError(f"no such campaign folder: {folder}")
@@ -186,7 +204,7 @@ def write_campaign_report(
         _infractions(episodes),
         _scores(episodes),
         _rules(episodes),
-        _episode_rows(folder, out, episodes, frames=frames, animate=animate),
+        _episode_rows(folder, out, episodes, frames=frames, animate=animate, warn=warn),
     ]
     out.write_text(html.page(title, str(folder), sections), encoding="utf-8")
     return out
