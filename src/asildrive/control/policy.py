@@ -2,12 +2,15 @@
 
 ``policy.npz`` holds the deterministic actor of an SB3 ``MlpPolicy``: the hidden layers of its
 policy network (tanh) and the action head; the action is the mean, clipped to [-1, 1]. A missing
-or corrupt file gives ``None`` and a one-line reason, and the strategy falls back to PID.
+or corrupt file gives ``None`` and a one-line reason, and the strategy falls back to PID; so does
+a policy whose output is not finite (NaN in, or weights corrupted in memory: ``act`` returns NaN
+and :meth:`NumpyPolicy.intact` tells the two apart).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import zipfile
 from pathlib import Path
 
@@ -25,7 +28,11 @@ class NumpyPolicy:
             x = np.tanh(w @ x + b)
         y = self.weights[-1] @ x + self.biases[-1]
         value = float(y[0])
-        return max(-1.0, min(1.0, value)) if value == value else 0.0
+        return max(-1.0, min(1.0, value)) if value == value else math.nan
+
+    def intact(self) -> bool:
+        """Every weight and bias finite (a corrupted policy is not)."""
+        return all(np.isfinite(a).all() for a in (*self.weights, *self.biases))
 
     def save(self, path: Path) -> None:
         arrays = {f"w{i}": w for i, w in enumerate(self.weights)}
@@ -48,7 +55,7 @@ def load_policy(path: Path) -> tuple[NumpyPolicy | None, str]:
     if (
         not weights
         or any(w.ndim != 2 for w in weights)
-        or not all(np.isfinite(w).all() for w in weights)
+        or not all(np.isfinite(a).all() for a in (*weights, *biases))
     ):
         return None, f"corrupt policy checkpoint {path}: bad weights"
     return NumpyPolicy(weights, biases), ""

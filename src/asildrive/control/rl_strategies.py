@@ -2,14 +2,20 @@
 and Hybrid (both, with a PID + RL mix on straights), over numpy policies of ``asildrive train``.
 
 A missing or corrupt checkpoint never stops a drive: the strategy falls back to PID for that
-controller and says so in every command's ``notes`` (so the trace records it).
+controller and says so in every command's ``notes`` (so the trace records it). The same holds
+mid-episode: a policy whose weights turn non-finite is dropped for PID at the first tick it
+answers NaN (with a note from then on), a NaN answer from a NaN input is replaced by PID for that
+tick, and :meth:`RLStrategy.reload` (a hot swap of the checkpoint) falls back the same way when
+the new file is missing or corrupt.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from asildrive.control.blend import BlendConfig, CurveBlend
 from asildrive.control.features import curve_features, speed_features
@@ -71,7 +77,7 @@ def _load(
 class RLStrategy(BaseStrategy):
     """PID underneath; RL steering (blended in curves) and/or RL speed on top."""
 
-    __slots__ = ("_last_steer", "blend", "curve_policy", "speed_policy", "warnings")
+    __slots__ = ("_last_steer", "blend", "curve_policy", "sources", "speed_policy", "warnings")
 
     def __init__(
         self,
@@ -87,6 +93,7 @@ class RLStrategy(BaseStrategy):
         if policies is None or isinstance(policies, (str, Path)):
             folder = Path(policies or DEFAULT_POLICIES)
             policies = {c: folder / c / "policy.npz" for c in CONTROLLERS}
+        self.sources = {c: Path(p) for c, p in policies.items()}  # the checkpoints loaded
         self.curve_policy, w1 = _load(policies, "curve") if curve else (None, ())
         self.speed_policy, w2 = _load(policies, "speed") if speed else (None, ())
         self.warnings = w1 + w2
@@ -97,15 +104,50 @@ class RLStrategy(BaseStrategy):
         pid = super().control(decision, state, dt)
         steer, throttle, brake = pid.steer, pid.throttle, pid.brake
         alpha = self.blend.update(bool(state.lane.is_curve))
+        pid_now: tuple[str, ...] = ()  # controllers on PID this tick: non-finite output
         if self.curve_policy is not None:
-            rl = self.curve_policy.act(curve_features(state, self._last_steer))
-            steer = self.blend.mix(pid.steer, rl) if alpha > 0.0 else pid.steer
+            rl = self._act("curve", curve_features(state, self._last_steer))
+            if rl is None:
+                pid_now += ("curve",)
+            elif alpha > 0.0:
+                steer = self.blend.mix(pid.steer, rl)
         if self.speed_policy is not None:
             target = 0.0 if decision.stop else decision.target_speed_kmh
-            u = self.speed_policy.act(speed_features(state, target))
-            throttle, brake = max(u, 0.0), max(-u, 0.0)
+            u = self._act("speed", speed_features(state, target))
+            if u is None:
+                pid_now += ("speed",)
+            else:
+                throttle, brake = max(u, 0.0), max(-u, 0.0)
         self._last_steer = steer
-        return ControlCommand(throttle, brake, steer, self.name, self.warnings)
+        notes = self.warnings + tuple(
+            f"PID {c} this tick: non-finite policy output" for c in pid_now
+        )
+        return ControlCommand(throttle, brake, steer, self.name, notes)
+
+    def _act(self, controller: str, features: Any) -> float | None:
+        """The policy's action, or None (PID) when it is not finite; a policy whose weights are
+        no longer finite is dropped for PID for the rest of the episode, with a note."""
+        policy = getattr(self, f"{controller}_policy")
+        u = policy.act(features)
+        if math.isfinite(u):
+            return u
+        if not policy.intact():
+            setattr(self, f"{controller}_policy", None)
+            self.warnings += (f"fallback to PID {controller}: policy weights not finite",)
+        return None
+
+    def reload(self, controller: str, path: Path) -> None:
+        """Swap ``controller``'s policy for the checkpoint at ``path`` (a hot reload); a missing
+        or corrupt file leaves PID in its place, with the reason in every command's notes."""
+        if controller not in CONTROLLERS:
+            raise ValueError(f"unknown controller {controller!r} (choose from: {CONTROLLERS})")
+        policy, why = _load({controller: Path(path)}, controller)
+        setattr(self, f"{controller}_policy", policy)
+        self.sources[controller] = Path(path)
+        self.warnings = (
+            tuple(w for w in self.warnings if not w.startswith(f"fallback to PID {controller}:"))
+            + why
+        )
 
     def reset(self) -> None:
         super().reset()
