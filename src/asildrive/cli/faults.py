@@ -45,13 +45,16 @@ def fault_suite(
     chosen_faults = choose(faults, FAULTS, "fault")
     if out_dir.exists() and not out_dir.is_dir():
         raise FaultSuiteError(f"--out {out_dir} is a file, not a folder")
-    needs_policies = any(FAULTS[f].strategy != "base" for f in chosen_faults)
-    if needs_policies and not all(
-        (policies / c / "policy.npz").is_file() for c in ("curve", "speed")
-    ):
+    strategies = {FAULTS[f].strategy for f in chosen_faults} - {"base"}
+    missing = [
+        c
+        for c in ("curve", "speed")
+        if c in strategies and not (policies / c / "policy.npz").is_file()
+    ]
+    if missing:
         raise FaultSuiteError(
-            f"the checkpoint faults need trained policies: no curve/policy.npz and "
-            f"speed/policy.npz under {policies} (give --policies, or leave those faults out)"
+            f"the checkpoint faults need trained policies: no {missing[0]}/policy.npz under "
+            f"{policies} (give --policies, or leave those faults out)"
         )
     batch = where(executor, jobs, address)
     provenance = _provenance()

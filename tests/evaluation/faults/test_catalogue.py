@@ -36,7 +36,7 @@ def test_the_catalogue_holds_every_fault_of_the_issue() -> None:
         }
     assert FAULTS["safety_hangs"].duration_ticks == 200  # 10 s
     assert FAULTS["safety_hangs"].paced and not FAULTS["safety_raises"].paced
-    assert FAULTS["checkpoint_nan"].strategy == "hybrid"
+    assert FAULTS["checkpoint_nan"].strategy == "curve"
 
 
 @pytest.mark.parametrize(("latency", "ticks"), [(0.1, 2), (0.5, 10), (0.051, 2), (0.05, 1)])

@@ -158,29 +158,32 @@ def _checkpoint_faults() -> list[Fault]:
         Fault(
             "checkpoint_nan",
             "checkpoint",
-            "hybrid strategy: the curve and speed policies' weights become NaN mid-episode",
+            f"{CHECKPOINT_STRATEGY} strategy: the policy's weights become NaN mid-episode",
             1,
             mode="nan",
-            strategy="hybrid",
+            strategy=CHECKPOINT_STRATEGY,
         ),
         Fault(
             "checkpoint_truncated",
             "checkpoint",
-            "hybrid strategy: both policies hot-reloaded from a truncated checkpoint mid-episode",
+            f"{CHECKPOINT_STRATEGY} strategy: the policy hot-reloaded from a truncated checkpoint "
+            "mid-episode",
             1,
             mode="truncated",
-            strategy="hybrid",
+            strategy=CHECKPOINT_STRATEGY,
         ),
     ]
 
 
 NO_FAULT = Fault("none", "none", "reference: nothing injected (base strategy)", 1)
-NO_FAULT_HYBRID = Fault(
-    "none_hybrid",
+CHECKPOINT_STRATEGY = "curve"  # the RL strategy that drives all four scenarios unfaulted (the
+# shipped speed policy leaves the road in two of them: speed and hybrid would fail before the fault)
+NO_FAULT_RL = Fault(
+    f"none_{CHECKPOINT_STRATEGY}",
     "none",
-    "reference of the checkpoint faults: hybrid strategy, nothing injected",
+    f"reference of the checkpoint faults: {CHECKPOINT_STRATEGY} strategy, nothing injected",
     1,
-    strategy="hybrid",
+    strategy=CHECKPOINT_STRATEGY,
 )
 
 FAULTS: Mapping[str, Fault] = {
@@ -190,7 +193,7 @@ FAULTS: Mapping[str, Fault] = {
         *_sensor_faults(),
         *_latency_faults(),
         *_agent_faults(),
-        NO_FAULT_HYBRID,
+        NO_FAULT_RL,
         *_checkpoint_faults(),
     )
 }

@@ -8,13 +8,14 @@ after the corruption: it never heals, so recovery means driving on PID).
 - **detected** (s): from the start to the first tick the stack itself registers the fault: an
   agent marked failed, the watchdog not OK, an input problem, a sensor fault in the perception
   state, a decision flagged late (``deadline_overrun``), or the strategy's note that it fell back
-  to PID. None: never (within the window + 2 s).
+  to PID. None: not during the fault or the 0.5 s after it.
 - **time to the safe state** (s): from the start to the first tick ``>= start`` whose decision is
   a safe state: a stop, a safe state other than ``normal``, the watchdog not OK, a watchdog
   decision, or the faulted agent isolated (marked failed). In a hazard scenario a stop for the
   hazard inside the window counts as well (the car is safe, whatever the reason). None: no such
-  tick before ``end + 2 s`` (the fault was absorbed without one, e.g. a 1-tick dropout or a
-  latency spike: nothing in the stack can react while it is busy).
+  tick during the fault or the ``RECOVERY_HOLD`` ticks (0.5 s) after it: the fault was absorbed
+  without one (a 1-tick dropout, a camera loss the LiDAR covers, a latency spike: nothing in the
+  stack can react while it is busy).
 - **normal driving** at a tick: the decision bears no trace of the fault (watchdog OK, no failed
   agent, no input problem, no sensor fault, not decided by the watchdog, not a held command of a
   busy stack, not the episode's guard stop) and the car is meant to drive (no stop, target > 0),
@@ -43,7 +44,6 @@ COLLISION_EVENTS = (
     "collision_static",
 )
 BUSY_NOTE = "stack busy"  # LatencySpikeDriver's note on a held command
-WINDOW_AFTER = round(RECOVERY_LIMIT_S / TICK_S)  # ticks after the end searched for a safe state
 
 Record = Mapping[str, Any]
 
@@ -162,7 +162,7 @@ def cell_metrics(
     detection or safe-state times: there is no fault to react to)."""
     collisions = _events(records, COLLISION_EVENTS)
     red = _events(records, ("red_light",))
-    horizon = end + WINDOW_AFTER
+    horizon = end + RECOVERY_HOLD  # reactions during the fault or right after it
     safe = None if reference else _first(records, start, horizon, lambda r: is_safe(r, agent))
     detected = None if reference else _first(records, start, horizon, _detected)
     recovered = recovery_tick(records, end)
