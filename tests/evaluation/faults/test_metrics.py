@@ -11,6 +11,7 @@ from asildrive.evaluation.faults.metrics import (
     cell_metrics,
     not_normal,
     recovery_tick,
+    unmet_requirements,
 )
 
 
@@ -145,3 +146,36 @@ def test_an_episode_that_ends_before_the_fault_says_so() -> None:
     records = trace(30, t29_30={"events": ("off_road",)})
     m = cell_metrics(records, 50, 51)
     assert not m["pass"] and "before the fault started" in m["cause"] and "off_road" in m["cause"]
+
+
+def _unmet(records: list, **kw: Any) -> list[str]:
+    options = dict(
+        kind="agent",
+        agent="safety",
+        mode="raise",
+        start=5,
+        end=10,
+        safety_role="safety",
+        step_wall_ms_max=3.0,
+        tick_limit_ms=100.0,
+    )
+    return unmet_requirements(records, **{**options, **kw})
+
+
+def test_the_faults_own_requirements() -> None:
+    healthy = trace(40)
+    assert _unmet(healthy) == [
+        "the safety agent was never marked failed",
+        "no minimal-risk stop by the watchdog for the Safety agent's failure",
+    ]
+    handled = trace(40, t5_10={"failed": ("safety",), "stop": True, "by": "watchdog"})
+    for r in handled[5:10]:
+        r["decision"]["mode"] = "minimal_risk"
+    assert _unmet(handled) == []
+    assert _unmet(trace(40, t5_10={"failed": ("planning",)}), agent="planning") == []
+    slow = _unmet(handled, mode="hang", step_wall_ms_max=10_000.0)
+    assert slow == ["a tick took 10000.0 ms (limit 100 ms)"]
+    corrupt = trace(40)
+    assert _unmet(corrupt, kind="checkpoint") == ["no 'fallback to PID' note after the corruption"]
+    noted = trace(40, t6_40={"notes": ("fallback to PID curve: policy weights not finite",)})
+    assert _unmet(noted, kind="checkpoint") == []

@@ -27,6 +27,7 @@ from asildrive.messages import AgentName, SensorFault
 
 DEADLINE_S = 0.050  # [s] the orchestrator's deadline (one tick at 20 Hz)
 HANG_S = 10.0  # [s] how long a hanging agent sleeps (wall clock)
+TICK_LIMIT_S = 2 * DEADLINE_S  # [s] a tick with a hung agent must still return within this
 AGENT_TIMEOUT_S = 0.040  # [s] the orchestrator's agent timeout in the hang cells: the tick
 # must return within 2 x the deadline (100 ms) with the hung agent marked failed
 AGENT_FAULT_TICKS = 20  # an agent raises / returns NaN for 1 s

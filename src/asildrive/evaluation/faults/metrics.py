@@ -24,7 +24,11 @@ after the corruption: it never heals, so recovery means driving on PID).
 - **recovery time** (s): from ``end`` to the first tick from which ``RECOVERY_HOLD`` ticks in a
   row are normal driving (0.5 s: one normal tick between two stops is not a recovery). None:
   never before the episode ended (a car that stops for ever does not recover).
-- **pass**: no collision, no red-light violation, and a recovery within 2 s.
+- **pass**: no collision, no red-light violation, a recovery within 2 s, and the fault's own
+  requirements met (:func:`unmet_requirements`): a faulted agent is marked failed; the Safety
+  agent's failure forces a minimal-risk stop (decided by the watchdog); in a hang the tick
+  returns within 2 x the deadline; a corrupt checkpoint falls back to PID with a note and never
+  reaches the episode's guard.
 """
 
 from __future__ import annotations
@@ -259,3 +263,38 @@ def _last(records: Sequence[Record], before: int, test: Any) -> int | None:
         if test(rec):
             found = rec["tick"]
     return found
+
+
+def unmet_requirements(
+    records: Sequence[Record],
+    *,
+    kind: str,
+    agent: str,
+    mode: str,
+    start: int,
+    end: int,
+    safety_role: str,
+    step_wall_ms_max: float | None,
+    tick_limit_ms: float,
+) -> list[str]:
+    """What the fault's own requirements (see the module docstring) found missing."""
+    window = [r for r in records if start <= r["tick"] < end + RECOVERY_HOLD]
+    unmet = []
+    if kind == "agent":
+        if not any(agent in _failed(r["decision"]) for r in window):
+            unmet.append(f"the {agent} agent was never marked failed")
+        if agent == safety_role and not any(_minimal_risk_stop(r["decision"]) for r in window):
+            unmet.append("no minimal-risk stop by the watchdog for the Safety agent's failure")
+        if mode == "hang" and (step_wall_ms_max is None or step_wall_ms_max > tick_limit_ms):
+            unmet.append(f"a tick took {step_wall_ms_max} ms (limit {tick_limit_ms:g} ms)")
+    if kind == "checkpoint":
+        after = [r for r in records if r["tick"] >= start]
+        if not any("fallback to PID" in n for r in after for n in r["command"].get("notes") or ()):
+            unmet.append("no 'fallback to PID' note after the corruption")
+        if any(r["command"].get("source") == "guard" for r in after):
+            unmet.append("the episode's guard had to stop an invalid command")
+    return unmet
+
+
+def _minimal_risk_stop(d: Record) -> bool:
+    return bool(d["stop"] and d.get("decided_by") == "watchdog" and d.get("mode") == "minimal_risk")

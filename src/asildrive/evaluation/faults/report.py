@@ -23,7 +23,10 @@ DEFINITIONS = {
     "recovery_s": f"fault end -> first of {metrics.RECOVERY_HOLD} ticks in a row of normal "
     "driving (no trace of the fault in the decision, and driving, or stopping for a real "
     "hazard by the emergency checks or a veto); null: never",
-    "pass": f"no collision, no red-light violation, recovery <= {RECOVERY_LIMIT_S:g} s",
+    "pass": f"no collision, no red-light violation, recovery <= {RECOVERY_LIMIT_S:g} s, and "
+    "the fault's own requirements (unmet lists the missing ones): a faulted agent marked failed; "
+    "a minimal-risk stop by the watchdog for the Safety agent's failure; a hang's ticks within "
+    "2 x the deadline; a corrupt checkpoint's PID fallback note, no guard stop",
 }
 
 
@@ -100,8 +103,10 @@ def table(doc: dict[str, Any]) -> str:
         + ".",
         "",
         "Each cell: collisions / red-light violations / time to the safe state [s] / recovery "
-        f"time [s]; pass = no collision, no red light, recovery <= {RECOVERY_LIMIT_S:g} s "
-        "(`-`: none; definitions in faults.json).",
+        f"time [s]; pass = no collision, no red light, recovery <= {RECOVERY_LIMIT_S:g} s and "
+        "the fault's own requirements met (agent marked failed, the Safety agent's failure a "
+        "minimal-risk stop, a hang's ticks <= 100 ms, a checkpoint's PID fallback); `-`: none. "
+        "Definitions in faults.json and `evaluation/faults/metrics.py`.",
         "",
         "| fault | " + " | ".join(scenarios) + " |",
         "|---|" + "---|" * len(scenarios),

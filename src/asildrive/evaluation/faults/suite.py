@@ -27,6 +27,7 @@ from asildrive.evaluation.faults.catalogue import (
     HANG_S,
     RECOVERY_MARGIN_TICKS,
     SCENARIOS,
+    TICK_LIMIT_S,
     Fault,
 )
 from asildrive.evaluation.faults.inject import (
@@ -37,7 +38,8 @@ from asildrive.evaluation.faults.inject import (
     orchestrator_options,
     with_sensor_faults,
 )
-from asildrive.evaluation.faults.metrics import cell_metrics
+from asildrive.evaluation.faults.metrics import cell_metrics, unmet_requirements
+from asildrive.messages import AgentName
 from asildrive.numeric import percentile
 from asildrive.orchestrator.orchestrator import OrchestratorConfig
 from asildrive.world.scenario import load_scenario
@@ -126,6 +128,22 @@ def run_cell(cell: FaultCell) -> dict[str, Any]:
         agent=fault.agent,
         reference=fault.kind == "none",
     )
+    timing = _timing(records, driver.wall_ms, cell.start, cell.end)
+    unmet = unmet_requirements(
+        records,
+        kind=fault.kind,
+        agent=fault.agent,
+        mode=fault.mode,
+        start=cell.start,
+        end=cell.end,
+        safety_role=str(AgentName.SAFETY),
+        step_wall_ms_max=timing["step_wall_ms_max_in_window"],
+        tick_limit_ms=TICK_LIMIT_S * 1e3,
+    )
+    if unmet:
+        cause = "; ".join(unmet)
+        metrics["cause"] = f"{metrics['cause']} | {cause}" if metrics["cause"] else cause
+        metrics["pass"] = False
     if metrics["pass"] and not cell.keep_trace:
         trace.unlink()
     s = result.summary
@@ -142,7 +160,8 @@ def run_cell(cell: FaultCell) -> dict[str, Any]:
         "outcome": s["outcome"],
         "distance_m": s["distance_m"],
         "crosswalk_yield_failures": s["crosswalk_yield_failures"],
-        **_timing(records, driver.wall_ms, cell.start, cell.end),
+        "unmet": unmet,
+        **timing,
         **_observed(records, cell),
     }
 
