@@ -10,9 +10,10 @@ after the corruption: it never heals, so recovery means driving on PID).
   state, a decision flagged late (``deadline_overrun``), or the strategy's note that it fell back
   to PID. None: not during the fault or the 0.5 s after it.
 - **time to the safe state** (s): from the start to the first tick ``>= start`` whose decision is
-  a safe state: a stop, a safe state other than ``normal``, the watchdog not OK, a watchdog
-  decision, or the faulted agent isolated (marked failed). In a hazard scenario a stop for the
-  hazard inside the window counts as well (the car is safe, whatever the reason). None: no such
+  a safe state: a stop, a safe state other than ``normal``, a minimal-risk or emergency driving
+  mode, the watchdog not OK, a watchdog decision, or the faulted agent isolated (marked failed).
+  In a hazard scenario a stop for the hazard inside the window counts as well (the car is safe,
+  whatever the reason). None: no such
   tick during the fault or the ``RECOVERY_HOLD`` ticks (0.5 s) after it: the fault was absorbed
   without one (a 1-tick dropout, a camera loss the LiDAR covers, a latency spike: nothing in the
   stack can react while it is busy).
@@ -41,6 +42,7 @@ from asildrive.evaluation.faults.catalogue import RECOVERY_LIMIT_S
 
 RECOVERY_HOLD = 10  # ticks of normal driving in a row that count as recovered (0.5 s)
 SAFE_STATES = ("degraded", "minimal_risk", "safe_stop")
+SAFE_MODES = ("minimal_risk", "emergency")  # the decision's driving mode
 COLLISION_EVENTS = (
     "collision_vehicle",
     "collision_pedestrian",
@@ -113,6 +115,7 @@ def is_safe(rec: Record, agent: str = "") -> bool:
         or d.get("safe_state") in SAFE_STATES
         or d.get("watchdog", "ok") != "ok"
         or d.get("decided_by") == "watchdog"
+        or d.get("mode") in SAFE_MODES
         or (agent and agent in _failed(d))
     )
 

@@ -18,7 +18,8 @@ DEFINITIONS = {
     "detected_s": "fault start -> first tick the stack registers the fault (failed agent, "
     "watchdog not ok, input problem, sensor fault, late decision, PID fallback note)",
     "time_to_safe_s": "fault start -> first tick whose decision is a safe state (stop, safe "
-    "state not normal, watchdog not ok or deciding, the faulted agent marked failed); null: "
+    "state not normal, mode minimal_risk or emergency, watchdog not ok or deciding, the faulted "
+    "agent marked failed); null: "
     "none during the fault or the 0.5 s after it",
     "recovery_s": f"fault end -> first of {metrics.RECOVERY_HOLD} ticks in a row of normal "
     "driving (no trace of the fault in the decision, and driving, or stopping for a real "
