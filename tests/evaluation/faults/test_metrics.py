@@ -164,10 +164,9 @@ def _unmet(records: list, **kw: Any) -> list[str]:
 
 def test_the_faults_own_requirements() -> None:
     healthy = trace(40)
-    assert _unmet(healthy) == [
-        "the safety agent was never marked failed",
-        "no minimal-risk stop by the watchdog for the Safety agent's failure",
-    ]
+    assert _unmet(healthy) == ["the safety agent was never marked failed"]
+    driving_on = trace(40, t5_10={"failed": ("safety",)})
+    assert _unmet(driving_on) == ["tick 5: the Safety agent failed and the decision is not a stop"]
     handled = trace(40, t5_10={"failed": ("safety",), "stop": True, "by": "watchdog"})
     for r in handled[5:10]:
         r["decision"]["mode"] = "minimal_risk"

@@ -26,8 +26,9 @@ after the corruption: it never heals, so recovery means driving on PID).
   row are normal driving (0.5 s: one normal tick between two stops is not a recovery). None:
   never before the episode ended (a car that stops for ever does not recover).
 - **pass**: no collision, no red-light violation, a recovery within 2 s, and the fault's own
-  requirements met (:func:`unmet_requirements`): a faulted agent is marked failed; the Safety
-  agent's failure forces a minimal-risk stop (decided by the watchdog); in a hang the tick
+  requirements met (:func:`unmet_requirements`): a faulted agent is marked failed; every tick
+  the Safety agent is failed is a minimal-risk stop by the watchdog (or an emergency stop, which
+  the cascade ranks above it); in a hang the tick
   returns within 2 x the deadline; a corrupt checkpoint falls back to PID with a note and never
   reaches the episode's guard.
 """
@@ -286,8 +287,12 @@ def unmet_requirements(
     if kind == "agent":
         if not any(agent in _failed(r["decision"]) for r in window):
             unmet.append(f"the {agent} agent was never marked failed")
-        if agent == safety_role and not any(_minimal_risk_stop(r["decision"]) for r in window):
-            unmet.append("no minimal-risk stop by the watchdog for the Safety agent's failure")
+        failed_safety = [r for r in window if safety_role in _failed(r["decision"])]
+        if agent == safety_role and not all(
+            _stopped_for_failure(r["decision"]) for r in failed_safety
+        ):
+            tick = next(r["tick"] for r in failed_safety if not _stopped_for_failure(r["decision"]))
+            unmet.append(f"tick {tick}: the Safety agent failed and the decision is not a stop")
         if mode == "hang" and (step_wall_ms_max is None or step_wall_ms_max > tick_limit_ms):
             unmet.append(f"a tick took {step_wall_ms_max} ms (limit {tick_limit_ms:g} ms)")
     if kind == "checkpoint":
@@ -299,5 +304,7 @@ def unmet_requirements(
     return unmet
 
 
-def _minimal_risk_stop(d: Record) -> bool:
-    return bool(d["stop"] and d.get("decided_by") == "watchdog" and d.get("mode") == "minimal_risk")
+def _stopped_for_failure(d: Record) -> bool:
+    """A minimal-risk stop by the watchdog, or an emergency stop (the cascade ranks it first)."""
+    by, mode = d.get("decided_by"), d.get("mode")
+    return bool(d["stop"] and ((by == "watchdog" and mode == "minimal_risk") or by == "emergency"))

@@ -26,7 +26,8 @@ DEFINITIONS = {
     "hazard by the emergency checks or a veto); null: never",
     "pass": f"no collision, no red-light violation, recovery <= {RECOVERY_LIMIT_S:g} s, and "
     "the fault's own requirements (unmet lists the missing ones): a faulted agent marked failed; "
-    "a minimal-risk stop by the watchdog for the Safety agent's failure; a hang's ticks within "
+    "every tick with the Safety agent failed a stop (minimal-risk by the watchdog, or an "
+    "emergency stop); a hang's ticks within "
     "2 x the deadline; a corrupt checkpoint's PID fallback note, no guard stop",
 }
 

@@ -116,9 +116,12 @@ def run_cell(cell: FaultCell) -> dict[str, Any]:
         scenario = with_sensor_faults(scenario, fault, cell.start)
     steps = max(scenario.steps, cell.end + RECOVERY_MARGIN_TICKS)
     driver, given = build_driver(cell)
-    result = run_episode(
-        _WORLD["world"], driver, None, scenario, cell.seed, out_dir=cell.folder, steps=steps
-    )
+    try:
+        result = run_episode(
+            _WORLD["world"], driver, None, scenario, cell.seed, out_dir=cell.folder, steps=steps
+        )
+    finally:
+        _close(driver)
     trace = cell.folder / "trace.jsonl"
     records = [orjson.loads(line) for line in trace.read_bytes().splitlines()]
     metrics = cell_metrics(
@@ -164,6 +167,15 @@ def run_cell(cell: FaultCell) -> dict[str, Any]:
         **timing,
         **_observed(records, cell),
     }
+
+
+def _close(driver: Any) -> None:
+    """Stop the orchestrator's agent threads (a hung agent's is abandoned to finish alone)."""
+    while hasattr(driver, "inner"):
+        driver = driver.inner
+    close = getattr(getattr(getattr(driver, "stack", None), "orchestrator", None), "close", None)
+    if close is not None:
+        close()
 
 
 def _timing(records: list[dict], wall_ms: list[float], start: int, end: int) -> dict[str, Any]:
