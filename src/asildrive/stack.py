@@ -29,7 +29,7 @@ class DecisionStack:
         """One full tick: decide, control, clamp."""
         decision = self.orchestrator.tick(state)
         command = self.strategy.control(decision, state, dt)
-        return decision, safety_clamp(command, decision)
+        return decision, safety_clamp(command, decision, state.ego_speed_kmh)
 
     def reset(self) -> None:
         self.orchestrator.reset()

@@ -89,3 +89,12 @@ def test_non_numeric_values_are_replaced():
     cmd = ControlCommand(throttle=None, brake="x", steer=0.0)  # type: ignore[arg-type]
     out = safety_clamp(cmd, GO)
     assert (out.throttle, out.brake, out.steer) == (0.0, 1.0, 0.0)
+
+
+def test_no_throttle_far_over_the_target() -> None:
+    cmd = ControlCommand(throttle=0.8)
+    over = safety_clamp(cmd, GO, ego_speed_kmh=GO.target_speed_kmh + 10.0)
+    assert over.throttle == 0.0 and "over the target" in over.notes[-1]
+    assert safety_clamp(cmd, GO, ego_speed_kmh=GO.target_speed_kmh + 4.0) is cmd
+    assert safety_clamp(cmd, GO, ego_speed_kmh=math.nan) is cmd  # unknown: control's to judge
+    assert safety_clamp(cmd, GO) is cmd

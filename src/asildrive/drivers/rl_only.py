@@ -44,4 +44,4 @@ class RlOnlyDriver:
         )
         self._tick += 1
         command = self.strategy.control(decision, state, TICK_S)
-        return decision, safety_clamp(command, decision)
+        return decision, safety_clamp(command, decision, state.ego_speed_kmh)

@@ -89,7 +89,9 @@ class _StackEnv(gym.Env):
         assert self.episode is not None, "call reset() first"
         decision, command = self.episode.decide()
         command = safety_clamp(
-            self._inject(command, decision, float(np.asarray(action)[0])), decision
+            self._inject(command, decision, float(np.asarray(action)[0])),
+            decision,
+            self.episode.state.ego_speed_kmh,  # as at run time: no throttle far over the target
         )
         before = self.episode.obs
         self._state_before = self.episode.state
