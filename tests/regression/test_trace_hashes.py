@@ -1,6 +1,7 @@
-"""The redesign of issue 12 keeps behaviour: every regression episode's trace and summary hash
-as on the last commit before it (the hashes file names that commit). A later change that alters
-behaviour on purpose regenerates the file (``trace_hashes.py --write``), updates the commit
+"""Behaviour is kept: every regression episode's trace and summary hash as on the commit the
+hashes file names (first the last commit before the redesign of issue 12; since the fail-safe
+stack of issue 15, the commit that changed behaviour on purpose). A change that alters behaviour
+on purpose regenerates the file (``trace_hashes.py --write --commit C``), updates the commit
 below and says why in its commit message."""
 
 from __future__ import annotations
@@ -13,11 +14,12 @@ import pytest
 from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
-PRE_REDESIGN_COMMIT = "9619bf64f41df6a2ac6921e54e6f54444827f108"
+# the commit whose behaviour the hashes record
+BEHAVIOUR_COMMIT = "fdd9cb0eafbeb77f158608d85a1e9e9b39df96f5"
 
 
-def test_the_hashes_name_the_pre_redesign_commit() -> None:
-    assert EXPECTED["commit"] == PRE_REDESIGN_COMMIT
+def test_the_hashes_name_the_behaviour_commit() -> None:
+    assert EXPECTED["commit"] == BEHAVIOUR_COMMIT
     assert sorted(EXPECTED["cases"]) == sorted(trace_hashes.cases())
 
 
