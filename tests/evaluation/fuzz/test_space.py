@@ -1,0 +1,73 @@
+"""The fuzzer's parameter spaces: defaults are the template's, samples and mutations stay in
+range and are seeded, and a vector becomes a scenario file ``asildrive run`` loads."""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+import pytest
+import yaml
+
+from asildrive.evaluation.fuzz.run import DEFAULT_TEMPLATES
+from asildrive.evaluation.fuzz.search import Record, Search
+from asildrive.evaluation.fuzz.space import build_scenario, scenario_document, template_space
+from asildrive.world.scenario import load_scenario
+
+
+@pytest.mark.parametrize("template", DEFAULT_TEMPLATES)
+def test_defaults_are_the_template_and_samples_stay_in_range(template: str) -> None:
+    space = template_space(template)
+    defaults = space.defaults()
+    assert space.contains(defaults) and space.changed(defaults) == []
+    sc = load_scenario(template)
+    built = build_scenario(space, defaults)
+    assert built.hazard == sc.hazard and dict(built.hazard_params) == dict(sc.hazard_params)
+    assert built.traffic == sc.traffic and built.weather == sc.weather
+    assert built.faults == sc.faults and built.ego_speed_kmh == sc.ego_speed_kmh
+    rng = random.Random(1)
+    vector = defaults
+    for _ in range(200):
+        assert space.contains(space.uniform(rng))
+        vector = space.mutate(vector, rng)
+        assert space.contains(vector), vector
+    build_scenario(space, vector)  # a valid scenario
+
+
+def test_mutation_and_search_are_seeded() -> None:
+    space = template_space("lead_vehicle_emergency_brake")
+    a = [space.mutate(space.defaults(), random.Random(7)) for _ in range(3)]
+    assert a[0] == a[1] == a[2] and a[0] != space.defaults()
+    spaces = {t: template_space(t) for t in ("night_cyclist", "red_light_heavy_rain")}
+
+    def run(seed: int) -> list:
+        search = Search(spaces, seed, "guided")
+        out = []
+        for g in range(3):
+            props = search.propose(6)
+            out += [(p.template, dict(p.vector), p.parent) for p in props]
+            fails = ("red_light__red_light_heavy_rain__J1",) if g == 0 else ()
+            search.observe(
+                [
+                    Record(f"s{g}{k}", p.template, p.vector, 0.1 * k, fails if k == 0 else ())
+                    for k, p in enumerate(props)
+                ]
+            )
+        return out
+
+    assert run(3) == run(3) and run(3) != run(4)
+    assert any(parent for _, _, parent in run(3))  # later generations mutate parents
+
+
+def test_a_vector_is_a_scenario_file_run_loads(tmp_path: Path) -> None:
+    space = template_space("sensor_dropout", steps=120)
+    vector = space.uniform(random.Random(3))
+    vector["fault0.kind"] = "camera_frozen"
+    doc = scenario_document(space, vector)
+    path = tmp_path / "finding.yaml"
+    path.write_text("# header\n" + yaml.safe_dump(doc, sort_keys=False))
+    sc = load_scenario(str(path), vector["seed"])
+    assert sc.steps == 120 and sc.weather == vector["weather"] and sc.hazard == "sensor_fault"
+    assert sc.faults[0].fault.value == "camera_frozen"
+    assert sc.traffic.vehicles == vector["traffic.vehicles"]
+    assert sc.hazard_params["lead_gap_m"] == pytest.approx(vector["hazard.lead_gap_m"])
