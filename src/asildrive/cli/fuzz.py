@@ -10,6 +10,7 @@ import typer
 
 from asildrive.cli.app import out
 from asildrive.cli.options import AddressOpt, ExecutorOpt, JobsOpt, where
+from asildrive.errors import UserError
 
 
 def register(app: typer.Typer) -> None:
@@ -17,7 +18,7 @@ def register(app: typer.Typer) -> None:
 
 
 def fuzz(
-    budget: Annotated[int, typer.Option(min=1, help="Search episodes (shrinking runs extra).")],
+    budget: Annotated[int, typer.Option(help="Search episodes, >= 1 (shrinking runs extra).")],
     out_dir: Annotated[Path, typer.Option("--out", help="The fuzz folder.")],
     seed: Annotated[int, typer.Option(help="Seed of the search.")] = 0,
     search: Annotated[
@@ -28,7 +29,7 @@ def fuzz(
         typer.Option(help="Comma-separated scenario templates (default: every shipped one)."),
     ] = None,
     steps: Annotated[
-        int | None, typer.Option(min=10, help="Cap every episode at this many ticks.")
+        int | None, typer.Option(help="Cap every episode at this many ticks (>= 10).")
     ] = None,
     shrink_budget: Annotated[
         int, typer.Option(min=0, max=200, help="Shrinking episodes at most per failure.")
@@ -43,6 +44,10 @@ def fuzz(
     from asildrive.cli.benchmark import _provenance
     from asildrive.evaluation.fuzz.run import DEFAULT_TEMPLATES, check_templates, run_fuzz
 
+    if budget < 1:
+        raise UserError(f"--budget must be at least 1, got {budget}")
+    if steps is not None and steps < 10:
+        raise UserError(f"--steps must be at least 10, got {steps}")
     chosen = check_templates(templates.split(",") if templates else DEFAULT_TEMPLATES)
     batch = where(executor, jobs, address)
     doc = run_fuzz(

@@ -34,7 +34,8 @@ def test_defaults_are_the_template_and_samples_stay_in_range(template: str) -> N
     build_scenario(space, vector)  # a valid scenario
 
 
-def test_mutation_and_search_are_seeded() -> None:
+def test_mutation_and_search_are_seeded(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("asildrive.evaluation.fuzz.search.SEED_CORPUS", 6)
     space = template_space("lead_vehicle_emergency_brake")
     a = [space.mutate(space.defaults(), random.Random(7)) for _ in range(3)]
     assert a[0] == a[1] == a[2] and a[0] != space.defaults()

@@ -132,13 +132,13 @@ def run_fuzz(
     episodes, records = _search(space_of, seed, search, budget, steps, where, worker, progress)
     search_s = time.perf_counter() - started
     distinct = _distinct(episodes)
-    shrinks, shrink_episodes = _shrink_all(
-        distinct, space_of, steps, where, worker, progress, shrink_budget
-    )
-    wall_s = time.perf_counter() - started
     out_dir.mkdir(parents=True, exist_ok=True)
-    findings = _write_findings(out_dir, distinct, shrinks, space_of, search, seed)
-    doc = {
+    rows = [
+        episode_row(_identity(e), s)
+        for e, s in zip(episodes, (r["summary"] for r in records), strict=True)
+    ]
+    write_episodes(out_dir / "episodes.parquet", rows)
+    head = {
         "provenance": dict(provenance or {}),
         "search": search,
         "seed": seed,
@@ -147,35 +147,47 @@ def run_fuzz(
         "steps_cap": steps,
         "generation": GENERATION,
         "shrink_budget": shrink_budget,
-        "summary": {
-            "episodes": len(episodes),
-            "failing_episodes": sum(bool(e["failures"]) for e in episodes),
-            "errors": sum(e["outcome"] == "error" for e in episodes),
-            "distinct_failures": len(distinct),
-            "by_kind": count_kinds(distinct),
-            "shrink_episodes": shrink_episodes,
-        },
-        "timing": {
-            "workers": where.workers,
-            "search_s": round(search_s, 1),
-            "wall_s": round(wall_s, 1),
-            "episodes_per_min": round(len(episodes) / (search_s / 60.0), 1) if search_s else None,
-        },
-        "distinct_failures": findings,
-        "errors": [
-            {"key": e["key"], "template": e["template"], "params": e["params"], "error": e["error"]}
-            for e in episodes
-            if e["outcome"] == "error"
-        ],
-        "episodes": episodes,
     }
-    (out_dir / "fuzz.json").write_bytes(orjson.dumps(doc, option=orjson.OPT_INDENT_2))
-    rows = [
-        episode_row(_identity(e), s)
-        for e, s in zip(episodes, (r["summary"] for r in records), strict=True)
-    ]
-    write_episodes(out_dir / "episodes.parquet", rows)
-    return doc
+
+    def write(findings: list[dict[str, Any]], shrink_episodes: int | None) -> dict[str, Any]:
+        wall_s = time.perf_counter() - started
+        doc = {
+            **head,
+            "complete": shrink_episodes is not None,  # false: the search done, shrinking not
+            "summary": {
+                "episodes": len(episodes),
+                "failing_episodes": sum(bool(e["failures"]) for e in episodes),
+                "errors": sum(e["outcome"] == "error" for e in episodes),
+                "distinct_failures": len(distinct),
+                "by_kind": count_kinds(distinct),
+                "shrink_episodes": shrink_episodes,
+            },
+            "timing": {
+                "workers": where.workers,
+                "search_s": round(search_s, 1),
+                "wall_s": round(wall_s, 1),
+                "episodes_per_min": round(len(episodes) / (search_s / 60.0), 1)
+                if search_s
+                else None,
+            },
+            "distinct_failures": findings,
+            "errors": [
+                {"key": e["key"], "template": e["template"], "params": e["params"]}
+                | {"error": e["error"]}
+                for e in episodes
+                if e["outcome"] == "error"
+            ],
+            "episodes": episodes,
+        }
+        (out_dir / "fuzz.json").write_bytes(orjson.dumps(doc, option=orjson.OPT_INDENT_2))
+        return doc
+
+    write([_listed(k, d, None) for k, d in distinct.items()], None)  # a checkpoint
+    shrinks, shrink_episodes = _shrink_all(
+        distinct, space_of, steps, where, worker, progress, shrink_budget
+    )
+    findings = _write_findings(out_dir, distinct, shrinks, space_of, search, seed)
+    return write(findings, shrink_episodes)
 
 
 def _identity(episode: Mapping[str, Any]) -> dict[str, Any]:
@@ -409,20 +421,29 @@ def _write_findings(
         )
         path.write_text(header + yaml.safe_dump(doc, sort_keys=False, width=100))
         listed.append(
-            {
-                "key": key,
-                "kind": kind,
-                "template": template,
-                "junction": junction,
-                "first_episode": e["key"],
-                "episodes": d["count"],
-                "params": e["params"],
-                "shrunk": {
+            _listed(
+                key,
+                d,
+                {
                     "file": f"findings/{path.name}",
                     "seed": vector["seed"],
                     "changed": {n: vector[n] for n in shrunk["changed"]},
                     "episodes": shrunk["tests"],
                 },
-            }
+            )
         )
     return listed
+
+
+def _listed(key: str, d: Mapping[str, Any], shrunk: dict[str, Any] | None) -> dict[str, Any]:
+    kind, template, junction = key.split("__")
+    return {
+        "key": key,
+        "kind": kind,
+        "template": template,
+        "junction": junction,
+        "first_episode": d["episode"]["key"],
+        "episodes": d["count"],
+        "params": d["episode"]["params"],
+        "shrunk": shrunk,
+    }

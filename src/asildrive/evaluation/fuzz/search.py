@@ -8,13 +8,15 @@ next.
   badness (:func:`.oracle.badness`: low minimum TTC, hard braking, lane error) plus, for each
   failure it showed, :data:`NOVELTY` / (how many episodes have shown that failure so far): a
   failure found once is worth a lot, one found twenty times little, so the search does not
-  keep rediscovering it. The first generation is each template's own vector (on a drawn seed)
-  and uniform samples; every later one is :data:`FRESH` uniform samples and children of
-  parents picked by tournament (:data:`TOURNAMENT`) from the corpus: 1-3 parameters mutated
-  (Gaussian steps within the range, another choice for a categorical), and the seed (the spawn,
-  so the junction) redrawn with probability :data:`RESEED_FAILED` for a failing parent (the
-  same dangerous settings tried elsewhere: a failure at another junction is a new one) and
-  :data:`RESEED` otherwise (a near miss explored in place).
+  keep rediscovering it. The first :data:`SEED_CORPUS` episodes are uniform samples; every
+  later generation is :data:`FRESH` uniform samples and children of parents picked by
+  tournament (:data:`TOURNAMENT`) from the corpus. A near miss's child has 1-3 parameters
+  mutated (Gaussian steps within the range, another choice for a categorical) and its seed
+  redrawn with probability :data:`RESEED` (explored in place); a failing parent's child keeps
+  the dangerous settings and moves: only the seed (the spawn, so the junction) redrawn with
+  probability :data:`MOVE_ONLY`, else the seed redrawn with probability
+  :data:`RESEED_FAILED` and one parameter mutated (a failure at another junction is a new
+  one).
 """
 
 from __future__ import annotations
@@ -29,8 +31,11 @@ from asildrive.evaluation.fuzz.space import Space
 
 SEARCHES = ("guided", "uniform")
 GENERATION = 20  # episodes per generation (fixed: the search must not depend on --jobs)
-FRESH = 0.2  # share of each guided generation drawn uniformly (exploration)
-TOURNAMENT = 4
+SEED_CORPUS = 40  # the guided search's first episodes: uniform samples (the templates' own
+# settings are the safe ones they were tuned for: a corpus grown from them stays safe)
+FRESH = 0.25  # share of each later guided generation drawn uniformly (exploration)
+MOVE_ONLY = 0.5  # a failing parent's child: only the seed redrawn, with this probability
+TOURNAMENT = 6
 NOVELTY = 3.0
 RESEED_FAILED = 0.7
 RESEED = 0.3
@@ -65,20 +70,10 @@ class Search:
         self._seen: set[tuple] = set()
 
     def propose(self, count: int) -> list[Proposal]:
-        if self.mode == "uniform":
-            return [self._uniform() for _ in range(count)]
-        out: list[Proposal] = []
-        if not self.corpus:  # the templates as they are, each on a drawn seed
-            for template in self.templates[:count]:
-                vector = self.spaces[template].defaults()
-                vector["seed"] = self.spaces[template]["seed"].uniform(self.rng)
-                out.append(Proposal(template, vector))
-            while len(out) < count:
-                out.append(self._uniform())
-            return self._distinct(out)
+        if self.mode == "uniform" or len(self.corpus) < SEED_CORPUS:
+            return self._distinct([self._uniform() for _ in range(count)])
         fresh = round(FRESH * count)
-        for _ in range(count - fresh):
-            out.append(self._child())
+        out = [self._child() for _ in range(count - fresh)]
         out += [self._uniform() for _ in range(fresh)]
         return self._distinct(out)
 
@@ -98,8 +93,14 @@ class Search:
         picks = [self.rng.choice(self.corpus) for _ in range(TOURNAMENT)]
         parent = max(picks, key=self.fitness)  # ties: the first picked
         space = self.spaces[parent.template]
+        if parent.failures and self.rng.random() < MOVE_ONLY:  # the same settings elsewhere
+            vector = dict(parent.vector)
+            vector["seed"] = space["seed"].uniform(self.rng)
+            return Proposal(parent.template, vector, parent.key)
         reseed = RESEED_FAILED if parent.failures else RESEED
-        return Proposal(parent.template, space.mutate(parent.vector, self.rng, reseed), parent.key)
+        genes = 1 if parent.failures else 3
+        vector = space.mutate(parent.vector, self.rng, reseed, genes)
+        return Proposal(parent.template, vector, parent.key)
 
     def _distinct(self, proposals: list[Proposal]) -> list[Proposal]:
         """No vector driven twice: a repeat is mutated again (a few tries)."""
