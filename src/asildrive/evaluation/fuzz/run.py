@@ -416,8 +416,8 @@ def _write_findings(
             f"# found by episode {e['key']} of `fuzz --search {search} --seed {seed}`; shrunk "
             f"in {shrunk['tests']} episode(s)\n"
             f"# changed from the template: {changed}\n"
-            f"# reproduce: asildrive run --scenario {path.name} --seed {vector['seed']} "
-            f"--out runs/{key}\n"
+            f"# reproduce (in the fuzz folder): asildrive run --scenario findings/{path.name} "
+            f"--seed {vector['seed']} --out runs/{key}\n"
         )
         path.write_text(header + yaml.safe_dump(doc, sort_keys=False, width=100))
         listed.append(
