@@ -72,3 +72,23 @@ def test_a_vector_is_a_scenario_file_run_loads(tmp_path: Path) -> None:
     assert sc.faults[0].fault.value == "camera_frozen"
     assert sc.traffic.vehicles == vector["traffic.vehicles"]
     assert sc.hazard_params["lead_gap_m"] == pytest.approx(vector["hazard.lead_gap_m"])
+
+
+def test_the_guided_search_sends_children_where_failures_are(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr("asildrive.evaluation.fuzz.search.SEED_CORPUS", 4)
+    spaces = {t: template_space(t) for t in ("heavy_rain", "red_light_heavy_rain")}
+    search = Search(spaces, 0, "guided")
+    records = []
+    for k in range(40):  # red light: always brakes hard, never fails; heavy rain: fails often
+        template = "red_light_heavy_rain" if k % 2 else "heavy_rain"
+        fails = (f"crosswalk_yield__heavy_rain__J{k}",) if template == "heavy_rain" else ()
+        vector = spaces[template].uniform(random.Random(k))
+        records.append(Record(f"s{k}", template, vector, 2.0 if k % 2 else 0.5, fails))
+    search.observe(records)
+    weights = dict(zip(search.templates, search.template_weights(), strict=True))
+    assert weights["heavy_rain"] > 10 * weights["red_light_heavy_rain"]
+    children = [p for p in search.propose(40) if p.parent]
+    assert sum(p.template == "heavy_rain" for p in children) > 0.8 * len(children)
+    assert search.fitness(records[1]) == pytest.approx(0.0)  # no worse than its template
