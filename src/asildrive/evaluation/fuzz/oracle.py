@@ -25,6 +25,7 @@ import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
+from asildrive.defaults import TICK_S
 from asildrive.world import oracles
 from asildrive.world.base import EventKind, Observation
 
@@ -73,7 +74,7 @@ class FuzzMonitor:
             )
         if ego.distance_m - self._progress_m >= oracles.THRESHOLDS.blocked_progress_m:
             self._progress_tick, self._progress_m = obs.tick, ego.distance_m
-        blocked = (obs.tick - self._progress_tick) * 0.05 >= oracles.THRESHOLDS.blocked_after_s
+        blocked = (obs.tick - self._progress_tick) * TICK_S >= oracles.THRESHOLDS.blocked_after_s
         return bool({e.kind for e in obs.events} & oracles.ENDING) or blocked
 
     def _junction(self, obs: Observation) -> str:
