@@ -92,3 +92,27 @@ def test_the_guided_search_sends_children_where_failures_are(
     children = [p for p in search.propose(40) if p.parent]
     assert sum(p.template == "heavy_rain" for p in children) > 0.8 * len(children)
     assert search.fitness(records[1]) == pytest.approx(0.0)  # no worse than its template
+
+
+def test_every_vector_is_a_survivable_start() -> None:
+    """The two unavoidable 'findings' of the first run (48.6 km/h 18 m before the works, 42 km/h
+    9 m behind a 3 m/s cyclist) are no longer proposed: the speed is capped to the gap."""
+    import random
+
+    from asildrive.evaluation.fuzz.space import survivable_speed_kmh, template_space
+
+    assert survivable_speed_kmh("blocked_lane", {"gap_m": 18.12}) < 48.57
+    assert survivable_speed_kmh("cyclist_ahead", {"gap_m": 8.97, "speed_mps": 2.96}) < 42.41
+    assert survivable_speed_kmh("close_lead", {"gap_m": 10.0}) is None
+    rng = random.Random(0)
+    for template in ("blocked_lane", "night_cyclist", "lead_vehicle_emergency_brake"):
+        space = template_space(template)
+        assert space.repair(space.defaults()) == space.defaults()  # the templates are fine
+        for _ in range(50):
+            v = space.mutate(space.uniform(rng), rng)
+            params = {
+                k: v[f"hazard.{k}"] for k in space.scenario.hazard_params if f"hazard.{k}" in v
+            }
+            params = {**space.scenario.hazard_params, **params}
+            cap = survivable_speed_kmh(space.scenario.hazard, params)
+            assert cap is None or v["ego.speed_kmh"] <= cap + 1e-9

@@ -296,7 +296,7 @@ def _with(space: Space, vector: Mapping[str, Any], kept: Sequence[str]) -> dict[
     """``vector``'s values of ``kept``, every other parameter at the template's default."""
     out = space.defaults()
     out.update({k: vector[k] for k in kept})
-    return out
+    return space.repair(out)  # a default gap with a kept speed must still be survivable
 
 
 def _shrink_all(
@@ -370,6 +370,7 @@ def _asks(st: dict[str, Any], budget: int) -> list[tuple[dict[str, Any], Any]]:
         p = space[name]
         if name != "seed" and p.kind != "choice":
             moved[name] = p.toward(final[name])
+    moved = space.repair(moved)
     if moved == final:
         st["halvings"] = HALVING_ROUNDS
         return []

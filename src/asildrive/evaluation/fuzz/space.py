@@ -17,6 +17,11 @@ A parameter vector is a flat ``{name: value}`` mapping; every template has:
 
 :func:`scenario_document` turns a template and a vector into a scenario YAML mapping, valid for
 ``asildrive run --scenario FILE`` (it is parsed back with the same checks).
+
+Every vector the space makes is *survivable* (:meth:`Space.repair`): a start that no driver can
+survive, the ego spawned closer to the hazard ahead than it can stop behind it on a wet road
+with 0.5 s to react (or a lead braking harder than the ego can, too close), is no finding, so
+the ego's initial speed is capped to what the gap allows.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ import random
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from asildrive.agents.safety import SafetyConfig, full_brake_decel_mps2
 from asildrive.defaults import TICK_S
 from asildrive.messages import SensorFault
 from asildrive.world.scenario import Scenario, _scenario, load_scenario
@@ -60,6 +66,10 @@ HAZARD_RANGES: dict[tuple[str, str] | str, tuple[float, float]] = {
     "lead_gap_m": (0.0, 40.0),
 }
 FIXED_HAZARD_KEYS = {("blocked_lane", "duration_s")}  # the works never clear in a template
+# survivable starts: full braking on a fully wet road, a reaction time and a margin
+SURVIVABLE_DECEL_MPS2 = full_brake_decel_mps2(100.0, SafetyConfig())
+SURVIVABLE_REACTION_S = 0.5  # [s] a tick, the perception's latency, the actuator
+SURVIVABLE_MARGIN_M = 2.0  # [m] left at standstill
 SPEED_RANGE = (0.0, 50.0)
 FAULT_DURATION_RANGE = (0.5, 10.0)
 
@@ -134,7 +144,18 @@ class Space:
         return {p.name: p.default for p in self.params}
 
     def uniform(self, rng: random.Random) -> dict[str, Any]:
-        return {p.name: p.uniform(rng) for p in self.params}
+        return self.repair({p.name: p.uniform(rng) for p in self.params})
+
+    def repair(self, vector: Mapping[str, Any]) -> dict[str, Any]:
+        """``vector`` with the ego's initial speed capped to a survivable start (see the module
+        docstring); unchanged where it already is one."""
+        out = dict(vector)
+        hazard = self.scenario.hazard
+        params = {k: out.get(f"hazard.{k}", v) for k, v in self.scenario.hazard_params.items()}
+        cap = survivable_speed_kmh(hazard, params)
+        if cap is not None and out["ego.speed_kmh"] > cap:
+            out["ego.speed_kmh"] = math.floor(cap * 100.0) / 100.0
+        return out
 
     def contains(self, vector: Mapping[str, Any]) -> bool:
         return set(vector) == set(self.names) and all(
@@ -152,11 +173,36 @@ class Space:
         others = [p for p in self.params if p.name != "seed"]
         for p in rng.sample(others, rng.randint(1, min(genes, len(others)))):
             child[p.name] = p.mutate(child[p.name], rng)
-        return child
+        return self.repair(child)
 
     def changed(self, vector: Mapping[str, Any]) -> list[str]:
         """The parameters of ``vector`` that differ from the template's, in space order."""
         return [p.name for p in self.params if vector[p.name] != p.default]
+
+
+def survivable_speed_kmh(hazard: str, params: Mapping[str, Any]) -> float | None:
+    """The highest initial ego speed from which the hazard ahead can be survived (None: the
+    hazard puts nothing ahead at the start). A standing obstacle or a cyclist: stop behind it
+    (closing speed); a lead at the ego's pace that brakes at ``decel_mps2``: brake as it does."""
+    a, t, margin = SURVIVABLE_DECEL_MPS2, SURVIVABLE_REACTION_S, SURVIVABLE_MARGIN_M
+    if hazard == "blocked_lane":
+        return 3.6 * _stop_speed(params["gap_m"] - margin, a, t)
+    if hazard == "cyclist_ahead":
+        return 3.6 * (params["speed_mps"] + _stop_speed(params["gap_m"] - margin, a, t))
+    if hazard == "lead_brake":
+        # v t + v^2 (1/2a - 1/2a_lead) <= gap - margin (the lead's braking distance helps)
+        k = max(0.0, 1.0 / (2.0 * a) - 1.0 / (2.0 * max(params["decel_mps2"], 1e-3)))
+        room = max(params["gap_m"] - margin, 0.0)
+        v = room / t if k == 0.0 else (-t + math.sqrt(t * t + 4.0 * k * room)) / (2.0 * k)
+        return 3.6 * v
+    return None
+
+
+def _stop_speed(room_m: float, decel_mps2: float, reaction_s: float) -> float:
+    """The speed from which ``v t + v^2 / 2a`` fits in ``room_m``."""
+    room = max(room_m, 0.0)
+    at = decel_mps2 * reaction_s
+    return -at + math.sqrt(at * at + 2.0 * decel_mps2 * room)
 
 
 def _range(key: tuple[str, str], default: float) -> tuple[float, float]:
