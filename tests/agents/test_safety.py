@@ -244,3 +244,20 @@ def test_a_path_conflict_sets_the_ttc_when_it_is_sooner() -> None:
     a = SafetyAgent(engine=NO_RULES).assess(state)
     assert a.ttc_source is TtcSource.PATH_CONFLICT and a.ttc_tier is TtcTier.EMERGENCY
     assert a.safe_state is SafeState.SAFE_STOP
+
+
+def test_thresholds_compare_with_a_tolerance() -> None:
+    """Eq. (1) is exactly 0.7 for R_c = 0.7, two faults and a red light; floating point makes
+    it 0.7000000000000001, which must still be degraded (0.4 < R <= 0.7), not minimal risk."""
+    from asildrive.agents.safety import SafetyConfig, holistic_risk, safe_state, ttc_tier
+    from asildrive.messages import SafeState, TtcTier
+
+    c = SafetyConfig()
+    risk = holistic_risk(0.7, 2, 0.0, True, False, c)
+    assert risk > 0.7  # the floating-point excess the tolerance absorbs
+    assert safe_state(risk, 0.7, c) is SafeState.DEGRADED
+    assert safe_state(0.7 + 1e-6, 0.7, c) is SafeState.MINIMAL_RISK
+    assert safe_state(holistic_risk(0.7, 0, 0.25, False, False, c), 0.7, c) is SafeState.NORMAL
+    assert (
+        ttc_tier(1.5 - 1e-12, c)[0] is TtcTier.WARNING and ttc_tier(1.49, c)[0] is TtcTier.EMERGENCY
+    )
