@@ -21,3 +21,6 @@ WHEELBASE_M = 2.875  # [m]
 # LibCarla/source/carla/rpc/WheelPhysicsControl.h): steer = +-1 maps to +-70 deg of wheel angle.
 # (CARLA 0.10 / UE5 defaults to 60 deg; read it from the vehicle's physics control when known.)
 MAX_STEER_ANGLE_RAD = math.radians(70.0)  # [rad]
+# The cyclists' top speed (the embedded world's bicycle type; about 20 km/h): a scenario's
+# cyclist may not be faster, the world could not insert it.
+CYCLIST_MAX_SPEED_MPS = 5.5  # [m/s]

@@ -215,6 +215,8 @@ def test_unknown_storm_preset(tmp_path: Path) -> None:
         ("ego: {speed_kmh: 200}", "speed_kmh"),
         ("traffic: {vehicles: 1000}", "vehicles"),
         ("hazard: {kind: lead_brake, gap_m: -1}", "gap_m"),
+        # faster than the world's bicycle type: libsumo refused to insert it (a traceback)
+        ("hazard: {kind: cyclist_ahead, speed_mps: 8}", "speed_mps"),
         ("faults: [{fault: camera_dropout, start_s: -1}]", "start_s"),
     ],
 )

@@ -28,7 +28,7 @@ from typing import Any
 
 import yaml
 
-from asildrive.defaults import EPISODE_TICKS, TICK_S
+from asildrive.defaults import CYCLIST_MAX_SPEED_MPS, EPISODE_TICKS, TICK_S
 from asildrive.messages import ScenarioCategory, SensorFault
 from asildrive.serialization import read_text
 from asildrive.world.base import WorldError
@@ -47,6 +47,8 @@ HAZARDS = {
     "sensor_fault": {"lead_gap_m": 0.0, "duration_s": 5.0},  # duration: of a route's dropout
     "blocked_lane": {"gap_m": 45.0, "duration_s": 1e4},  # on routes the works clear after a while
 }
+# hazard parameters with a tighter upper bound than 1e4
+HAZARD_MAXIMA = {("cyclist_ahead", "speed_mps"): CYCLIST_MAX_SPEED_MPS}
 KEYS = (
     "name",
     "description",
@@ -287,7 +289,9 @@ def _hazard(raw: Any) -> tuple[str, dict[str, float]]:
     kind = raw["kind"]
     defaults = HAZARDS[kind]
     _known(raw, ("kind", *defaults), f"{kind} hazard")
-    return kind, {k: _number(raw, k, v, 0.0, 1e4) for k, v in defaults.items()}
+    return kind, {
+        k: _number(raw, k, v, 0.0, HAZARD_MAXIMA.get((kind, k), 1e4)) for k, v in defaults.items()
+    }
 
 
 def _fault(raw: Any) -> FaultWindow:

@@ -33,7 +33,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from asildrive.agents.safety import SafetyConfig, full_brake_decel_mps2
-from asildrive.defaults import TICK_S
+from asildrive.defaults import CYCLIST_MAX_SPEED_MPS, TICK_S
 from asildrive.messages import SensorFault
 from asildrive.world.scenario import Scenario, _scenario, load_scenario
 from asildrive.world.weather import preset_names
@@ -59,7 +59,7 @@ HAZARD_RANGES: dict[tuple[str, str] | str, tuple[float, float]] = {
     ("occluded_junction", "trigger_m"): (10.0, 80.0),
     ("sensor_fault", "duration_s"): (1.0, 15.0),
     # a cyclist faster than its SUMO type's 5.5 m/s cannot depart: the episode fails to start
-    ("cyclist_ahead", "speed_mps"): (1.0, 5.5),
+    ("cyclist_ahead", "speed_mps"): (1.0, CYCLIST_MAX_SPEED_MPS),
     "at_s": (0.5, 15.0),
     "decel_mps2": (2.0, 10.0),
     "speed_mps": (0.0, 8.0),

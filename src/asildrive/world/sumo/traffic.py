@@ -11,7 +11,7 @@ import math
 import random
 from typing import Any
 
-from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
+from asildrive.defaults import CYCLIST_MAX_SPEED_MPS, EGO_LENGTH_M, EGO_WIDTH_M
 from asildrive.messages import ObjectClass
 from asildrive.world.base import ActorState
 from asildrive.world.geometry import point_along
@@ -29,7 +29,7 @@ def define_types(ls: Any) -> None:
     ls.vehicletype.copy("DEFAULT_VEHTYPE", CAR_TYPE)
     ls.vehicletype.setSpeedFactor(CAR_TYPE, 1.0)
     ls.vehicletype.copy("DEFAULT_BIKETYPE", BIKE_TYPE)
-    ls.vehicletype.setMaxSpeed(BIKE_TYPE, 5.5)
+    ls.vehicletype.setMaxSpeed(BIKE_TYPE, CYCLIST_MAX_SPEED_MPS)
     ls.vehicletype.copy("DEFAULT_VEHTYPE", EGO_TYPE)
     ls.vehicletype.setLength(EGO_TYPE, EGO_LENGTH_M)
     ls.vehicletype.setWidth(EGO_TYPE, EGO_WIDTH_M)
