@@ -138,7 +138,8 @@ class PoolJob:
 
 
 def pool_job_work(job: PoolJob) -> str:
-    """``die``: the worker process dies; ``raise``: the job raises; ``die_once``: dies the first
+    """``die``: the worker process dies; ``raise``: the job raises (``raise_unpicklable``: with
+    an error that does not pickle); ``die_once``: dies the first
     time (a marker file tells), then succeeds; anything else: returns its key in capitals."""
     import os
 
@@ -146,6 +147,10 @@ def pool_job_work(job: PoolJob) -> str:
         os._exit(3)
     if job.name == "raise":
         raise ValueError("a bad episode")
+    if job.name == "raise_unpicklable":  # as libsumo's errors: they hold a SWIG object
+        error = RuntimeError("no valid route")
+        error.handle = lambda: None  # type: ignore[attr-defined]
+        raise error
     if job.name == "die_once" and not job.marker.exists():
         job.marker.write_text("died")
         os._exit(3)

@@ -21,16 +21,19 @@ def _jobs(tmp_path: Path, *names: str) -> list[PoolJob]:
 
 
 def test_a_dead_worker_and_a_raising_job_do_not_stop_the_batch(tmp_path: Path) -> None:
-    jobs = _jobs(tmp_path, "a", "die", "b", "raise", "die_once", "c")
+    jobs = _jobs(tmp_path, "a", "die", "b", "raise", "die_once", "c", "raise_unpicklable")
     seen = []
     outcomes = run_pool(jobs, Worker(pool_job_work), 2, seen.append)
     by = {o.job.name: o for o in outcomes}
-    assert [o.job.name for o in outcomes] == ["a", "die", "b", "raise", "die_once", "c"]
+    names = ["a", "die", "b", "raise", "die_once", "c", "raise_unpicklable"]
+    assert [o.job.name for o in outcomes] == names
     assert by["a"].value == "A" and by["b"].value == "B" and by["c"].value == "C"
     assert by["die_once"].ok and by["die_once"].value == "DIE_ONCE" and by["die_once"].attempts == 2
     assert not by["die"].ok and "worker process died" in by["die"].error
     assert by["die"].attempts == 2
     assert not by["raise"].ok and "ValueError: a bad episode" in by["raise"].error
+    # the message, not "cannot pickle": the worker re-raises it as a plain error
+    assert "RuntimeError: no valid route" in by["raise_unpicklable"].error
     assert sorted(o.job.name for o in seen) == sorted(by)  # every job reported once
 
 

@@ -58,9 +58,14 @@ class Worker:
 
 
 def timed(work: Callable[[Any], Any], job: Any) -> tuple[Any, float, float]:
-    """``work(job)`` with the wall-clock times it began and ended (in the worker)."""
+    """``work(job)`` with the wall-clock times it began and ended (in the worker). An error is
+    re-raised as a plain ``RuntimeError`` with its message: some (libsumo's) do not pickle, and
+    the parent would report "cannot pickle" instead of what went wrong."""
     started = time.time()
-    value = work(job)
+    try:
+        value = work(job)
+    except Exception as exc:
+        raise RuntimeError(error_message(exc)) from None
     return value, started, time.time()
 
 

@@ -23,7 +23,7 @@ import yaml
 
 from asildrive.errors import UserError
 from asildrive.evaluation.batch import Where
-from asildrive.evaluation.executor import Outcome, Worker, error_message
+from asildrive.evaluation.executor import Outcome, Worker
 from asildrive.evaluation.fuzz.oracle import (
     FuzzMonitor,
     badness,
@@ -67,18 +67,15 @@ def drive_fuzz(job: FuzzJob) -> dict[str, Any]:
     world = _WORLD["world"]
     sc = build_scenario(_space(job.template, job.steps), job.vector)
     monitor = FuzzMonitor(getattr(world, "network", None))
-    try:
-        result = run_episode(
-            world,
-            make_driver("stack", strategy="base", policies=None),
-            PerceptionOptions(),
-            sc,
-            int(job.vector["seed"]),
-            trace=False,
-            monitor=monitor,
-        )
-    except Exception as exc:  # libsumo's exceptions do not pickle: keep their message
-        raise RuntimeError(error_message(exc)) from None
+    result = run_episode(
+        world,
+        make_driver("stack", strategy="base", policies=None),
+        PerceptionOptions(),
+        sc,
+        int(job.vector["seed"]),
+        trace=False,
+        monitor=monitor,
+    )
     return result.summary
 
 
