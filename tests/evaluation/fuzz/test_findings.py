@@ -21,6 +21,8 @@ FIXED = {
     "before/guided/findings/stop_infraction__following_in_storm__n_m2.yaml": STOP,
     "before/uniform/findings/stop_infraction__following_in_storm__n_m2.yaml": STOP,
     "before/uniform/findings/crosswalk_yield__pedestrian_crosswalk__n_w1.yaml": YIELD,
+    # the camera out, the walker beside the LiDAR's corridor on the crosswalk: rule 113 waits
+    "after-1/guided/findings/crosswalk_yield__pedestrian_crosswalk__none.yaml": YIELD,
 }
 
 

@@ -1,8 +1,27 @@
-# Sensor-degradation rules (ids 115-129): sensor faults, delayed data, perception limitation and
+# Sensor-degradation rules (ids 113, 115-129): sensor faults, delayed data, perception limitation and
 # low lane or object confidence. Generated offline by the LLM, mapped to executable
-# conditions/actions and reviewed by a human; rules 117 and 123 were written by the reviewer.
+# conditions/actions and reviewed by a human; rules 113, 117 and 123 were written by the
+# reviewer.
 
 rules:
+  - id: 113
+    name: camera_out_crosswalk_unobserved_wait
+    category: sensor_degradation
+    # the fail-safe reading of an unknown (docs/safety.md): with the camera out the objects are
+    # unknown, so someone may be on the crosswalk; the fuzzer found the car pulling away over a
+    # crosswalk with the walker still on it beside the LiDAR's corridor
+    condition: "camera_fault and crosswalk_ahead and crosswalk_distance_m < 20"
+    action: {type: stop}
+    severity: critical
+    rationale: With the camera out nobody on the crosswalk ahead can be seen, so stop and wait until the camera is back.
+    provenance: {source: human, model: "", reviewed: human}
+    examples:
+      fires:
+        - {camera_fault: true, fault_count: 1, crosswalk_ahead: true, crosswalk_distance_m: 6}
+      quiet:
+        - {camera_fault: false, crosswalk_ahead: true, crosswalk_distance_m: 6}
+        - {camera_fault: true, fault_count: 1, crosswalk_ahead: true, crosswalk_distance_m: 25}
+
   - id: 115
     name: sensor_fault_slow
     category: sensor_degradation
