@@ -124,19 +124,7 @@ class Orchestrator:
         # the rules read the raw numbers (an unknown one fires stop rules) and the objects at
         # their worst (an object with one bad number is still there)
         rules_state = state if clean.objects is state.objects else _with_objects(state, clean)
-        answers = self._consult(clean, rules_state)
-        failed = tuple(
-            self.agents[i].name for i, a in enumerate(answers) if isinstance(a, _Failure)
-        )
-        assessment = answers[self._safety_index]
-        if isinstance(assessment, _Failure):
-            assessment = failed_assessment(clean, getattr(self.safety, "config", SafetyConfig()))
-        else:
-            assessment = assessment[0]
-        recs = tuple(
-            a.placeholder if isinstance(a, _Failure) else (a[1] if i == self._safety_index else a)
-            for i, a in enumerate(answers)
-        )
+        assessment, recs, failed = self._split(clean, self._consult(clean, rules_state))
         committed = self._line_committed
         emergencies = emergency_checks(clean, assessment, self._arbiter, committed)
         decision = self._cascade(clean, assessment, recs, emergencies, status, failed)
@@ -145,6 +133,26 @@ class Orchestrator:
             clean, assessment, self._arbiter, committed
         )
         return self._timed(decision, start, tuple(problems))
+
+    def _split(
+        self, clean: PerceptionState, answers: list[Any]
+    ) -> tuple[SafetyAssessment, tuple[Recommendation, ...], tuple[str, ...]]:
+        """The Safety assessment (the physics' fallback when the Safety agent failed), every
+        agent's advice (a placeholder for a failed one) and the names of the failed agents."""
+        failed = tuple(
+            self.agents[i].name for i, a in enumerate(answers) if isinstance(a, _Failure)
+        )
+        safety = answers[self._safety_index]
+        if isinstance(safety, _Failure):
+            config = getattr(self.safety, "config", SafetyConfig())
+            assessment = failed_assessment(clean, config)
+        else:
+            assessment = safety[0]
+        recs = tuple(
+            a.placeholder if isinstance(a, _Failure) else (a[1] if i == self._safety_index else a)
+            for i, a in enumerate(answers)
+        )
+        return assessment, recs, failed
 
     def _checked(self, state: PerceptionState) -> tuple[PerceptionState, list[str]]:
         clean, problems = sanitize(state, self._last_good)
