@@ -85,3 +85,16 @@ def test_same_scenario_and_seed_give_the_same_trace(world, tmp_path: Path) -> No
     assert _untimed(first) == _untimed(second)
     _, other = episode(world, "random", tmp_path / "c", seed=6, steps=300)
     assert _untimed(other) != _untimed(first)
+
+
+def test_the_trace_on_disk_is_at_most_a_second_behind(tmp_path: Path) -> None:
+    """A killed run loses at most ``FLUSH_TICKS`` ticks of its trace (not the 256 KiB buffer)."""
+    from asildrive.episode import TraceWriter
+
+    path = tmp_path / "trace.jsonl"
+    writer = TraceWriter(path)
+    for tick in range(45):
+        writer.write({"tick": tick})
+    assert len(path.read_bytes().splitlines()) == 40  # flushed at 20 and 40, not yet closed
+    writer.close()
+    assert len(path.read_bytes().splitlines()) == 45

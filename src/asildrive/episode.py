@@ -67,15 +67,22 @@ class EpisodeResult:
 
 
 class TraceWriter:
-    """``trace.jsonl``, one line per tick, through a 256 KiB buffer (a system call every ~60
-    ticks rather than every other one); :meth:`close` flushes it."""
+    """``trace.jsonl``, one line per tick, through a 256 KiB buffer flushed every
+    ``FLUSH_TICKS`` lines (one system call a second of simulated time rather than one every
+    other tick, and a killed run loses at most that second); :meth:`close` flushes the rest."""
+
+    FLUSH_TICKS = 20
 
     def __init__(self, path: Path) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
         self._file = path.open("wb", buffering=1 << 18)
+        self._lines = 0
 
     def write(self, record: dict[str, Any]) -> None:
         self._file.write(orjson.dumps(record, option=_LINE))
+        self._lines += 1
+        if self._lines % self.FLUSH_TICKS == 0:
+            self._file.flush()
 
     def close(self) -> None:
         self._file.close()
