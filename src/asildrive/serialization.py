@@ -253,16 +253,18 @@ def _float(value: Any, path: str) -> float:
     if isinstance(value, str) and value.lower() in _FLOAT_WORDS:
         return _FLOAT_WORDS[value.lower()]
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise DataError(f"{path}: expected a number, got {_short(value)}")
+        raise DataError(f"{path}: expected a number, got {short_repr(value)}")
     try:
         return float(value)
     except OverflowError:  # an integer of hundreds of digits
         raise DataError(f"{path}: number too large ({len(str(value))} digits)") from None
 
 
-def _short(value: Any) -> str:
+def short_repr(value: Any, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters with "..." (a 400-digit number in a
+    message)."""
     text = repr(value)
-    return text if len(text) <= 60 else f"{text[:57]}..."
+    return text if len(text) <= limit else f"{text[: limit - 3]}..."
 
 
 def _scalar(tp: type, value: Any, path: str) -> Any:

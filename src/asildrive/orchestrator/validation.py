@@ -20,6 +20,7 @@ from operator import attrgetter
 
 from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.messages import DetectedObject, LaneRelation, PerceptionState
+from asildrive.serialization import short_repr
 
 
 def _last(last: float) -> float:
@@ -153,8 +154,7 @@ def problems_of(state: PerceptionState) -> list[str]:
 
 
 def _short(value: object) -> str:
-    text = repr(value)
-    return text if len(text) <= 40 else f"{text[:37]}..."
+    return short_repr(value, 40)
 
 
 def sanitize(
