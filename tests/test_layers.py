@@ -13,7 +13,7 @@ import asildrive
 SRC = Path(asildrive.__file__).parent
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("messages", "numeric", "frozen", "defaults", "errors", "serialization"),
+    ("messages", "numeric", "frozen", "defaults", "errors", "serialization", "corridor"),
     ("knowledge",),
     ("agents",),
     ("orchestrator",),

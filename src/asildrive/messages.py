@@ -355,6 +355,9 @@ class PerceptionState:
     visibility: Visibility = dataclasses.field(default_factory=Visibility)
     road: RoadInfo = dataclasses.field(default_factory=RoadInfo)
     sensors: SensorHealth = dataclasses.field(default_factory=SensorHealth)
+    # the planned path ahead, in the ego frame from the front bumper (x forward, y left) [m];
+    # empty: unknown, the lane's arc stands for it (``asildrive.corridor``)
+    path: tuple[tuple[float, float], ...] = ()
 
 
 @_frozen

@@ -261,3 +261,41 @@ def test_thresholds_compare_with_a_tolerance() -> None:
     assert (
         ttc_tier(1.5 - 1e-12, c)[0] is TtcTier.WARNING and ttc_tier(1.49, c)[0] is TtcTier.EMERGENCY
     )
+
+
+# the ego half-way through a right turn, pointing 30 deg left of its path
+_TURN = tuple(
+    (
+        2.0 * k * math.cos(math.radians(-30.0 - 3.0 * k)),
+        2.0 * k * math.sin(math.radians(-30.0 - 3.0 * k)),
+    )
+    for k in range(1, 20)
+)
+
+
+def test_a_car_ahead_of_a_turning_ego_but_beside_its_path_is_no_conflict() -> None:
+    # the oncoming lane runs beside the path (direction -30 deg), 3.5 m to its left; a car on it
+    # 12 m down the lane drives towards the ego: across the ego's heading line, beside its path
+    lane_x, lane_y = 1.75 + 12.0 * math.cos(math.radians(-30.0)), 3.03 - 6.0
+    car = _mover(
+        math.hypot(lane_x, lane_y) - 2.3, math.degrees(math.atan2(lane_y, lane_x)), 150.0, 3.0
+    )
+    straight = path_conflict_s(PerceptionState(ego_speed_kmh=10.0, objects=(car,)), CFG)
+    turning = path_conflict_s(PerceptionState(ego_speed_kmh=10.0, objects=(car,), path=_TURN), CFG)
+    assert straight < 5.0 and turning == math.inf
+
+
+def test_a_walker_crossing_the_turns_exit_is_a_conflict_of_the_turn() -> None:
+    # on the turn's path 8 m along it (5.9 m ahead, 5.4 m right), walking left at 0.5 m/s
+    walker = _mover(
+        math.hypot(5.9, 5.4) - 0.3,
+        -math.degrees(math.atan2(5.4, 5.9)),
+        90.0,
+        0.5,
+        ObjectClass.PEDESTRIAN,
+    )
+    straight = path_conflict_s(PerceptionState(ego_speed_kmh=12.0, objects=(walker,)), CFG)
+    turning = path_conflict_s(
+        PerceptionState(ego_speed_kmh=12.0, objects=(walker,), path=_TURN), CFG
+    )
+    assert turning < 3.0 and straight == math.inf

@@ -79,12 +79,16 @@ def test_default_state_is_inside_the_odd() -> None:
         ({"environment": Environment(sun_altitude_deg=-0.1)}, "lighting"),
         ({"road": RoadInfo(road_type=RoadType.HIGHWAY)}, "road_type"),
         ({"sensors": SensorHealth(faults=(SensorFault.LIDAR_DROPOUT,))}, "sensor_health"),
-        ({"sensors": SensorHealth(perception_limitation=0.91)}, "sensor_health"),
         ({"road": RoadInfo(traffic_density=0.71)}, "traffic_density"),
     ],
 )
 def test_each_violation(changes: dict[str, object], name: str) -> None:
     assert odd_violations(_state(**changes), ODD) == (name,)
+
+
+def test_the_perception_limitation_is_not_a_sensor_fault() -> None:
+    # the weather's share of L_perception is the weather factor's; sensor health is the faults
+    assert odd_violations(_state(sensors=SensorHealth(perception_limitation=1.0)), ODD) == ()
 
 
 def test_values_at_the_thresholds_are_inside() -> None:

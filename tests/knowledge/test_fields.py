@@ -221,11 +221,32 @@ def test_pedestrian_on_crosswalk_within_30_m_ahead() -> None:
         (LaneRelation.CROSSING, True),
         (LaneRelation.SIDEWALK, False),
         (LaneRelation.LEFT_LANE, False),
-        (LaneRelation.UNKNOWN, False),
+        (LaneRelation.UNKNOWN, True),  # no known lane, on the path's line: read at its worst
     ],
 )
 def test_pedestrian_in_path(lane: LaneRelation, in_path: bool) -> None:
     assert scene(obj(P, 40.0, lane=lane))["pedestrian_in_path"] is in_path
+
+
+@pytest.mark.parametrize(("offset", "in_path"), [(0.0, True), (2.2, True), (3.0, False)])
+def test_a_walker_beside_the_corridor_is_not_in_the_path(offset: float, in_path: bool) -> None:
+    # 20 m ahead, standing in the ego lane, ``offset`` m left of the straight corridor's line
+    bearing = math.degrees(math.atan2(offset, 20.0))
+    walker = obj(P, math.hypot(20.0, offset), bearing=bearing, lane=LaneRelation.EGO_LANE)
+    assert scene(walker)["pedestrian_in_path"] is in_path
+
+
+def test_a_crosswalk_walker_counts_in_the_yield_band_of_a_turning_path() -> None:
+    # the path turns right 10 m ahead; a walker on the crosswalk of the exit road, 4 m to the
+    # right of the straight line's continuation, is on the path's line: in the yield band
+    ahead = tuple((float(x), 0.0) for x in range(1, 11))
+    path = ahead + tuple((10.0, -float(y)) for y in range(1, 20))
+    bearing = -math.degrees(math.atan2(8.0, 10.0))
+    on = obj(P, math.hypot(10.0, 8.0), bearing, LaneRelation.CROSSING, on_crosswalk=True)
+    straight = scene(on)
+    turning = scene(on, path=path)
+    assert not straight["pedestrian_on_crosswalk"]  # 8 m right of a straight path: not its way
+    assert turning["pedestrian_on_crosswalk"] and turning["pedestrian_in_path"]
 
 
 def test_pedestrian_behind_is_not_in_path() -> None:

@@ -25,7 +25,10 @@ import dataclasses
 import math
 from typing import Any
 
+import numpy as np
+
 from asildrive.agents.base import SafetyAssessment
+from asildrive.corridor import Corridor
 from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
 from asildrive.knowledge.engine import QUIET, RuleEngine
 from asildrive.knowledge.rules import default_engine
@@ -82,6 +85,7 @@ class SafetyConfig:
     path_horizon_s: float = 5.0  # [s] how far ahead the paths are followed
     path_range_m: float = 30.0  # [m] objects beyond this are left to the TTC ahead
     path_margin_m: float = 0.2  # [m] added around the ego's box
+    path_step_s: float = 0.05  # [s] the boxes are compared this often (one tick)
     ego_length_m: float = EGO_LENGTH_M  # [m] the ego's box (the perception state does not carry it)
     ego_width_m: float = EGO_WIDTH_M
     # recommendations
@@ -180,47 +184,77 @@ TYPICAL_SIZE_M = {
 
 
 def path_conflict_s(state: PerceptionState, config: SafetyConfig) -> float:
-    """Earliest time at which a moving object's box meets the ego's box, both driving straight
-    at constant velocity (inf: none within the horizon). The ego is the rectangle behind its
-    front bumper; objects in the ego lane are left to the TTC ahead. This is what sees a car
-    turning across the ego's front corner, which the front sector reaches only at contact."""
+    """Earliest time at which a moving object's box meets the ego's box (inf: none within the
+    horizon): the object at constant velocity, the ego at its speed along its planned path
+    (``asildrive.corridor``: the swept path of a turn, the lane's arc without a path), both
+    boxes sampled every ``path_step_s``. Objects in the ego lane are left to the TTC ahead.
+    This is what sees a car turning across the ego's front corner, which the front sector
+    reaches only at contact, and what keeps a car waiting in the oncoming lane out of a turn's
+    path even while the ego, half-way through the turn, points at it."""
+    movers = _movers(state, config)
+    if not movers:
+        return math.inf
     c = config
     v = max(kmh_to_mps(finite_or(state.ego_speed_kmh, 0.0)), 0.0)
+    t = np.arange(0.0, c.path_horizon_s + c.path_step_s / 2, c.path_step_s)
+    ex, ey, eh = Corridor.of(state.path, finite_or(state.lane.curvature_1pm, 0.0)).pose_at(v * t)
+    eu = np.stack((np.cos(eh), np.sin(eh)))  # (2, T) the ego's heading along its path
+    half_l, half_w = c.ego_length_m / 2.0 + c.path_margin_m, c.ego_width_m / 2.0 + c.path_margin_m
+    ecx, ecy = ex - (c.ego_length_m / 2.0) * eu[0], ey - (c.ego_length_m / 2.0) * eu[1]
     best = math.inf
+    for x, y, h, speed, length, width in movers:
+        ou = np.array([math.cos(h), math.sin(h)])
+        dx, dy = x + speed * ou[0] * t - ecx, y + speed * ou[1] * t - ecy
+        k = _first_overlap(dx, dy, eu, (half_l, half_w), ou, (length / 2.0, width / 2.0))
+        if k is not None:
+            best = min(best, float(t[k]))
+    return best
+
+
+def _movers(state: PerceptionState, c: SafetyConfig) -> list[tuple[float, ...]]:
+    """The moving objects a path conflict is judged for: (x, y of the centre from the front
+    bumper, heading rad, speed, length, width)."""
+    out = []
     for obj in state.objects:
         size = TYPICAL_SIZE_M.get(obj.kind)
         h = obj.heading_deg
         if size is None or h is None or obj.lane is LaneRelation.EGO_LANE:
             continue
-        if not math.isfinite(h):
-            continue
-        if not obj.distance_m <= c.path_range_m:
+        if not (math.isfinite(h) and obj.distance_m <= c.path_range_m):
             continue
         length, width = size
         b, r = math.radians(obj.bearing_deg), obj.distance_m + length / 2.0
-        x, y = r * math.cos(b), r * math.sin(b)  # its centre, from the front bumper
+        x, y = r * math.cos(b), r * math.sin(b)
         if x < -c.ego_length_m / 2.0:
             continue  # beside or behind the ego's rear half: braking would not help
-        ch, sh = math.cos(math.radians(h)), math.sin(math.radians(h))
-        half_x = (abs(ch) * length + abs(sh) * width) / 2.0  # its extent along the ego's axes
-        half_y = (abs(sh) * length + abs(ch) * width) / 2.0
-        reach_y = c.ego_width_m / 2.0 + half_y + c.path_margin_m
-        lo_y, hi_y = _inside(y, obj.speed_mps * sh, -reach_y, reach_y)
-        lo_x, hi_x = _inside(
-            x, obj.speed_mps * ch - v, -c.ego_length_m - half_x, half_x + c.path_margin_m
+        out.append((x, y, math.radians(h), max(finite_or(obj.speed_mps, 0.0), 0.0), length, width))
+    return out
+
+
+def _first_overlap(
+    dx: np.ndarray,
+    dy: np.ndarray,
+    eu: np.ndarray,
+    ego_half: tuple[float, float],
+    ou: np.ndarray,
+    obj_half: tuple[float, float],
+) -> int | None:
+    """The first sample at which two rectangles overlap (separating-axis test), or None.
+    ``dx, dy``: the object's centre less the ego's per sample; ``eu`` (2, T): the ego's heading
+    per sample; ``ou`` (2,): the object's."""
+    en = np.stack((-eu[1], eu[0]))
+    on = np.array([-ou[1], ou[0]])
+    apart = np.zeros(dx.shape, dtype=bool)
+    for ax, ay in ((eu[0], eu[1]), (en[0], en[1]), (ou[0], ou[1]), (on[0], on[1])):
+        reach = (
+            ego_half[0] * np.abs(eu[0] * ax + eu[1] * ay)
+            + ego_half[1] * np.abs(en[0] * ax + en[1] * ay)
+            + obj_half[0] * np.abs(ou[0] * ax + ou[1] * ay)
+            + obj_half[1] * np.abs(on[0] * ax + on[1] * ay)
         )
-        start, end = max(lo_y, lo_x, 0.0), min(hi_y, hi_x, c.path_horizon_s)
-        if start <= end:
-            best = min(best, start)
-    return best
-
-
-def _inside(p: float, rate: float, lo: float, hi: float) -> tuple[float, float]:
-    """The times at which ``p + rate t`` lies in [lo, hi] (an empty interval: start > end)."""
-    if abs(rate) < 1e-9:
-        return (-math.inf, math.inf) if lo <= p <= hi else (math.inf, -math.inf)
-    a, b = (lo - p) / rate, (hi - p) / rate
-    return (a, b) if a <= b else (b, a)
+        apart |= np.abs(dx * ax + dy * ay) > reach
+    hits = np.flatnonzero(~apart)
+    return int(hits[0]) if len(hits) else None
 
 
 def _lead_closing_speed(state: PerceptionState, match_m: float) -> float | None:

@@ -60,7 +60,6 @@ class OddConfig:
     min_visibility_m: float = 50.0  # m
     min_sun_altitude_deg: float = 0.0  # deg; below it counts as night
     allowed_road_types: tuple[RoadType, ...] = (RoadType.URBAN, RoadType.RESIDENTIAL)
-    max_perception_limitation: float = 0.9  # [0, 1]; weather alone is counted under "weather"
     max_traffic_density: float = 0.7  # [0, 1]
     edge_case_violations: int = 1  # count at or above which the class is EDGE_CASE
     degraded_violations: int = 2  # ... DEGRADED
@@ -135,11 +134,10 @@ def odd_violations(state: PerceptionState, config: OddConfig) -> tuple[str, ...]
         ),
         ("lighting", env.is_night or _below(env.sun_altitude_deg, config.min_sun_altitude_deg)),
         ("road_type", road.road_type not in config.allowed_road_types),
-        (
-            "sensor_health",
-            bool(sensors.faults)
-            or _exceeds(sensors.perception_limitation, config.max_perception_limitation),
-        ),
+        # the sensors' own faults: L_perception is the weather's (the weather factor) plus the
+        # occlusion of the scene, and counting it here counted the weather twice (a hard-rain
+        # night was out of the ODD at every junction); it weighs in eq. (1) and rule 125
+        ("sensor_health", bool(sensors.faults)),
         ("traffic_density", _exceeds(road.traffic_density, config.max_traffic_density)),
     )
     return tuple(name for name, failed in checks if failed)

@@ -14,6 +14,7 @@ import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from asildrive.corridor import vru_in_path
 from asildrive.messages import (
     JunctionControl,
     LaneRelation,
@@ -37,6 +38,8 @@ LEAD_MATCH_M = 2.0  # [m] a lead this close to the front distance is what it mea
 AHEAD_BEARING_DEG = 60.0  # objects within +-60 deg of the heading count as "ahead"
 NEAR_RANGE_M = 30.0  # pedestrians/cyclists counted as "near" within this range
 VEHICLE_COUNT_RANGE_M = 50.0
+MOVING_MPS = 0.5  # [m/s] a crossing vehicle slower than this is waiting, not arriving
+ARRIVING_MPS = 0.3  # [m/s] ... and one closing slower than this is not coming towards the ego
 CROSSWALK_RANGE_M = 30.0  # a pedestrian on a crosswalk within this range matters
 
 
@@ -207,6 +210,12 @@ _FIELDS: tuple[Field, ...] = (
         _scene("crossing_vehicle_distance_m"),
     ),
     _num(
+        "crossing_vehicle_arrival_s",
+        "s",
+        "soonest a moving crossing vehicle closes its distance to the ego (inf: none coming)",
+        _scene("crossing_vehicle_arrival_s"),
+    ),
+    _num(
         "oncoming_vehicle_distance_m",
         "m",
         "nearest oncoming vehicle",
@@ -215,12 +224,12 @@ _FIELDS: tuple[Field, ...] = (
     _num("pedestrian_distance_m", "m", "nearest pedestrian ahead", _scene("pedestrian_distance_m")),
     _bool(
         "pedestrian_in_path",
-        "a pedestrian in the ego lane or crossing it ahead",
+        "a pedestrian ahead in the path's band (asildrive.corridor.vru_in_path)",
         _scene("pedestrian_in_path"),
     ),
     _bool(
         "pedestrian_on_crosswalk",
-        "a pedestrian on a crosswalk within 30 m ahead",
+        "a pedestrian on a crosswalk within 30 m ahead, in the path's yield band",
         _scene("pedestrian_on_crosswalk"),
     ),
     _bool(
@@ -248,7 +257,6 @@ _FIELDS: tuple[Field, ...] = (
 
 FIELDS: dict[str, Field] = {f.name: f for f in _FIELDS}
 
-_PATH_LANES = (LaneRelation.EGO_LANE, LaneRelation.CROSSING)
 
 
 def _empty_scene() -> dict[str, Any]:
@@ -258,6 +266,7 @@ def _empty_scene() -> dict[str, Any]:
         "lead_speed_kmh": INF,
         "vehicle_count": 0.0,
         "crossing_vehicle_distance_m": INF,
+        "crossing_vehicle_arrival_s": INF,
         "oncoming_vehicle_distance_m": INF,
         "pedestrian_distance_m": INF,
         "pedestrian_in_path": False,
@@ -272,7 +281,7 @@ def _empty_scene() -> dict[str, Any]:
     }
 
 
-def _note_vehicle(scene: dict[str, Any], obj: Any, ahead: bool) -> None:
+def _note_vehicle(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool) -> None:
     d = obj.distance_m
     if d <= VEHICLE_COUNT_RANGE_M:
         scene["vehicle_count"] += 1.0
@@ -280,37 +289,50 @@ def _note_vehicle(scene: dict[str, Any], obj: Any, ahead: bool) -> None:
         scene["lead_distance_m"] = d
         scene["lead_closing_speed_mps"] = obj.closing_speed_mps
         scene["lead_speed_kmh"] = obj.speed_mps * 3.6
-    elif obj.lane is LaneRelation.CROSSING and d < scene["crossing_vehicle_distance_m"]:
-        scene["crossing_vehicle_distance_m"] = d
+    elif obj.lane is LaneRelation.CROSSING:
+        scene["crossing_vehicle_distance_m"] = min(scene["crossing_vehicle_distance_m"], d)
+        arrival = _arrival_s(d, obj.speed_mps, obj.closing_speed_mps)
+        if not arrival >= scene["crossing_vehicle_arrival_s"]:  # NaN (unknown) wins
+            scene["crossing_vehicle_arrival_s"] = arrival
     elif obj.lane is LaneRelation.ONCOMING and d < scene["oncoming_vehicle_distance_m"]:
         scene["oncoming_vehicle_distance_m"] = d
 
 
-def _note_pedestrian(scene: dict[str, Any], obj: Any, ahead: bool) -> None:
+def _arrival_s(distance: float, speed: float, closing: float) -> float:
+    """Time a crossing vehicle needs to close ``distance``: inf when it waits (slower than
+    ``MOVING_MPS``) or is not coming towards the ego; NaN when a number is unknown."""
+    if distance != distance or speed != speed or closing != closing:
+        return NAN
+    if speed < MOVING_MPS or closing < ARRIVING_MPS:
+        return INF
+    return distance / closing
+
+
+def _note_pedestrian(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool) -> None:
     d = obj.distance_m
     if d <= NEAR_RANGE_M:
         scene["pedestrian_count"] += 1.0
     if not ahead:
         return
     scene["pedestrian_distance_m"] = min(scene["pedestrian_distance_m"], d)
-    if obj.lane in _PATH_LANES:
+    if in_path:
         scene["pedestrian_in_path"] = True
-    if obj.on_crosswalk and d <= CROSSWALK_RANGE_M:
-        scene["pedestrian_on_crosswalk"] = True
+        if obj.on_crosswalk and d <= CROSSWALK_RANGE_M:
+            scene["pedestrian_on_crosswalk"] = True
     if obj.lane is LaneRelation.SIDEWALK and d <= NEAR_RANGE_M:
         scene["pedestrian_near_road"] = True
 
 
-def _note_cyclist(scene: dict[str, Any], obj: Any, ahead: bool) -> None:
+def _note_cyclist(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool) -> None:
     if obj.distance_m <= NEAR_RANGE_M:
         scene["cyclist_count"] += 1.0
     if ahead:
         scene["cyclist_distance_m"] = min(scene["cyclist_distance_m"], obj.distance_m)
-        if obj.lane is LaneRelation.EGO_LANE:
+        if obj.lane is LaneRelation.EGO_LANE and in_path:
             scene["cyclist_in_lane"] = True
 
 
-def _note_static(scene: dict[str, Any], obj: Any, ahead: bool) -> None:
+def _note_static(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool) -> None:
     if ahead and obj.lane is LaneRelation.EGO_LANE:
         d = min(scene["static_obstacle_distance_m"], obj.distance_m)
         scene["static_obstacle_distance_m"] = d
@@ -327,12 +349,13 @@ _NOTERS = {
 def scene_facts(state: PerceptionState) -> dict[str, Any]:
     """Object-derived facts, one pass over the detected objects."""
     scene = _empty_scene()
-    for obj in state.objects:
+    in_path = vru_in_path(state)
+    for obj, path in zip(state.objects, in_path, strict=True):
         noter = _NOTERS.get(obj.kind)
         if noter is None or obj.distance_m != obj.distance_m:  # skip NaN distances
             continue
         ahead = abs(obj.bearing_deg) <= AHEAD_BEARING_DEG
-        noter(scene, obj, ahead)
+        noter(scene, obj, ahead, path)
         if ahead and obj.confidence < scene["min_object_confidence"]:
             scene["min_object_confidence"] = obj.confidence
     _add_gaps(scene, state)

@@ -26,8 +26,11 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 
+import numpy as np
+
 from asildrive.agents.base import SafetyAssessment
 from asildrive.agents.roster import DEFAULT_AGENTS, base_weights
+from asildrive.corridor import corridor_of, vru_in_path
 from asildrive.frozen import frozen
 from asildrive.messages import (
     AgentWeight,
@@ -169,16 +172,26 @@ def path_distance_m(state: PerceptionState, within_m: float, half_width_m: float
     """The free space in the path: the front distance, or a detected object (any class but a
     light) nearer than ``within_m`` in the ego lane or in no known lane, ahead (within +-60
     deg: the range is to its nearest point, the bearing to its centre, so one beside the bumper
-    is not in the path) and in the straight corridor ahead. An object in a known other lane
-    (a parked car, the next lane) is the front distance's to judge."""
+    is not in the path) and within ``half_width_m`` of the corridor's line (the planned path,
+    ``asildrive.corridor``: a turn's too). An object in a known other lane (a parked car, the
+    next lane) is the front distance's to judge."""
     nearest = state.front_distance_m
-    for obj in state.objects:
-        d = obj.distance_m
-        if d >= within_m or d >= nearest or obj.kind is ObjectClass.TRAFFIC_LIGHT:
-            continue
-        ahead = obj.lane in _OWN_LANE and abs(obj.bearing_deg) <= _AHEAD_DEG
-        if ahead and abs(d * math.sin(math.radians(obj.bearing_deg))) <= half_width_m:
-            nearest = d
+    near = [
+        o
+        for o in state.objects
+        if o.distance_m < min(within_m, nearest)
+        and o.kind is not ObjectClass.TRAFFIC_LIGHT
+        and o.lane in _OWN_LANE
+        and abs(o.bearing_deg) <= _AHEAD_DEG
+    ]
+    if not near:
+        return nearest
+    b = np.radians([o.bearing_deg for o in near])
+    r = np.array([o.distance_m for o in near], dtype=float)
+    _, offset, _ = corridor_of(state).project(r * np.cos(b), r * np.sin(b))
+    for o, y in zip(near, offset, strict=True):
+        if not abs(y) > half_width_m:  # NaN: in the path
+            nearest = min(nearest, o.distance_m)
     return nearest
 
 
@@ -225,17 +238,17 @@ def line_stop(
     )
 
 
-_PATH = (LaneRelation.EGO_LANE, LaneRelation.CROSSING)
 _VRU = (ObjectClass.PEDESTRIAN, ObjectClass.CYCLIST)
 
 
 def _vulnerable_in_path(state: PerceptionState, within_m: float) -> tuple[str, float] | None:
+    """The nearest pedestrian or cyclist in the path (``corridor.vru_in_path``: the swept path
+    of a turn too) within ``within_m``, ahead of the ego's side (+-90 deg)."""
     nearest = None
-    for obj in state.objects:
-        in_path = (obj.lane in _PATH or obj.on_crosswalk) and abs(obj.bearing_deg) <= 90.0
+    for obj, in_path in zip(state.objects, vru_in_path(state), strict=True):
         if (
-            obj.kind in _VRU
-            and in_path
+            in_path
+            and abs(obj.bearing_deg) <= 90.0
             and obj.distance_m <= within_m
             and (nearest is None or obj.distance_m < nearest[1])
         ):

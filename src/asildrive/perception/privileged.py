@@ -15,7 +15,8 @@ Model (numbers in :class:`PrivilegedConfig`):
   probability, jittered. A moving object's direction of travel (relative to the ego) is
   reported with 3 deg noise; a standing one's is unknown (None).
 - Free space ahead (front / front-left / front-right) is LiDAR-like: the nearest actor body in
-  each sector of the ego frame (the sectors bent along the lane's curvature ahead), parked cars
+  each sector along the planned path (``asildrive.corridor``: the front sector is the corridor
+  the ego will drive, through a turn too; the lane's arc without a path), parked cars
   always and moving actors when in line of sight, within the LiDAR range of the weather;
   nothing there reads as that range. A body over the front corridor at the front corner (past
   the bumper line, or within ``corner_band_m`` behind it: a car turning across the corner, a
@@ -37,6 +38,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from asildrive.corridor import Corridor, bumper_frame
 from asildrive.messages import (
     DetectedObject,
     LaneGeometry,
@@ -162,6 +164,7 @@ class PrivilegedPerception:
             visibility=Visibility(visibility_range_m(w), obs.cross_traffic_observable),
             road=obs.road,
             sensors=SensorHealth(tuple(faults), limitation),
+            path=planned_path(obs),
         )
 
     # --- objects ---------------------------------------------------------------------------
@@ -252,29 +255,64 @@ def sector_distances(
     obs: Observation, config: PrivilegedConfig, reach: float
 ) -> tuple[float, float, float]:
     """True nearest body ahead in the front / front-left / front-right sectors (from the front
-    bumper; the sectors bent along the lane's arc ahead); ``reach`` where a sector is empty.
-    Parked cars count always, moving actors when in line of sight."""
+    bumper, along the planned path's corridor); ``reach`` where a sector is empty. Parked cars
+    count always, moving actors when in line of sight."""
     c = config
     front = left = right = reach
-    bend = 0.5 * obs.lane.curvature_1pm
     corridor, width = c.corridor_half_width_m, c.side_sector_width_m + 1.3
-    for actor, rel in zip(obs.actors, _relative(obs), strict=True):
-        x, half_w = rel.x_near, rel.half_width
+    rels = _relative(obs)
+    if not rels:
+        return front, left, right
+    lane = Corridor.of(planned_path(obs), obs.lane.curvature_1pm)
+    stations, offsets, headings = lane.project(
+        np.array([r.x_centre for r in rels]), np.array([r.y for r in rels])
+    )
+    ego_yaw = obs.ego.yaw
+    for i, (actor, rel) in enumerate(zip(obs.actors, rels, strict=True)):
         if rel.x_far <= -c.corner_band_m or (rel.occluded and not actor.parked):
             continue
-        if x <= 0.0:  # the body is at the front corner: past the bumper line or just behind it
-            if abs(rel.y) <= corridor + half_w:
+        if rel.x_near <= 0.0:  # the body is at the front corner: past the bumper line or behind
+            if abs(rel.y) <= corridor + rel.half_width:
                 front = 0.0  # over the ego's corridor there: contact is imminent
             continue
-        y = rel.y - bend * x * x
-        if abs(y) <= corridor + half_w:
+        along, across = _extent(actor, ego_yaw + float(headings[i]))
+        x, y = max(float(stations[i]) - along, 0.0), float(offsets[i])
+        if abs(y) <= corridor + across:
             front = min(front, x)
         elif x <= c.side_sector_range_m:
-            if 0.0 < y - half_w <= width:
+            if 0.0 < y - across <= width:
                 left = min(left, math.hypot(x, y))
-            elif 0.0 < -y - half_w <= width:
+            elif 0.0 < -y - across <= width:
                 right = min(right, math.hypot(x, y))
     return front, left, right
+
+
+def _extent(actor: ActorState, direction: float) -> tuple[float, float]:
+    """Half the actor's extent along and across a direction (rad, world frame)."""
+    rel = actor.yaw - direction
+    ac, as_ = abs(math.cos(rel)), abs(math.sin(rel))
+    return (ac * actor.length_m + as_ * actor.width_m) / 2, (
+        as_ * actor.length_m + ac * actor.width_m
+    ) / 2
+
+
+PATH_REACH_M = 50.0  # the planned path reported in the perception state, this far ahead
+_path_cache: list = [None, ()]  # the last observation's planned path in the bumper frame
+
+
+def planned_path(obs: Observation) -> tuple[tuple[float, float], ...]:
+    """The observation's planned path ahead in the bumper frame (cm steps, ``PATH_REACH_M``
+    far; points behind the bumper left out), computed once per observation."""
+    if _path_cache[0] is obs:
+        return _path_cache[1]
+    fx, fy = obs.ego.front_bumper
+    out = []
+    for x, y in bumper_frame(obs.path, fx, fy, obs.ego.yaw):
+        if x > 0.0 and math.hypot(x, y) <= PATH_REACH_M:
+            out.append((round(x, 2), round(y, 2)))
+    path = tuple(out)
+    _path_cache[0], _path_cache[1] = obs, path
+    return path
 
 
 class _Relative(NamedTuple):
@@ -287,6 +325,7 @@ class _Relative(NamedTuple):
     occluded: bool  # not in line of sight
     x_near: float  # the actor's nearest x ahead of the front bumper, in the ego frame
     x_far: float  # its farthest x ahead of the front bumper
+    x_centre: float  # its centre's x ahead of the front bumper
     y: float  # its lateral position in the ego frame, > 0 left
     half_width: float  # its half extent across the ego's heading
 
@@ -325,6 +364,7 @@ def _relative(obs: Observation) -> list[_Relative]:
                 a.id in hidden,
                 along - half_length,
                 along + half_length,
+                along,
                 -s * dx + c * dy,
                 (as_ * a.length_m + ac * a.width_m) / 2,
             )

@@ -161,16 +161,17 @@ rules:
   - id: 141
     name: crossing_vehicle_close_yield
     category: defensive_driving
-    condition: "crossing_vehicle_distance_m < 15 and not at_intersection"
+    condition: "crossing_vehicle_distance_m < 15 and crossing_vehicle_arrival_s < 4 and not at_intersection"
     action: {type: yield, speed_kmh: 5.0}
     severity: high
     rationale: A vehicle crossing the path close ahead, for example from a driveway, must be let through.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: waiting cross traffic is not crossing (arrival time, not distance)'}
     examples:
       fires:
-        - {crossing_vehicle_distance_m: 10, ego_speed_kmh: 25}
+        - {crossing_vehicle_distance_m: 10, crossing_vehicle_arrival_s: 2, ego_speed_kmh: 25}
       quiet:
-        - {crossing_vehicle_distance_m: 18, ego_speed_kmh: 25}
+        - {crossing_vehicle_distance_m: 18, crossing_vehicle_arrival_s: 2, ego_speed_kmh: 25}
+        - {crossing_vehicle_distance_m: 10, crossing_vehicle_arrival_s: .inf, ego_speed_kmh: 25}
 
   - id: 142
     name: emergency_brake_envelope

@@ -35,29 +35,30 @@ rules:
   - id: 72
     name: give_way_to_crossing_traffic
     category: intersections
-    condition: "junction_control in ['yield', 'stop'] and approaching_intersection and intersection_distance_m < 30 and crossing_vehicle_distance_m < 30"
+    condition: "junction_control in ['yield', 'stop'] and approaching_intersection and intersection_distance_m < 30 and crossing_vehicle_arrival_s < 6.5"
     action: {type: stop_before, distance: intersection_distance_m, margin_m: 1.5, decel_mps2: 2.5}
     severity: critical
-    rationale: At a stop or give-way junction wait at the line while a crossing vehicle is near.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    rationale: At a stop or give-way junction wait at the line while a crossing vehicle would arrive within the critical gap (6.5 s, HCM through movement from a minor road).
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: waiting cross traffic is not crossing (arrival time, not distance)'}
     examples:
       fires:
-        - {junction_control: yield, approaching_intersection: true, intersection_distance_m: 10, crossing_vehicle_distance_m: 20, ego_speed_kmh: 10}
+        - {junction_control: yield, approaching_intersection: true, intersection_distance_m: 10, crossing_vehicle_distance_m: 20, crossing_vehicle_arrival_s: 3, ego_speed_kmh: 10}
       quiet:
-        - {junction_control: priority, approaching_intersection: true, intersection_distance_m: 10, crossing_vehicle_distance_m: 20, ego_speed_kmh: 10}
-        - {junction_control: stop, approaching_intersection: true, intersection_distance_m: 10, crossing_vehicle_distance_m: 35, ego_speed_kmh: 2}
+        - {junction_control: priority, approaching_intersection: true, intersection_distance_m: 10, crossing_vehicle_distance_m: 20, crossing_vehicle_arrival_s: 3, ego_speed_kmh: 10}
+        - {junction_control: stop, approaching_intersection: true, intersection_distance_m: 10, crossing_vehicle_distance_m: 35, crossing_vehicle_arrival_s: 8, ego_speed_kmh: 2}
+        - {junction_control: stop, approaching_intersection: true, intersection_distance_m: 1, crossing_vehicle_distance_m: 12, crossing_vehicle_arrival_s: .inf, ego_speed_kmh: 0}
 
   - id: 73
     name: crossing_vehicle_in_junction_emergency
     category: intersections
-    condition: "at_intersection and crossing_vehicle_distance_m < 8 and ego_speed_kmh > 3"
+    condition: "at_intersection and crossing_vehicle_distance_m < 8 and crossing_vehicle_arrival_s < 3 and ego_speed_kmh > 3"
     action: {type: emergency_stop}
     severity: critical
     rationale: A vehicle crossing the path this close inside the junction is an imminent side collision.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: waiting cross traffic is not crossing (arrival time, not distance)'}
     examples:
       fires:
-        - {at_intersection: true, crossing_vehicle_distance_m: 6, ego_speed_kmh: 15}
+        - {at_intersection: true, crossing_vehicle_distance_m: 6, crossing_vehicle_arrival_s: 1, ego_speed_kmh: 15}
       quiet:
         - {at_intersection: true, crossing_vehicle_distance_m: 10, ego_speed_kmh: 15}
 
@@ -135,16 +136,17 @@ rules:
   - id: 79
     name: give_way_crossing_vehicle_in_junction
     category: intersections
-    condition: "at_intersection and crossing_vehicle_distance_m < 25"
+    condition: "at_intersection and crossing_vehicle_distance_m < 25 and crossing_vehicle_arrival_s < 4"
     action: {type: yield, speed_kmh: 8.0}
     severity: high
     rationale: Inside a junction give way to a vehicle crossing the path rather than racing it.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: waiting cross traffic is not crossing (arrival time, not distance)'}
     examples:
       fires:
-        - {at_intersection: true, crossing_vehicle_distance_m: 18, ego_speed_kmh: 20}
+        - {at_intersection: true, crossing_vehicle_distance_m: 18, crossing_vehicle_arrival_s: 2.5, ego_speed_kmh: 20}
       quiet:
-        - {at_intersection: true, crossing_vehicle_distance_m: 30, ego_speed_kmh: 20}
+        - {at_intersection: true, crossing_vehicle_distance_m: 30, crossing_vehicle_arrival_s: 2.5, ego_speed_kmh: 20}
+        - {at_intersection: true, crossing_vehicle_distance_m: 10, crossing_vehicle_arrival_s: .inf, ego_speed_kmh: 20}
 
   - id: 80
     name: do_not_block_junction
@@ -163,16 +165,17 @@ rules:
   - id: 84
     name: priority_road_crossing_vehicle_caution
     category: intersections
-    condition: "junction_control == 'priority' and approaching_intersection and crossing_vehicle_distance_m < 25"
+    condition: "junction_control == 'priority' and approaching_intersection and crossing_vehicle_distance_m < 25 and crossing_vehicle_arrival_s < 6.5"
     action: {type: speed_factor, factor: 0.6}
     severity: medium
-    rationale: Even with priority, be ready for a crossing vehicle that fails to give way.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    rationale: Even with priority, be ready for a crossing vehicle still driving towards the junction that fails to give way.
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: waiting cross traffic is not crossing (arrival time, not distance)'}
     examples:
       fires:
-        - {junction_control: priority, approaching_intersection: true, intersection_distance_m: 20, crossing_vehicle_distance_m: 20}
+        - {junction_control: priority, approaching_intersection: true, intersection_distance_m: 20, crossing_vehicle_distance_m: 20, crossing_vehicle_arrival_s: 4}
       quiet:
-        - {junction_control: priority, approaching_intersection: true, intersection_distance_m: 20, crossing_vehicle_distance_m: 30}
+        - {junction_control: priority, approaching_intersection: true, intersection_distance_m: 20, crossing_vehicle_distance_m: 30, crossing_vehicle_arrival_s: 4}
+        - {junction_control: priority, approaching_intersection: true, intersection_distance_m: 20, crossing_vehicle_distance_m: 12, crossing_vehicle_arrival_s: .inf}
 
   - id: 85
     name: pedestrians_at_junction_corners

@@ -136,16 +136,17 @@ rules:
   - id: 12
     name: green_light_crossing_vehicle_yield
     category: traffic_signals
-    condition: "light_state == 'green' and light_distance_m < 30 and crossing_vehicle_distance_m < 20"
+    condition: "light_state == 'green' and light_distance_m < 30 and crossing_vehicle_distance_m < 20 and crossing_vehicle_arrival_s < 4"
     action: {type: yield, speed_kmh: 8.0}
     severity: high
     rationale: A green light does not guarantee a clear junction; give way to a vehicle still crossing or running its red.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: waiting cross traffic is not crossing (arrival time, not distance)'}
     examples:
       fires:
-        - {light_state: green, light_distance_m: 15, crossing_vehicle_distance_m: 12, ego_speed_kmh: 28}
+        - {light_state: green, light_distance_m: 15, crossing_vehicle_distance_m: 12, crossing_vehicle_arrival_s: 2, ego_speed_kmh: 28}
       quiet:
-        - {light_state: green, light_distance_m: 15, crossing_vehicle_distance_m: 25, ego_speed_kmh: 28}
+        - {light_state: green, light_distance_m: 15, crossing_vehicle_distance_m: 25, crossing_vehicle_arrival_s: 2, ego_speed_kmh: 28}
+        - {light_state: green, light_distance_m: 15, crossing_vehicle_distance_m: 8, crossing_vehicle_arrival_s: .inf, ego_speed_kmh: 28}
 
   - id: 13
     name: red_light_heavy_rain_stop_now

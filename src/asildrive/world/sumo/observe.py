@@ -40,6 +40,9 @@ _SIGNAL = {  # a signal's link state, lower-cased (red-yellow and the rest are n
 }
 
 
+MOVING_MPS = 0.5  # [m/s] a vehicle slower than this is waiting (density counts the moving)
+
+
 class Observer:
     """One per world; :meth:`subscribe` starts each episode (SUMO's handle and subscriptions)."""
 
@@ -91,8 +94,13 @@ class Observer:
         return tuple(actors)
 
     def density(self, actors: tuple[ActorState, ...]) -> float:
-        """Traffic density in [0, 1]: road vehicles (not parked, not walkers) around the ego."""
-        vehicles = sum(1 for a in actors if a.kind is not ObjectClass.PEDESTRIAN and not a.parked)
+        """Traffic density in [0, 1]: moving road vehicles (not parked, not walkers, not
+        waiting: a queue at a red light is not dense traffic) around the ego."""
+        vehicles = sum(
+            1
+            for a in actors
+            if a.kind is not ObjectClass.PEDESTRIAN and not a.parked and a.speed_mps > MOVING_MPS
+        )
         return min(vehicles / self.config.jam_vehicles, 1.0)
 
     def relations(self, route: EgoRoute, actors: tuple[ActorState, ...]) -> dict:

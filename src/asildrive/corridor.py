@@ -1,0 +1,175 @@
+"""The corridor: the ego's planned path ahead in its own frame, and where things lie along it.
+
+Frame: the perception state's, x forward from the front bumper and y to the left [m]. The
+corridor is a polyline from the bumper ``(0, 0)`` through the planned path's points ahead of it;
+without a path it is the lane's arc ``y = k x^2 / 2`` (``k`` the lane curvature, > 0 left). A
+point's *station* is its distance along the polyline to the foot of its perpendicular (past the
+end: along the last segment's line), its *offset* the signed distance from the line (> 0 left).
+
+This is what "in the path" means in a turn: a car waiting in the oncoming lane is beside the
+corridor even when the ego, half-way through its turn, points at it; a pedestrian on the inner
+corner of the turn is on it even when it is not straight ahead.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from asildrive.messages import LaneRelation, ObjectClass, PerceptionState
+from asildrive.numeric import finite_or
+
+MIN_AHEAD_M = 1.0  # path points nearer the bumper than this are left out (the ego is there)
+ARC_LENGTH_M = 60.0  # the arc without a path: this long, in steps of ARC_STEP_M
+ARC_STEP_M = 2.0
+
+Points = Sequence[tuple[float, float]]
+
+
+class Corridor:
+    """A polyline from the bumper; :meth:`project` maps points onto it, :meth:`pose_at` back."""
+
+    __slots__ = ("_a", "_d", "_heading", "_len", "_start", "length_m")
+
+    def __init__(self, points: np.ndarray) -> None:
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if len(pts) < 2:
+            pts = np.array([[0.0, 0.0], [1.0, 0.0]])
+        self._a = pts[:-1]
+        d = pts[1:] - pts[:-1]
+        self._len = np.hypot(d[:, 0], d[:, 1])
+        keep = self._len > 1e-9
+        self._a, d, self._len = self._a[keep], d[keep], self._len[keep]
+        if not len(self._len):
+            self._a, d, self._len = np.zeros((1, 2)), np.array([[1.0, 0.0]]), np.ones(1)
+        self._d = d / self._len[:, None]
+        self._start = np.concatenate(([0.0], np.cumsum(self._len)[:-1]))
+        self._heading = np.arctan2(self._d[:, 1], self._d[:, 0])
+        self.length_m = float(self._start[-1] + self._len[-1])
+
+    @classmethod
+    def of(cls, path: Points, curvature_1pm: float) -> Corridor:
+        """The corridor of a path in the bumper frame (points behind or at the bumper left
+        out), or the lane's arc when the path is empty or not finite."""
+        pts = np.asarray(path, dtype=float).reshape(-1, 2)
+        if len(pts) and np.isfinite(pts).all():
+            ahead = pts[pts[:, 0] >= MIN_AHEAD_M]
+            if len(ahead):
+                return cls(np.vstack(([0.0, 0.0], ahead)))
+        return cls.arc(curvature_1pm)
+
+    @classmethod
+    def arc(cls, curvature_1pm: float) -> Corridor:
+        """The lane's arc ahead (straight for an unknown curvature)."""
+        k = curvature_1pm if math.isfinite(curvature_1pm) else 0.0
+        x = np.arange(0.0, ARC_LENGTH_M + ARC_STEP_M / 2, ARC_STEP_M)
+        return cls(np.column_stack((x, 0.5 * k * x * x)))
+
+    @property
+    def straight(self) -> bool:
+        """One direction all along (a straight road ahead)."""
+        return bool(np.ptp(self._heading) < 1e-6) if len(self._heading) else True
+
+    def project(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Station, offset and the corridor's heading there (rad, from the ego's x axis) of
+        each point (arrays of equal shape). Before the start: along the first segment's line;
+        past the end: along the last one's."""
+        px, py = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        shape = px.shape
+        px, py = px.reshape(-1, 1), py.reshape(-1, 1)
+        rx, ry = px - self._a[:, 0], py - self._a[:, 1]
+        t = rx * self._d[:, 0] + ry * self._d[:, 1]  # along each segment
+        n = self._d[:, 0] * ry - self._d[:, 1] * rx  # left of each segment
+        last = len(self._len) - 1
+        lo = np.full(len(self._len), 0.0)
+        hi = self._len.copy()
+        lo[0], hi[last] = -np.inf, np.inf  # the first and last segments extend their lines
+        tc = np.clip(t, lo, hi)
+        gap = (t - tc) ** 2 + n * n
+        best = np.argmin(gap, axis=1)
+        rows = np.arange(len(px))
+        station = self._start[best] + t[rows, best]
+        offset = n[rows, best]
+        heading = self._heading[best]
+        return station.reshape(shape), offset.reshape(shape), heading.reshape(shape)
+
+    def pose_at(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The point and heading at each station (past the end: on the last segment's line)."""
+        st = np.asarray(s, dtype=float)
+        i = np.clip(np.searchsorted(self._start, st, side="right") - 1, 0, len(self._len) - 1)
+        along = st - self._start[i]
+        return (
+            self._a[i, 0] + along * self._d[i, 0],
+            self._a[i, 1] + along * self._d[i, 1],
+            self._heading[i],
+        )
+
+
+def bumper_frame(
+    points: Points, x0: float, y0: float, yaw: float
+) -> tuple[tuple[float, float], ...]:
+    """World points into the frame of a front bumper at ``(x0, y0)`` heading ``yaw``."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    out = []
+    for px, py in points:
+        dx, dy = px - x0, py - y0
+        out.append((c * dx + s * dy, -s * dx + c * dy))
+    return tuple(out)
+
+
+# --- road users in the path ----------------------------------------------------------------
+
+PATH_HALF_WIDTH_M = 1.3  # the corridor's half width: the ego's half width and a margin
+KERB_MARGIN_M = 1.0  # a walker or cyclist this far beside the corridor is in the path
+CROSSWALK_BAND_M = 5.0  # a walker on a crosswalk this near the path's centre line is in the
+# yield zone (the crosswalk oracle judges walkers within 3 m + half the ego's length of its centre)
+LOOKAHEAD_MAX_S = 3.0  # how far ahead a walker's motion towards the path is followed
+_VRU = (ObjectClass.PEDESTRIAN, ObjectClass.CYCLIST)
+_PATH_LANES = (LaneRelation.EGO_LANE, LaneRelation.CROSSING, LaneRelation.UNKNOWN)
+_cache: list = [None, None]  # the last state's corridor
+
+
+def corridor_of(state: PerceptionState) -> Corridor:
+    """The state's corridor (its path, else the lane's arc), built once per state."""
+    if _cache[0] is state:
+        return _cache[1]
+    corridor = Corridor.of(state.path, state.lane.curvature_1pm)
+    _cache[0], _cache[1] = state, corridor
+    return corridor
+
+
+def vru_in_path(state: PerceptionState) -> tuple[bool, ...]:
+    """Per object: a pedestrian or cyclist in the path (False for the other classes). In the
+    path: in the ego lane, on a crossing or in no known lane, ahead of the ego's rear, and
+    within the band of the corridor (``CROSSWALK_BAND_M`` on a crosswalk, else the corridor's
+    half width plus ``KERB_MARGIN_M``) once its motion towards the path over the time the ego
+    needs to get there (at most ``LOOKAHEAD_MAX_S``) is counted. A walker on the sidewalk or
+    beside the path is not in it; an unknown number puts it in the path (worst case)."""
+    objects = state.objects
+    vru = [o.kind in _VRU and (o.lane in _PATH_LANES or o.on_crosswalk) for o in objects]
+    if not any(vru):
+        return tuple(vru)
+    corridor = corridor_of(state)
+    b = np.radians([o.bearing_deg for o in objects])
+    r = np.array([o.distance_m for o in objects], dtype=float)
+    station, offset, heading = corridor.project(r * np.cos(b), r * np.sin(b))
+    v = max(finite_or(state.ego_speed_kmh, 0.0) / 3.6, 2.0)
+    out = []
+    for i, o in enumerate(objects):
+        if not vru[i]:
+            out.append(False)
+            continue
+        s, y = float(station[i]), float(offset[i])
+        if not (math.isfinite(s) and math.isfinite(y)):
+            out.append(True)
+            continue
+        toward = 0.0
+        if o.heading_deg is not None and math.isfinite(o.heading_deg):
+            lateral = o.speed_mps * math.sin(math.radians(o.heading_deg) - float(heading[i]))
+            toward = max(-math.copysign(1.0, y) * lateral, 0.0) if math.isfinite(lateral) else 0.0
+        lookahead = min(max(s, 0.0) / v, LOOKAHEAD_MAX_S)
+        band = CROSSWALK_BAND_M if o.on_crosswalk else PATH_HALF_WIDTH_M + KERB_MARGIN_M
+        out.append(s > -PATH_HALF_WIDTH_M and abs(y) - toward * lookahead <= band)
+    return tuple(out)
