@@ -29,7 +29,7 @@ def test_stations_follow_a_turn() -> None:
     assert s[0] == pytest.approx(18.0) and y[0] == pytest.approx(0.0)
     assert y[1] == pytest.approx(1.5)  # left of the exit road's line (its direction is -y)
     assert h[0] == pytest.approx(-math.pi / 2) and not c.straight
-    x, yy, hh = c.pose_at(np.array([5.0, 18.0, 60.0]))
+    x, yy, _ = c.pose_at(np.array([5.0, 18.0, 60.0]))
     assert np.allclose(x, [5.0, 10.0, 10.0]) and np.allclose(yy, [0.0, -8.0, -50.0])
 
 

@@ -258,7 +258,6 @@ _FIELDS: tuple[Field, ...] = (
 FIELDS: dict[str, Field] = {f.name: f for f in _FIELDS}
 
 
-
 def _empty_scene() -> dict[str, Any]:
     return {
         "lead_distance_m": INF,
