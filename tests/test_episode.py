@@ -98,3 +98,215 @@ def test_the_trace_on_disk_is_at_most_a_second_behind(tmp_path: Path) -> None:
     assert len(path.read_bytes().splitlines()) == 40  # flushed at 20 and 40, not yet closed
     writer.close()
     assert len(path.read_bytes().splitlines()) == 45
+
+
+# --- where the speed goes: the breakdown of ticks by what decided them -------------------------
+
+LIMIT_KMH = 50.0
+
+
+def _obs(speed_mps: float):
+    import dataclasses
+
+    from asildrive.messages import RoadInfo
+    from support import ego_state, observation
+
+    obs = observation(ego=ego_state(speed=speed_mps))
+    return dataclasses.replace(obs, road=RoadInfo(speed_limit_kmh=LIMIT_KMH))
+
+
+def _rec(agent: str, speed: float, stop: bool = False, **metrics):
+    from asildrive.messages import Asil, Recommendation
+
+    return Recommendation(agent, Asil.B, speed, stop=stop, metrics=metrics)
+
+
+def _decision(by: str, recs=(), **fields):
+    from asildrive.messages import (
+        DecidedBy,
+        Decision,
+        DrivingMode,
+        OddStatus,
+        SafeState,
+        Turn,
+    )
+
+    return Decision(
+        tick=0,
+        timestamp_s=0.0,
+        target_speed_kmh=0.0,
+        steering_offset_m=0.0,
+        stop=False,
+        mode=DrivingMode.NORMAL,
+        turn=Turn.LANE_FOLLOW,
+        safe_state=SafeState.NORMAL,
+        odd_status=OddStatus.NORMAL,
+        decided_by=DecidedBy(by),
+        recommendations=tuple(recs),
+        **fields,
+    )
+
+
+def _ticks():
+    """(ego speed m/s, Decision): every branch of the reason key once or twice."""
+    from asildrive.drivers.base import driver_decision
+    from asildrive.messages import Asil, PerceptionState, Veto
+
+    four = (
+        _rec("safety", 30.0),
+        _rec("situation", 45.0),
+        _rec("planning", 40.0, binding="limit"),
+        _rec("behavior", 50.0),
+    )
+    junction = (_rec("safety", 50.0), _rec("planning", 20.0, binding="junction"))
+    return [
+        (10.0, _decision("fusion", four, governing_rule=53)),  # 36 km/h: 14 lost
+        (5.0, _decision("fusion", junction)),  # 18 km/h: 32 lost
+        (0.0, _decision("fusion", junction)),  # standing: 50 lost
+        (
+            0.05,  # standing too; the first reason decides, a stop is the lowest target
+            _decision(
+                "emergency",
+                (_rec("safety", 10.0), _rec("planning", 30.0, stop=True)),
+                emergency=(
+                    "front distance 3.1 m below the braking distance 5.0 m",
+                    "red light 12.0 m ahead, inside stopping distance 14.0 m",
+                ),
+                governing_rule=53,
+            ),
+        ),
+        (
+            20.0,  # 72 km/h, above the limit: nothing lost
+            _decision(
+                "veto",
+                four,
+                veto=Veto("safety", Asil.D, 0.9, "stop"),
+                governing_rule=93,
+            ),
+        ),
+        (
+            12.5,  # 45 km/h: 5 lost
+            _decision("veto", four, veto=Veto("situation", Asil.C, 0.95, "stop")),
+        ),
+        (  # a failed agent's placeholder (0 km/h) is not the slowest
+            0.0,
+            _decision(
+                "watchdog", (_rec("safety", 0.0), _rec("planning", 30.0)), failed_agents=("safety",)
+            ),
+        ),
+        (  # a tie goes to the first in the Decision's order; no binding, none in the key
+            10.0,
+            _decision("fusion", (_rec("situation", 20.0), _rec("planning", 20.0))),
+        ),
+        (
+            13.0,
+            driver_decision(
+                "idm", PerceptionState(), 0, target_speed_kmh=40.0, stop=False, reasoning=()
+            ),
+        ),
+    ]
+
+
+def _tally():
+    from asildrive.episode import DecisionTally
+
+    tally = DecisionTally()
+    for speed, decision in _ticks():
+        tally.add(_obs(speed), decision)
+    return tally.summary()
+
+
+def test_the_breakdown_of_ticks_counts_every_reason() -> None:
+    got = _tally()
+    assert got["ticks"] == 9 and got["standing_ticks"] == 3
+    assert got["by_cascade"] == {
+        "fusion": 4,
+        "veto": 2,
+        "driver": 1,
+        "emergency": 1,
+        "watchdog": 1,
+    }
+    assert list(got["by_cascade"]) == ["fusion", "veto", "driver", "emergency", "watchdog"]
+    assert got["by_reason"] == {
+        "fusion:planning:junction": 2,
+        "driver": 1,
+        "emergency:front_distance": 1,
+        "fusion:rule 53": 1,
+        "fusion:situation": 1,
+        "veto:safety:rule 93": 1,
+        "veto:situation": 1,
+        "watchdog": 1,
+    }
+    assert got["standing_by_reason"] == {
+        "emergency:front_distance": 1,
+        "fusion:planning:junction": 1,
+        "watchdog": 1,
+    }
+    # km/h below the limit x 0.05 s; 0.05 m/s is 0.18 km/h
+    assert got["speed_lost_kmh_s"] == {
+        "fusion:planning:junction": round((32.0 + 50.0) * 0.05, 3),
+        "emergency:front_distance": round((50.0 - 0.18) * 0.05, 3),
+        "watchdog": 2.5,
+        "fusion:situation": 0.7,
+        "fusion:rule 53": 0.7,
+        "veto:situation": 0.25,
+        "driver": round((50.0 - 46.8) * 0.05, 3),
+    }
+    assert list(got["speed_lost_kmh_s"]) == [  # most lost first, a tie by name
+        "fusion:planning:junction",
+        "watchdog",
+        "emergency:front_distance",
+        "fusion:rule 53",
+        "fusion:situation",
+        "veto:situation",
+        "driver",
+    ]
+    assert "veto:safety:rule 93" not in got["speed_lost_kmh_s"]
+    assert got["slowest_agent"] == {"planning": 4, "safety": 3, "idm": 1, "situation": 1}
+
+
+def test_the_breakdown_is_the_same_for_the_same_ticks() -> None:
+    import orjson
+
+    assert orjson.dumps(_tally()) == orjson.dumps(_tally())
+
+
+def test_an_unknown_emergency_reason_is_other() -> None:
+    from asildrive.episode import DecisionTally
+
+    tally = DecisionTally()
+    tally.add(_obs(0.0), _decision("emergency", emergency=("a reason nobody wrote",)))
+    tally.add(_obs(0.0), _decision("emergency"))
+    assert tally.summary()["by_reason"] == {"emergency:other": 2}
+    assert tally.summary()["slowest_agent"] == {}
+
+
+def test_a_route_episode_has_the_breakdown_and_a_plain_one_not(world, tmp_path: Path) -> None:
+    from asildrive.drivers import StackDriver
+    from asildrive.episode import run_episode
+    from asildrive.world.scenario import load_scenario
+
+    def drive(folder: str, decisions: bool) -> dict:
+        scenario = load_scenario("red_light_heavy_rain", 1)
+        return run_episode(
+            world,
+            StackDriver(),
+            None,
+            scenario,
+            1,
+            out_dir=tmp_path / folder,
+            steps=120,
+            trace=False,
+            decisions=decisions,
+        ).summary
+
+    first, again, plain = drive("a", True), drive("b", True), drive("c", False)
+    assert "decisions" not in plain
+    d = first["decisions"]
+    assert d == again["decisions"]
+    assert d["ticks"] == first["steps"] == sum(d["by_cascade"].values())
+    assert sum(d["by_reason"].values()) == d["ticks"] == sum(d["slowest_agent"].values())
+    assert sum(d["standing_by_reason"].values()) == d["standing_ticks"]
+    assert set(d["speed_lost_kmh_s"]) <= set(d["by_reason"])
+    assert set(d["by_cascade"]) <= {"emergency", "watchdog", "veto", "fusion"}
+    assert all(not k.endswith(":other") for k in d["by_reason"]), d["by_reason"]

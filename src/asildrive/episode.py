@@ -20,6 +20,7 @@ same scenario and seed.
 from __future__ import annotations
 
 import dataclasses
+import math
 import statistics
 from collections import Counter
 from pathlib import Path
@@ -30,13 +31,16 @@ import orjson
 from asildrive.defaults import TICK_S
 from asildrive.messages import (
     ControlCommand,
+    DecidedBy,
     Decision,
     PerceptionState,
+    Recommendation,
     RouteTurn,
     RouteView,
     Turn,
 )
 from asildrive.numeric import percentile
+from asildrive.orchestrator.arbiter import emergency_kind
 from asildrive.perception.factory import PerceptionOptions, make_perception
 from asildrive.world import oracles
 from asildrive.world.base import Event, EventKind, Observation, Simulator
@@ -159,6 +163,108 @@ def tick_record(
     }
 
 
+STANDING_MPS = 0.1  # [m/s] the ego slower than this stands (the Leaderboard's blocked speed)
+
+
+class DecisionTally:
+    """Where the speed goes: the ticks of an episode by what decided them, for the summary's
+    ``decisions`` record (:meth:`summary`). Per tick a few Counter updates on tuple keys; the
+    keys are spelt out once, at the end.
+
+    A tick's reason: ``emergency:<kind>`` (the first emergency reason's
+    :func:`~asildrive.orchestrator.arbiter.emergency_kind`), ``watchdog``,
+    ``veto:<agent>[:rule <n>]`` (the governing rule, if any), ``fusion:rule <n>`` when a rule
+    governs, else ``fusion:<the slowest agent>[:<its binding cap>]`` (the planning agent's
+    ``binding`` metric: limit, curve, junction, following), and ``driver`` for a driver that is
+    not the stack. The slowest agent is the one whose advice had the lowest target (a stop is
+    0 km/h; on a tie the first in the Decision's order), failed agents left out. Speed lost:
+    ``max(0, speed limit - ego speed)`` in km/h times the tick (km/h·s); standing: the ego
+    below :data:`STANDING_MPS`."""
+
+    __slots__ = ("cascade", "lost", "reasons", "slowest", "standing", "ticks")
+
+    def __init__(self) -> None:
+        self.ticks = 0
+        self.cascade: Counter = Counter()
+        self.reasons: Counter = Counter()  # reason key (a tuple) -> ticks
+        self.standing: Counter = Counter()
+        self.lost: Counter = Counter()  # reason key -> km/h below the limit, summed over ticks
+        self.slowest: Counter = Counter()
+
+    def add(self, obs: Observation, decision: Decision) -> None:
+        self.ticks += 1
+        by = decision.decided_by
+        self.cascade[by] += 1
+        slowest = _slowest(decision)
+        if slowest is not None:
+            self.slowest[slowest.agent] += 1
+        key: tuple[Any, ...]
+        if by is DecidedBy.FUSION:
+            rule = decision.governing_rule
+            if rule is not None:
+                key = ("fusion", rule)
+            elif slowest is not None:
+                key = ("fusion", slowest.agent, slowest.metrics.get("binding"))
+            else:
+                key = ("fusion",)
+        elif by is DecidedBy.EMERGENCY:
+            reasons = decision.emergency
+            key = ("emergency", emergency_kind(reasons[0]) if reasons else "other")
+        elif by is DecidedBy.VETO:
+            veto = decision.veto
+            key = ("veto", veto.agent if veto else None, decision.governing_rule)
+        else:
+            key = (by.value,)
+        self.reasons[key] += 1
+        v = obs.ego.speed_mps
+        if v < STANDING_MPS:
+            self.standing[key] += 1
+        lost = obs.road.speed_limit_kmh - v * 3.6
+        if lost > 0.0:
+            self.lost[key] += lost
+
+    def summary(self) -> dict[str, Any]:
+        """The ``decisions`` record: ``ticks``, ``standing_ticks``, ``by_cascade``,
+        ``by_reason``, ``standing_by_reason``, ``speed_lost_kmh_s``, ``slowest_agent``; each
+        breakdown largest first (then by name)."""
+        names = {k: _reason_name(k) for k in self.reasons}
+        return {
+            "ticks": self.ticks,
+            "standing_ticks": sum(self.standing.values()),
+            "by_cascade": _ranked((by.value, n) for by, n in self.cascade.items()),
+            "by_reason": _ranked((names[k], n) for k, n in self.reasons.items()),
+            "standing_by_reason": _ranked((names[k], n) for k, n in self.standing.items()),
+            "speed_lost_kmh_s": _ranked((names[k], v * TICK_S) for k, v in self.lost.items()),
+            "slowest_agent": _ranked((str(a), n) for a, n in self.slowest.items()),
+        }
+
+
+def _slowest(decision: Decision) -> Recommendation | None:
+    recs = decision.recommendations
+    if decision.failed_agents:
+        recs = tuple(r for r in recs if r.agent not in decision.failed_agents)
+    return min(recs, key=_advised_kmh) if recs else None
+
+
+def _advised_kmh(r: Recommendation) -> float:
+    v = r.target_speed_kmh
+    return 0.0 if r.stop or not math.isfinite(v) else max(v, 0.0)
+
+
+def _reason_name(key: tuple[Any, ...]) -> str:
+    """``("veto", "safety", 53)`` -> ``"veto:safety:rule 53"``; None parts left out."""
+    return ":".join(f"rule {p}" if isinstance(p, int) else str(p) for p in key if p is not None)
+
+
+def _ranked(items: Any) -> dict[str, Any]:
+    """Summed by name, largest first, then by name (a float rounded to 0.001)."""
+    total: Counter = Counter()
+    for name, value in items:
+        total[name] += value
+    ranked = sorted(total.items(), key=lambda kv: (-kv[1], kv[0]))
+    return {k: round(v, 3) if isinstance(v, float) else v for k, v in ranked}
+
+
 @dataclasses.dataclass
 class _Tally:
     events: list[Event] = dataclasses.field(default_factory=list)
@@ -169,8 +275,11 @@ class _Tally:
     overruns: int = 0
     last_progress_tick: int = 0
     last_progress_m: float = 0.0
+    decisions: DecisionTally | None = None  # the breakdown of ticks, where asked for
 
     def add(self, obs: Observation, decision: Decision) -> None:
+        if self.decisions is not None:
+            self.decisions.add(obs, decision)
         self.events += obs.events
         self.rules.update(decision.triggered_rules)
         self.safe_states[decision.safe_state.value] += 1
@@ -190,7 +299,9 @@ class Episode:
 
     Any driver runs here (``drivers.base.Driver``: the stack or another policy). Per tick:
     ``decide()`` (perception state and route -> Decision, ControlCommand), then
-    ``act(command, decision)`` (trace line, oracles, world step, next perception state)."""
+    ``act(command, decision)`` (trace line, oracles, world step, next perception state).
+    ``decisions``: tally the ticks by what decided them (:class:`DecisionTally`) into the
+    summary's ``decisions``."""
 
     def __init__(
         self,
@@ -205,9 +316,11 @@ class Episode:
         respawn: bool = False,
         trace: bool = True,
         monitor: EpisodeMonitor | None = None,
+        decisions: bool = False,
     ) -> None:
         self.respawn = respawn
         self.monitor = monitor
+        self.decisions = decisions
         self.world, self.driver, self.scenario, self.seed = world, driver, scenario, seed
         self.out_dir, self.trace = out_dir, trace
         self.limit = steps or scenario.steps
@@ -216,7 +329,7 @@ class Episode:
     def reset(self) -> PerceptionState:
         self.perception = make_perception(self.perception_options, self.world, self.seed)
         self.driver.reset(self.seed)
-        self.tally = _Tally()
+        self.tally = _Tally(decisions=DecisionTally() if self.decisions else None)
         self.ticks = 0
         self.done = False
         traced = self.out_dir is not None and self.trace
@@ -274,6 +387,8 @@ class Episode:
             self.limit,
         )
         summary["perception"] = self.perception_options.mode
+        if self.tally.decisions is not None:
+            summary["decisions"] = self.tally.decisions.summary()
         if self.monitor is not None:
             summary.update(self.monitor.summary())
         if self.out_dir:
@@ -317,9 +432,11 @@ def run_episode(
     steps: int | None = None,
     trace: bool = True,
     monitor: EpisodeMonitor | None = None,
+    decisions: bool = False,
 ) -> EpisodeResult:
     """Drive one episode; writes ``meta.json``, ``trace.jsonl`` (unless ``trace`` is off) and
-    ``summary.json`` under ``out_dir``."""
+    ``summary.json`` under ``out_dir``; ``decisions``: the summary's ``decisions`` record
+    (:class:`DecisionTally`, a route benchmark's episodes)."""
     episode = Episode(
         world,
         driver,
@@ -330,6 +447,7 @@ def run_episode(
         steps=steps,
         trace=trace,
         monitor=monitor,
+        decisions=decisions,
     )
     episode.reset()
     try:

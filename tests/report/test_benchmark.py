@@ -16,6 +16,7 @@ from asildrive.cli import app
 from asildrive.replay.run import ReplayError
 from asildrive.report import write_benchmark_report, write_report
 from asildrive.report.benchmark import (
+    CASCADE,
     INTERVALS,
     KIND_LABELS,
     PLOT_ALTS,
@@ -66,6 +67,83 @@ def test_every_driver_and_pair_with_the_figures_of_benchmark_json(benchmark_copy
         )
         assert row in page and p["verdict"] in page
     assert "http://" not in page and "https://" not in page
+
+
+def _without_worst(folder: Path) -> dict:
+    """benchmark.json without its worst episodes (their reports are slow to draw)."""
+    doc = _doc(folder)
+    del doc["worst"]
+    (folder / "benchmark.json").write_text(json.dumps(doc))
+    return doc
+
+
+def test_where_the_time_goes_has_each_drivers_shares(benchmark_copy: Path) -> None:
+    drivers = _without_worst(benchmark_copy)["drivers"]
+    page = _page(benchmark_copy)
+    assert page.count("<h2>Where the time goes</h2>") == 1
+    cells = "".join("<td>100.0</td>" for _ in drivers)
+    assert f"<tr><td>driver % of ticks</td>{cells}</tr>" in page  # the baselines decide alone
+    for name, d in drivers.items():
+        t = d["decisions"]
+        assert t["episodes"] == 1 and t["by_cascade"] == {"driver": 1.0}
+        standing = f"{100.0 * t['standing_share']:.1f}"
+        assert f"<h3>{name}: top reasons</h3>" in page
+        row = f"<tr><td>driver</td><td>100.0</td><td>{standing}</td><td>100.0</td></tr>"
+        assert row in page
+
+
+def _reasons(prefix: str, ticks: list[int], lost: list[float]) -> list[dict]:
+    return [
+        {
+            "reason": f"{prefix}{k}",
+            "ticks": n,
+            "tick_share": n / 100,
+            "standing_share": n / 200,
+            "speed_lost_kmh_s": v,
+            "speed_lost_share": v / 100,
+        }
+        for k, (n, v) in enumerate(zip(ticks, lost, strict=True))
+    ]
+
+
+def test_where_the_time_goes_lists_the_top_reasons_by_ticks_then_by_speed_lost(
+    benchmark_copy: Path,
+) -> None:
+    doc = _without_worst(benchmark_copy)
+    shown, bare = list(doc["drivers"])
+    by_ticks = _reasons("fusion:rule ", [30, 20, 15, 10, 8, 7, 5], [1, 2, 3, 4, 5, 6, 7])
+    by_lost = _reasons("emergency:k", [1, 1], [40.0, 30.0]) + by_ticks[:4]
+    doc["drivers"][shown]["decisions"] = {
+        "episodes": 3,
+        "ticks": 100,
+        "by_cascade": {"fusion": 0.95, "emergency": 0.02, "veto": 0.03},
+        "standing_share": 0.25,
+        "speed_lost_kmh_s": 100.0,
+        "top_by_ticks": by_ticks,
+        "top_by_speed_lost": by_lost,
+    }
+    del doc["drivers"][bare]["decisions"]
+    (benchmark_copy / "benchmark.json").write_text(json.dumps(doc))
+    page = _page(benchmark_copy)
+    assert f"no decision breakdown for {bare}" in page
+    assert f"<h3>{bare}: top reasons</h3>" not in page
+    start = page.index(f"<h3>{shown}: top reasons</h3>")
+    table = page[start : page.index("</table>", start)]
+    rows = re.findall(r"<tr><td>([^<]+)</td>", table)
+    # the five with the most ticks, then the two of the top-five by speed lost not among them
+    assert rows == [f"fusion:rule {k}" for k in range(5)] + ["emergency:k0", "emergency:k1"]
+    assert "<tr><td>fusion:rule 0</td><td>30.0</td><td>15.0</td><td>1.0</td></tr>" in table
+    assert "<tr><td>emergency:k0</td><td>1.0</td><td>0.5</td><td>40.0</td></tr>" in table
+    # the cascade in its order, the steps no driver has left out; then standing
+    steps = re.findall(r"<tr><td>(\w+) % of ticks</td>", page)
+    assert steps == [s for s in CASCADE if s in ("emergency", "veto", "fusion")] + ["standing"]
+    assert "<tr><td>standing % of ticks</td><td>25.0</td></tr>" in page
+    for d in doc["drivers"].values():
+        d.pop("decisions", None)
+    (benchmark_copy / "benchmark.json").write_text(json.dumps(doc))  # from before the breakdown
+    page = _page(benchmark_copy)
+    assert "no decision breakdown in benchmark.json: no table of the time" in page
+    assert "top reasons</h3>" not in page
 
 
 def test_the_plots_are_embedded_images(benchmark_copy: Path) -> None:

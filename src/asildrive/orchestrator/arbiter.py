@@ -159,6 +159,29 @@ def emergency_checks(
     return found
 
 
+# (start, contained, kind) of each reason :func:`emergency_checks` writes, in its order; a
+# reworded reason must change its row here (``tests/orchestrator/test_emergency_kind.py``)
+EMERGENCY_KINDS = (
+    ("emergency TTC ", "", "ttc"),
+    ("front distance ", " below the braking distance ", "front_distance"),
+    ("", " free in the path, inside the standstill clearance ", "standstill_hold"),
+    ("red light ", " inside stopping distance ", "red_light"),
+    ("", " in path ", "vru_in_path"),
+    ("", " from the front, inside the clearance ", "vru_close"),
+    ("", " sensor faults > ODD allowance ", "sensor_faults"),
+)
+
+
+def emergency_kind(reason: str) -> str:
+    """The stable key of an emergency reason (``front_distance``, ``standstill_hold``,
+    ``red_light``, ``vru_in_path``, ``vru_close``, ``ttc``, ``sensor_faults``); ``other``
+    for a reason the checks do not write."""
+    for start, contained, kind in EMERGENCY_KINDS:
+        if reason.startswith(start) and contained in reason:
+            return kind
+    return "other"
+
+
 def _line_makeable(distance_m: float, safety: SafetyAssessment, config: ArbiterConfig) -> bool:
     """A stop before a line this far ahead is still possible at full braking (the Safety
     agent's braking distance less the margin it keeps at standstill)."""

@@ -1,7 +1,8 @@
 """The report of a benchmark folder (``asildrive benchmark``: ``benchmark.json``,
 ``episodes.parquet``, ``episodes/`` and ``worst/``): the drivers side by side, the paired
-differences, driving score by weather and light, infractions per km, and each driver's worst
-episode (see ``report/worst.py``)."""
+differences, where each driver's time goes (ticks by what decided them), driving score by
+weather and light, infractions per km, and each driver's worst episode (see
+``report/worst.py``)."""
 
 from __future__ import annotations
 
@@ -90,6 +91,73 @@ def _drivers_table(drivers: dict[str, dict[str, Any]]) -> str:
     ]
     rows.append(("outcomes", *outcomes))
     return "<h2>Drivers</h2>" + html.table(("", *drivers), rows)
+
+
+CASCADE = ("emergency", "watchdog", "veto", "fusion", "driver")  # the cascade's order
+TIME_REASONS = 5  # reasons shown per driver, by ticks and by speed lost
+
+
+def pct(share: Any) -> str:
+    """A share in [0, 1] as a percentage ('-' when missing)."""
+    return num(share * 100.0 if isinstance(share, int | float) else None, 1)
+
+
+def _time_table(drivers: dict[str, dict[str, Any]]) -> str:
+    """Where the time goes: each driver's ticks by cascade step, standing, and its top reasons
+    (``decisions`` of benchmark.json; a benchmark from before it has a note instead)."""
+    head = "<h2>Where the time goes</h2>"
+    have = {
+        n: d["decisions"]
+        for n, d in drivers.items()
+        if isinstance(d.get("decisions"), dict) and d["decisions"].get("episodes")
+    }
+    if not have:
+        return head + html.note("no decision breakdown in benchmark.json: no table of the time")
+    ds = list(have.values())
+    steps = [s for s in CASCADE if any(s in (d.get("by_cascade") or {}) for d in ds)]
+    steps += sorted({s for d in ds for s in d.get("by_cascade") or {}} - set(steps))
+    rows: list[tuple[str, ...]] = [
+        ("episodes with the breakdown", *(str(d.get("episodes", "-")) for d in ds)),
+        ("ticks", *(str(d.get("ticks", "-")) for d in ds)),
+    ]
+    rows += [
+        (f"{step} % of ticks", *(pct((d.get("by_cascade") or {}).get(step, 0.0)) for d in ds))
+        for step in steps
+    ]
+    rows.append(("standing % of ticks", *(pct(d.get("standing_share")) for d in ds)))
+    rows.append(("speed lost [km/h·s]", *(num(d.get("speed_lost_kmh_s"), 0) for d in ds)))
+    text = (
+        '<p class="sub">Every tick counts once, for the cascade step that decided it and its '
+        "reason: the first emergency check that fired, the vetoing agent, the rule governing "
+        "fusion or else the agent with the lowest target (the planning agent with the cap that "
+        "set it). Standing: the ego below 0.1 m/s. Speed lost: the speed limit minus the ego's "
+        "speed (when below it) times the tick, summed.</p>"
+    )
+    out = [head, html.table(("", *have), rows), text]
+    missing = [n for n in drivers if n not in have]
+    if missing:
+        out.append(html.note(f"no decision breakdown for {', '.join(missing)}"))
+    for name, d in have.items():
+        by_ticks = (d.get("top_by_ticks") or [])[:TIME_REASONS]
+        shown = [r.get("reason") for r in by_ticks]
+        extra = (d.get("top_by_speed_lost") or [])[:TIME_REASONS]
+        reasons = by_ticks + [r for r in extra if r.get("reason") not in shown]
+        body = [
+            (
+                str(r.get("reason", "-")),
+                pct(r.get("tick_share")),
+                pct(r.get("standing_share")),
+                pct(r.get("speed_lost_share")),
+            )
+            for r in reasons
+        ]
+        header = ("reason", "% of ticks", "standing % of ticks", "% of speed lost")
+        out.append(f"<h3>{html.esc(name)}: top reasons</h3>" + html.table(header, body))
+    out.append(
+        f'<p class="sub">Per driver the {TIME_REASONS} reasons with the most ticks, then any '
+        f"of the {TIME_REASONS} that cost the most speed not among them.</p>"
+    )
+    return "".join(out)
 
 
 def _pairs_table(pairs: dict[str, Any]) -> str:
@@ -226,6 +294,7 @@ def write_benchmark_report(
     sections = [
         _drivers_table(drivers),
         _pairs_table(doc.get("pairs") or {}),
+        _time_table(drivers),
         _plots(folder, drivers),
         worst_section(folder, out, doc, frames=frames, animate=animate, warn=warn),
     ]

@@ -52,12 +52,23 @@ def test_a_route_episode_and_the_same_benchmark_twice(routes: Path, tmp_path: Pa
     assert 300.0 < record["length_m"] < 330.0 and len(record["min_speed_pct"]) == 4
     assert summary["driving_score"] == round(record["driving_score_20"] / 100.0, 4)
     assert summary["hazard"]["kind"] == "red_light" and summary["driver"] == "behavior-normal"
+    ticks = summary["decisions"]  # a baseline: every tick its own, its one advice the slowest
+    steps = summary["steps"]
+    assert ticks["ticks"] == steps and ticks["by_cascade"] == {"driver": steps}
+    assert ticks["by_reason"] == {"driver": steps}
+    assert ticks["slowest_agent"] == {"behavior-normal": steps}
+    assert 0 < ticks["standing_ticks"] < steps  # it stood at the red light, then drove on
+    assert ticks["standing_by_reason"] == {"driver": ticks["standing_ticks"]}
+    assert ticks["speed_lost_kmh_s"]["driver"] > 0
     assert first == _run(routes, tmp_path / "b")
     d = first["drivers"]["behavior-normal"]
     assert d["episodes"] == 1 and d["errors"] == 0 and d["route_completion"]["mean"] == 100.0
     for key in ("driving_score", "driving_score_lb21", "success_rate", "min_speed_ratio"):
         assert set(d[key]) == {"mean", "ci95"}, key
     assert set(d["infractions_per_km_all"]) == {"mean", "ci95"} and "vehicle" in d["infractions"]
+    assert d["decisions"]["episodes"] == 1 and d["decisions"]["ticks"] == steps
+    assert d["decisions"]["by_cascade"] == {"driver": 1.0}
+    assert [r["reason"] for r in d["decisions"]["top_by_ticks"]] == ["driver"]
     rows = read_episodes(tmp_path / "a" / "episodes.parquet")
     assert [r["key"] for r in rows] == ["behavior-normal/short_seed0"]
     mtime = tmp_path / "a" / "episodes" / "behavior-normal" / "short_seed0" / "summary.json"

@@ -1,6 +1,7 @@
 """``benchmark.json``: per driver the Leaderboard's figures with 95 % bootstrap intervals over
 routes, and for each pair of drivers the paired bootstrap interval of their driving-score
-difference.
+difference; and per driver ``decisions``, where its time goes (the episodes' breakdown of
+ticks by what decided them, see ``episode.DecisionTally``).
 
 A route's value is the mean over its seeds; intervals resample routes (the unit the
 Leaderboard reports), seeded, so the same summaries give the same file. Driving scores are
@@ -111,6 +112,59 @@ def _driver(
             for family in ("clear", "rain", "night")
         },
         "outcomes": dict(sorted(Counter(s["outcome"] for s in rows).items())),
+        "decisions": _decisions(ok),
+    }
+
+
+TOP_REASONS = 10  # reasons listed per driver, by ticks and by speed lost
+
+
+def _decisions(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Where the driver's time goes, over the episodes whose summary has the ``decisions``
+    record (older runs' do not: ``episodes`` says how many had it): the shares of its ticks by
+    cascade step and standing, and the reasons with the most ticks and with the most speed
+    lost, each with its shares of the driver's ticks, standing ticks and speed lost."""
+    records = [s["decisions"] for s in rows if isinstance(s.get("decisions"), dict)]
+    ticks: Counter = Counter()
+    standing: Counter = Counter()
+    lost: Counter = Counter()
+    cascade: Counter = Counter()
+    slowest: Counter = Counter()
+    for rec in records:
+        cascade.update(rec.get("by_cascade") or {})
+        ticks.update(rec.get("by_reason") or {})
+        standing.update(rec.get("standing_by_reason") or {})
+        lost.update(rec.get("speed_lost_kmh_s") or {})
+        slowest.update(rec.get("slowest_agent") or {})
+    total = sum(rec.get("ticks", 0) for rec in records)
+    total_lost = sum(lost.values())
+
+    def share(value: float, of: float) -> float:
+        return round(value / of, 4) if of > 0 else 0.0
+
+    def row(reason: str) -> dict[str, Any]:
+        return {
+            "reason": reason,
+            "ticks": ticks[reason],
+            "tick_share": share(ticks[reason], total),
+            "standing_share": share(standing[reason], total),
+            "speed_lost_kmh_s": round(lost[reason], 3),
+            "speed_lost_share": share(lost[reason], total_lost),
+        }
+
+    def top(counts: Counter) -> list[dict[str, Any]]:
+        ranked = sorted((k for k, v in counts.items() if v > 0), key=lambda k: (-counts[k], k))
+        return [row(k) for k in ranked[:TOP_REASONS]]
+
+    return {
+        "episodes": len(records),
+        "ticks": total,
+        "by_cascade": {k: share(v, total) for k, v in sorted(cascade.items())},
+        "standing_share": share(sum(standing.values()), total),
+        "speed_lost_kmh_s": round(total_lost, 3),
+        "top_by_ticks": top(ticks),
+        "top_by_speed_lost": top(lost),
+        "slowest_agent": {k: share(v, total) for k, v in sorted(slowest.items())},
     }
 
 

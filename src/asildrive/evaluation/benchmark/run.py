@@ -27,7 +27,8 @@ from asildrive.world.factory import network_file
 from asildrive.world.route import Route, route_scenario
 
 MIN_TIMEOUT_S = 300.0  # Leaderboard 2.0's route timeout: 300 s + advance / (10 % of the limit)
-# what a finished route episode's summary.json must hold to be aggregated (resume checks it)
+# what a finished route episode's summary.json must hold to be aggregated (resume checks it);
+# not ``decisions`` (the breakdown of ticks): episodes of older runs lack it and still count
 ROUTE_SUMMARY_SHAPE = {
     **SUMMARY_SHAPE,
     "scenario": STR,
@@ -123,6 +124,7 @@ def drive_route(job: RouteJob) -> dict[str, Any]:
         out_dir=job.folder,
         trace=job.trace,
         monitor=RouteMonitor(plan),
+        decisions=True,
     )
     summary = result.summary
     summary.update(driver=job.driver, route_seed=job.seed, split=job.route.split)
