@@ -44,8 +44,12 @@ THREE_WAY = (
 CRUISE = PerceptionState()
 
 
-def _junction(exits: tuple[JunctionExit, ...] = THREE_WAY, *, inside: bool = False):
-    info = IntersectionInfo(approaching=not inside, at_intersection=inside, exits=exits)
+def _junction(
+    exits: tuple[JunctionExit, ...] = THREE_WAY, *, inside: bool = False, distance: float = 0.0
+):
+    info = IntersectionInfo(
+        approaching=not inside, at_intersection=inside, distance_m=distance, exits=exits
+    )
     return dataclasses.replace(PerceptionState(), intersection=info)
 
 
@@ -205,6 +209,16 @@ def test_junction_speeds() -> None:
     rec = PlanningAgent(NO_EXPLORATION, seed=0).recommend(_junction(left))
     assert (rec.turn, rec.target_speed_kmh) == (Turn.LEFT, 12.0)
     assert rec.metrics["binding"] == "junction"
+
+
+def test_the_junction_speed_is_reached_at_the_entry_not_held_on_the_approach() -> None:
+    left = (JunctionExit(Turn.STRAIGHT, 10.0), JunctionExit(Turn.LEFT, 100.0))
+    agent = PlanningAgent(NO_EXPLORATION, seed=0)
+    speeds = [agent.recommend(_junction(left, distance=d)).target_speed_kmh for d in (40, 10, 0)]
+    # sqrt((12 / 3.6)^2 + 2 * 1.5 * 10) m/s = 6.4 m/s at 10 m; the limit (30) at 40 m
+    assert speeds == pytest.approx([30.0, math.sqrt((12 / 3.6) ** 2 + 30.0) * 3.6, 12.0])
+    inside = agent.recommend(_junction(left, inside=True, distance=0.0))
+    assert inside.target_speed_kmh == pytest.approx(12.0)
 
 
 def test_road_model_counts_junctions_and_keeps_the_turn_until_passed() -> None:

@@ -316,3 +316,21 @@ def test_compiled_action_reads_the_slot_of_its_field() -> None:
 def test_effect_mode_follows_the_override() -> None:
     e = effect({"type": "speed_factor", "factor": 0.5, "mode": "defensive"})
     assert e.mode is DrivingMode.DEFENSIVE
+
+
+# --- approach ------------------------------------------------------------------------------------
+
+
+def test_approach_reaches_its_speed_at_the_point_and_never_stops() -> None:
+    raw = {"type": "approach", "distance": "intersection_distance_m", "factor": 0.5}
+    at = effect(raw, intersection_distance_m=0.0)
+    assert at.target_speed_kmh == pytest.approx(15.0) and not at.stop
+    # 10 m before it: sqrt((15 / 3.6)^2 + 2 * 2 * 10) m/s = 7.6 m/s = 27.5 km/h
+    near = effect(raw, intersection_distance_m=10.0).target_speed_kmh
+    assert near == pytest.approx(math.sqrt((15 / 3.6) ** 2 + 40.0) * 3.6)
+    assert effect(raw, intersection_distance_m=40.0).target_speed_kmh == pytest.approx(30.0)
+
+
+def test_approach_with_an_unknown_distance_is_at_the_point() -> None:
+    raw = {"type": "approach", "distance": "intersection_distance_m", "factor": 0.5}
+    assert effect(raw, intersection_distance_m=None).target_speed_kmh == pytest.approx(15.0)

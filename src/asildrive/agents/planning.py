@@ -5,7 +5,8 @@ left), the junction phase ``CRUISE -> APPROACHING -> IN_JUNCTION -> CRUISE`` and
 junctions passed.
 
 Target speed = min of: the speed limit; the curve speed ``sqrt(a_lat_max / |curvature|)``; the
-junction speed while approaching or in a junction (lower when turning); the constant time-gap
+junction speed in a junction (lower when turning), reached at its entry by a comfortable
+deceleration on the approach (``sqrt(v_j^2 + 2 a d)``); the constant time-gap
 following speed :func:`~asildrive.knowledge.following.time_gap_speed_kmh` for the nearest vehicle
 ahead in the ego lane.
 
@@ -61,6 +62,8 @@ class PlanningConfig:
     fallback_curvature_1pm: float = 0.1  # 1/m assumed when unknown (a 10 m radius bend)
     approach_speed_kmh: float = 20.0  # km/h approaching / crossing a junction straight on
     turn_speed_kmh: float = 12.0  # km/h approaching / in a junction with a left or right turn
+    approach_decel_mps2: float = 1.5  # m/s^2, the junction speed is reached at the junction by
+    # braking this gently (a comfortable deceleration), not held on the whole approach
     standstill_m: float = 4.0  # m, time-gap policy gap at standstill
     time_gap_s: float = 2.0  # s, time-gap policy
     follow_classes: tuple[ObjectClass, ...] = (ObjectClass.VEHICLE, ObjectClass.CYCLIST)
@@ -97,6 +100,13 @@ def curve_speed_kmh(curvature_1pm: float, a_lat_max_mps2: float) -> float:
     if k == 0.0:
         return math.inf
     return mps_to_kmh(math.sqrt(a_lat_max_mps2 / k))
+
+
+def approach_speed_kmh(at_kmh: float, distance_m: float, decel_mps2: float) -> float:
+    """The fastest speed this far before a point from which braking at ``decel_mps2`` still
+    reaches ``at_kmh`` there: ``sqrt(v_at^2 + 2 a d)`` in km/h."""
+    v = at_kmh / 3.6
+    return math.sqrt(v * v + 2.0 * decel_mps2 * max(distance_m, 0.0)) * 3.6
 
 
 def lane_index(center_offset_m: float, lane_width_m: float, max_index: int) -> int:
@@ -187,7 +197,10 @@ def speed_caps(
     }
     if phase is not JunctionPhase.CRUISE:
         turning = turn in (Turn.LEFT, Turn.RIGHT)
-        caps["junction"] = config.turn_speed_kmh if turning else config.approach_speed_kmh
+        at = config.turn_speed_kmh if turning else config.approach_speed_kmh
+        ahead = finite_or(state.intersection.distance_m, 0.0)
+        room = max(ahead, 0.0) if phase is JunctionPhase.APPROACHING else 0.0
+        caps["junction"] = approach_speed_kmh(at, room, config.approach_decel_mps2)
     gap = nearest_leader_gap_m(state.objects, config)
     if gap is not None:
         caps["following"] = time_gap_speed_kmh(gap, config.standstill_m, config.time_gap_s)

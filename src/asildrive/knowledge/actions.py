@@ -53,6 +53,12 @@ ACTIONS: dict[str, ActionSpec] = {
         True,
         "graded stop: speed profile sqrt(2 a (d - margin)) reaching 0 before the line",
     ),
+    "approach": ActionSpec(
+        {"distance": None, "factor": None, "decel_mps2": 2.0},
+        DrivingMode.CAUTIOUS,
+        False,
+        "reach factor x limit at the point: speed profile sqrt(v^2 + 2 a d), never a stop",
+    ),
     "speed_factor": ActionSpec(
         {"factor": None}, DrivingMode.CAUTIOUS, False, "target = factor x speed limit"
     ),
@@ -139,7 +145,7 @@ class Action:
         names = {"speed_limit_kmh"}
         if self.type == "time_gap":
             names.add("lead_distance_m")
-        if self.type == "stop_before":
+        if self.type in ("stop_before", "approach"):
             names.add(self.params["distance"])
         return names
 
@@ -218,6 +224,8 @@ def compile_action(action: Action, index: Mapping[str, int]) -> EffectFn:
         return lambda _facts: effect
     if action.type == "stop_before":
         return _stop_before(index[p["distance"]], p["margin_m"], p["decel_mps2"], mode)
+    if action.type == "approach":
+        return _approach(index[p["distance"]], p["factor"], p["decel_mps2"], mode, limit)
     if action.type == "time_gap":
         return _time_gap(index["lead_distance_m"], p["time_gap_s"], p["standstill_m"], mode, limit)
     if action.type == "speed_cap":
@@ -239,6 +247,26 @@ def _stop_before(slot: int, margin_m: float, decel: float, mode: DrivingMode) ->
         room = max(distance - margin_m, 0.0)
         speed_kmh = math.sqrt(2.0 * decel * room) * 3.6 if room < math.inf else math.inf
         return stop if speed_kmh < STOP_BELOW_KMH else Effect(speed_kmh, mode=mode)
+
+    return effect
+
+
+def _approach(
+    slot: int,
+    factor: float,
+    decel: float,
+    mode: DrivingMode,
+    limit: Callable[[Sequence[Any]], float],
+) -> EffectFn:
+    """At most ``factor`` x the limit at the point ``slot`` names, and on the way there no
+    faster than a ``decel`` braking can bring down to it (an unknown distance: at the point)."""
+
+    def effect(facts: Sequence[Any]) -> Effect:
+        at_point = factor * limit(facts) / 3.6
+        distance = facts[slot]
+        room = 0.0 if distance is None else max(distance, 0.0)
+        speed_kmh = math.sqrt(at_point * at_point + 2.0 * decel * room) * 3.6
+        return Effect(min(speed_kmh, limit(facts)), mode=mode)
 
     return effect
 

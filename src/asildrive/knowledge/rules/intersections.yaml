@@ -80,10 +80,10 @@ rules:
     name: cross_traffic_not_observable_slow
     category: intersections
     condition: "(approaching_intersection or at_intersection) and not cross_traffic_observable"
-    action: {type: speed_factor, factor: 0.5}
+    action: {type: approach, distance: intersection_distance_m, factor: 0.5, decel_mps2: 2.0}
     severity: high
     rationale: When cross traffic at the junction ahead cannot be seen, reduce speed so a hidden vehicle can still be avoided.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: half the limit at the junction, reached by a 2 m/s^2 approach (was half the limit on the whole 50 m approach)'}
     examples:
       fires:
         - {approaching_intersection: true, intersection_distance_m: 25, cross_traffic_observable: false, ego_speed_kmh: 28}
