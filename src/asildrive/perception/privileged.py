@@ -254,46 +254,58 @@ class PrivilegedPerception:
 def sector_distances(
     obs: Observation, config: PrivilegedConfig, reach: float
 ) -> tuple[float, float, float]:
-    """True nearest body ahead in the front / front-left / front-right sectors (from the front
-    bumper, along the planned path's corridor); ``reach`` where a sector is empty. Parked cars
-    count always, moving actors when in line of sight."""
+    """True nearest body ahead in the front / front-left / front-right sectors, along the
+    planned path's corridor from the front bumper (``asildrive.corridor``); ``reach`` where a
+    sector is empty. Each body is its box's four corners on the corridor: over the corridor's
+    band (the corridor's half width either side of the path) it is in front, at its nearest
+    corner's station (0 when it reaches back past the bumper: contact is imminent); beside the
+    band, within ``side_sector_range_m``, it is front-left or front-right. A body beside the
+    front corner that the path turns away from is beside the path, not in front of it. Parked
+    cars count always, moving actors when in line of sight."""
     c = config
     front = left = right = reach
     corridor, width = c.corridor_half_width_m, c.side_sector_width_m + 1.3
     rels = _relative(obs)
-    if not rels:
+    keep = [
+        i
+        for i, (actor, rel) in enumerate(zip(obs.actors, rels, strict=True))
+        if rel.x_far > -c.corner_band_m and not (rel.occluded and not actor.parked)
+    ]
+    if not keep:
         return front, left, right
+    e = obs.ego
+    fx, fy = e.front_bumper
+    cs, sn = math.cos(e.yaw), math.sin(e.yaw)
+    xs, ys = [], []
+    for i in keep:
+        for x, y in _corners(obs.actors[i]):
+            dx, dy = x - fx, y - fy
+            xs.append(cs * dx + sn * dy)
+            ys.append(-sn * dx + cs * dy)
     lane = Corridor.of(planned_path(obs), obs.lane.curvature_1pm)
-    stations, offsets, headings = lane.project(
-        np.array([r.x_centre for r in rels]), np.array([r.y for r in rels])
-    )
-    ego_yaw = obs.ego.yaw
-    for i, (actor, rel) in enumerate(zip(obs.actors, rels, strict=True)):
-        if rel.x_far <= -c.corner_band_m or (rel.occluded and not actor.parked):
-            continue
-        if rel.x_near <= 0.0:  # the body is at the front corner: past the bumper line or behind
-            if abs(rel.y) <= corridor + rel.half_width:
-                front = 0.0  # over the ego's corridor there: contact is imminent
-            continue
-        along, across = _extent(actor, ego_yaw + float(headings[i]))
-        x, y = max(float(stations[i]) - along, 0.0), float(offsets[i])
-        if abs(y) <= corridor + across:
-            front = min(front, x)
-        elif x <= c.side_sector_range_m:
-            if 0.0 < y - across <= width:
-                left = min(left, math.hypot(x, y))
-            elif 0.0 < -y - across <= width:
-                right = min(right, math.hypot(x, y))
+    stations, offsets, _ = lane.project(np.array(xs), np.array(ys))
+    stations, offsets = stations.reshape(-1, 4), offsets.reshape(-1, 4)
+    for station, offset in zip(stations, offsets, strict=True):
+        lo, hi = float(offset.min()), float(offset.max())
+        near = max(float(station.min()), 0.0)
+        if lo <= corridor and hi >= -corridor:
+            front = min(front, near)
+        elif near <= c.side_sector_range_m:
+            if 0.0 < lo <= width:
+                left = min(left, math.hypot(near, lo))
+            elif 0.0 < -hi <= width:
+                right = min(right, math.hypot(near, hi))
     return front, left, right
 
 
-def _extent(actor: ActorState, direction: float) -> tuple[float, float]:
-    """Half the actor's extent along and across a direction (rad, world frame)."""
-    rel = actor.yaw - direction
-    ac, as_ = abs(math.cos(rel)), abs(math.sin(rel))
-    return (ac * actor.length_m + as_ * actor.width_m) / 2, (
-        as_ * actor.length_m + ac * actor.width_m
-    ) / 2
+def _corners(a: ActorState) -> tuple[tuple[float, float], ...]:
+    """The four corners of an actor's box (world frame)."""
+    c, s = math.cos(a.yaw), math.sin(a.yaw)
+    hl, hw = a.length_m / 2.0, a.width_m / 2.0
+    return tuple(
+        (a.x + u * hl * c - v * hw * s, a.y + u * hl * s + v * hw * c)
+        for u, v in ((1, 1), (1, -1), (-1, -1), (-1, 1))
+    )
 
 
 PATH_REACH_M = 50.0  # the planned path reported in the perception state, this far ahead
