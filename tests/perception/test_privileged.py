@@ -159,7 +159,7 @@ def test_a_track_is_lost_when_the_object_leaves_the_observation() -> None:
 
 
 def test_camera_dropout_removes_objects_light_and_halves_lane_confidence() -> None:
-    car = (_car_at_gap(20.0),)
+    car = (_car_at_gap(40.0),)  # beyond the LiDAR's near field: only the camera reports it
     healthy = PrivilegedPerception(4).perceive(_obs(car))
     blind = PrivilegedPerception(4).perceive(_obs(car, faults=(SensorFault.CAMERA_DROPOUT,)))
     assert healthy.objects and blind.objects == ()
@@ -170,7 +170,16 @@ def test_camera_dropout_removes_objects_light_and_halves_lane_confidence() -> No
     assert blind.lane.confidence == pytest.approx(0.5 * (1.0 - 0.5 * 0.35))
     assert blind.sensors.faults == (SensorFault.CAMERA_DROPOUT,)
     assert blind.sensors.perception_limitation == pytest.approx(0.35)
-    assert blind.front_distance_m == pytest.approx(20.0, abs=0.3)  # the LiDAR still sees it
+    assert blind.front_distance_m == pytest.approx(40.0, abs=0.5)  # the LiDAR still sees it
+
+
+def test_with_the_camera_out_the_lidar_still_reports_its_near_field() -> None:
+    faults = (SensorFault.CAMERA_DROPOUT,)
+    obs = _obs((_car_at_gap(20.0),), faults=faults)
+    assert _detections(obs) >= 18  # P = 0.98 (1 - 0.015) per draw
+    state = PrivilegedPerception(4).perceive(obs)
+    assert [o.kind for o in state.objects] == [ObjectClass.VEHICLE]
+    assert state.objects[0].distance_m == pytest.approx(20.0, abs=1.0)
 
 
 def test_lidar_and_camera_dropout_are_faults_and_limit_perception() -> None:
@@ -229,6 +238,113 @@ def test_occlusion_share_adds_to_the_limitation() -> None:
     actors = (_car_at_gap(10.0, "a"), _car_at_gap(10.0, "b", y=10.0))
     state = PrivilegedPerception(0).perceive(_obs(actors, occluded=frozenset({"b"})))
     assert state.sensors.perception_limitation == pytest.approx(0.3 * 0.5)
+
+
+# --- the LiDAR's near field (360 deg) -------------------------------------------------------
+
+
+def _walker(x: float, y: float, id: str = "p", speed: float = 0.0) -> ActorState:
+    return ActorState(id, ObjectClass.PEDESTRIAN, x, y, math.pi / 2, speed, 0.5, 0.5)
+
+
+def _from_bumper(x: float, y: float, length: float = 0.5) -> tuple[float, float]:
+    """(distance, bearing) of an actor centred at (x, y) as the module defines them: from the
+    default ego's front bumper to its centre less half its length, and the centre's bearing."""
+    dx, dy = x - EGO_LENGTH / 2.0, y
+    return math.hypot(dx, dy) - length / 2.0, math.degrees(math.atan2(dy, dx))
+
+
+@pytest.mark.parametrize(("x", "y"), [(1.0, 1.9), (1.5, -1.6), (-0.5, 2.2), (0.8, -2.8)])
+def test_a_walker_beside_the_front_corner_is_reported(x: float, y: float) -> None:
+    """Issue 16: a walker beside the car's front corner (bearing 100-150 deg, 1-3 m from the
+    bumper) while the ego turns; the camera does not see it, the roof LiDAR does."""
+    distance, bearing = _from_bumper(x, y)
+    assert 100.0 < abs(bearing) < 150.0 and 1.0 < distance < 3.5  # where the issue's walker was
+    obs = _obs((_walker(x, y),))
+    assert _detections(obs) >= 18
+    (obj,) = PrivilegedPerception(1).perceive(obs).objects
+    assert obj.kind is ObjectClass.PEDESTRIAN
+    assert obj.distance_m == pytest.approx(distance, abs=0.3)
+    assert obj.bearing_deg == pytest.approx(bearing, abs=3.0)
+    camera_only = PrivilegedConfig(near_field_m=0.0)  # the model before the near field
+    assert not PrivilegedPerception(1, camera_only).perceive(obs).objects
+
+
+def test_a_car_behind_keeps_its_bearing_and_its_distance_from_the_front_bumper() -> None:
+    behind = ActorState("behind", ObjectClass.VEHICLE, -12.0, 0.0, 0.0, 3.0, CAR_LENGTH, 1.8)
+    obs = _obs((behind,))
+    assert _detections(obs) >= 18
+    for seed in range(10):
+        objects = PrivilegedPerception(seed).perceive(obs).objects
+        for obj in objects:
+            assert abs(obj.bearing_deg) >= 175.0  # straight behind: +-180, wrapped not clamped
+            assert -180.0 <= obj.bearing_deg <= 180.0
+            # front bumper (2.35) to the car's centre (-12) less its half length: 12.1 m
+            assert obj.distance_m == pytest.approx(14.35 - CAR_LENGTH / 2.0, abs=0.5)
+            assert obj.closing_speed_mps == pytest.approx(3.0, abs=0.75)  # it closes in
+    state = PrivilegedPerception(0).perceive(obs)
+    assert state.front_distance_m == lidar_range_m(CLEAR)  # not in the front sector
+
+
+def test_outside_the_camera_view_nothing_beyond_the_near_field_is_reported() -> None:
+    near = PrivilegedConfig().near_field_m
+    far_behind = _walker(-(near + 5.0), 0.0, "behind")
+    far_beside = _walker(-20.0, near, "beside")  # bearing about 125 deg, 38 m
+    ahead = _car_at_gap(near + 10.0, "ahead")  # the camera's: reported
+    assert _from_bumper(far_beside.x, far_beside.y)[0] > near
+    obs = _obs((far_behind, far_beside, ahead))
+    ids = set()
+    for seed in range(20):
+        perception = PrivilegedPerception(seed)
+        perception.perceive(obs)
+        ids.update(perception.seen_ids)
+    assert ids == {"ahead"}
+
+
+def test_the_weather_cuts_the_near_field_to_the_lidar_range() -> None:
+    reach = lidar_range_m(STORM_NIGHT)  # 23.7 m
+    assert reach < PrivilegedConfig().near_field_m
+    just_beyond = _obs((_walker(-(reach + 2.35 + 1.0), 0.0),), weather=STORM_NIGHT)
+    assert _detections(just_beyond, range(40)) == 0
+    within = _obs((_walker(-10.0, 0.0),), weather=STORM_NIGHT)
+    assert _detections(within, range(40)) >= 12  # P = 0.98 (1 - 0.46) = 0.53: rain scatters
+
+
+@pytest.mark.parametrize("fault", [SensorFault.LIDAR_DROPOUT, SensorFault.LIDAR_FROZEN])
+def test_with_the_lidar_out_the_near_field_beyond_the_camera_view_is_gone(
+    fault: SensorFault,
+) -> None:
+    beside, ahead = _walker(1.0, 1.9, "beside"), _car_at_gap(20.0, "ahead")
+    seen: dict[str, list[set[str]]] = {"healthy": [], "faulty": []}
+    for seed in range(20):
+        for key, faults in (("healthy", ()), ("faulty", (fault,))):
+            perception = PrivilegedPerception(seed)
+            perception.perceive(_obs((beside, ahead), faults=faults))
+            seen[key].append(set(perception.seen_ids))
+    assert sum("beside" in ids for ids in seen["healthy"]) >= 18
+    assert not any("beside" in ids for ids in seen["faulty"])
+    assert sum("ahead" in ids for ids in seen["faulty"]) >= 18  # the camera still sees ahead
+
+
+def test_a_standing_car_beside_hides_a_walker_behind_it_from_the_lidar() -> None:
+    parked = ActorState("parked", ObjectClass.VEHICLE, 0.0, 3.0, 0.0, 0.0, 4.5, 1.8, parked=True)
+    walker = _walker(0.0, 5.0, "walker")  # bearing 115 deg from the bumper, behind the car
+    for seed in range(20):
+        perception = PrivilegedPerception(seed)
+        perception.perceive(_obs((parked, walker)))
+        assert "walker" not in perception.seen_ids
+    assert _detections(_obs((walker,))) >= 18  # in plain view without the car
+
+
+def test_a_frozen_camera_repeats_its_objects_while_the_lidar_reports_live() -> None:
+    perception = PrivilegedPerception(7)
+    first = perception.perceive(_obs((_car_at_gap(40.0),), tick=0))
+    frozen = perception.perceive(
+        _obs((_walker(1.0, 1.9),), tick=1, faults=(SensorFault.CAMERA_FROZEN,))
+    )
+    assert len(first.objects) == 1
+    kinds = sorted(o.kind.value for o in frozen.objects)
+    assert kinds == ["pedestrian", "vehicle"]  # the camera's stale car, the LiDAR's walker
 
 
 # --- free space ---------------------------------------------------------------------------

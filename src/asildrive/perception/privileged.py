@@ -2,11 +2,34 @@
 
 Model (numbers in :class:`PrivilegedConfig`):
 
-- An actor is *seen* when it is within the camera range of the weather and within 100 deg of the
-  heading (a front camera with side coverage), not occluded (line of
-  sight from the ego's front bumper blocked by a building or a parked / standing vehicle), and
-  a draw succeeds with the weather's detection probability at its distance
-  (``asildrive.world.weather.detection_probability``: falls with distance, rain, fog, night).
+- An actor is *seen* by the camera when it is within the camera range of the weather and within
+  ``camera_fov_half_deg`` (100 deg) of the heading (a front camera with side coverage), not
+  occluded (line of sight from the ego's front bumper blocked by a building or a parked /
+  standing vehicle), and a draw succeeds with the weather's detection probability at its
+  distance (``asildrive.world.weather.detection_probability``: falls with distance, rain, fog,
+  night).
+- The roof LiDAR (360 deg, :class:`asildrive.world.sensors.spec.LidarSpec`) adds a *near field*:
+  an actor at any bearing within ``near_field_m`` (30 m, measured as ``distance_m``: from the
+  front bumper, i.e. about 25 m behind the rear bumper) and within the LiDAR range of the
+  weather is seen when it is not occluded and a draw succeeds with the LiDAR's detection
+  probability ``lidar_detection_base * (1 - lidar_dropout(weather))`` (an active sensor: no
+  night penalty, but rain and fog scatter its returns). Inside the camera's view and range the
+  camera's rule and probability hold; the near field covers the rest (beside, behind, and
+  ahead beyond the camera's range in a storm). The world judges occlusion only inside the
+  camera's field of view (``WorldConfig.camera_fov_half_deg``); beyond it an actor is occluded
+  when a standing vehicle's body is on the line from the LiDAR mount (buildings are not judged
+  there: within 30 m beside and behind the car they rarely stand between it and a road user).
+  30 m is the sensor mode's LiDAR-only range (``ObjectFusionConfig.lidar_only_range_m``): both
+  modes report the same near field. A car returns points at every bearing within it; a walker,
+  with the LiDAR's 4.1 deg azimuth step, is hit in every scan only within about 7 m (in some
+  scans beyond), which the detection draw and the tracker stand in for. Reporting all 50 m of
+  the LiDAR's reach behind the car would add followers and walkers far behind, which no
+  decision needs.
+- Bearing and distance keep their convention at every bearing: the bearing is that of the
+  actor's centre seen from the ego's front bumper (> 0 left, up to +-180: straight behind is
+  180), the distance is from the front bumper to the actor's centre less half the actor's
+  length (its nearest extent for an actor in line with the bumper, an approximation beside
+  the car); an actor behind is thus at least the ego's length away.
 - Once seen, an object is *tracked*: it stays reported for ``track_hold_ticks`` while it is in
   range and in line of sight, without new detection draws (then it must be re-acquired), as a
   tracker behind a detector would hold it.
@@ -20,8 +43,10 @@ Model (numbers in :class:`PrivilegedConfig`):
   nothing there reads as that range. A body over the front corridor at the front corner (past
   the bumper line, or within ``corner_band_m`` behind it: a car turning across the corner, a
   walker passing beside it) reads as front distance 0.
-- Faults: camera dropout or a frozen camera removes object detections, reads the light as
-  unknown and halves lane confidence; LiDAR dropout leaves free space to the camera (3x noise);
+- Faults: camera dropout or a frozen camera removes the camera's object detections (a frozen
+  camera repeats its last ones; the LiDAR's near-field objects stay live), reads the light as
+  unknown and halves lane confidence; a LiDAR fault (dropout or frozen) removes the near field
+  (only the camera's objects remain) and leaves free space to the camera (3x noise);
   delayed data ages the timestamp by ``delay_s``. Each active fault adds to the perception
   limitation.
 - The perception limitation ``L_perception`` is the weather's plus ``occlusion_weight`` times the
@@ -53,9 +78,11 @@ from asildrive.messages import (
 from asildrive.numeric import clamp
 from asildrive.world.base import ActorState, Observation
 from asildrive.world.geometry import wrap_degrees
+from asildrive.world.oracles import body_hides
 from asildrive.world.weather import (
     camera_range_m,
     detection_probability,
+    lidar_dropout,
     lidar_range_m,
     perception_limitation,
     visibility_range_m,
@@ -84,7 +111,9 @@ class PrivilegedConfig:
     delay_s: float = 0.2  # delayed-data fault: age of the data
     near_m: float = 40.0  # actors this close count for the occlusion share
     track_hold_ticks: int = 20  # a detected object stays tracked this long while in view
-    camera_fov_half_deg: float = 100.0  # objects beyond this bearing are not reported
+    camera_fov_half_deg: float = 100.0  # beyond this bearing only the LiDAR's near field reports
+    near_field_m: float = 30.0  # the LiDAR reports objects at any bearing this close (distance_m)
+    lidar_detection_base: float = 0.98  # LiDAR detection probability, clear weather
 
 
 class GaussianStream:
@@ -116,7 +145,7 @@ class PrivilegedPerception:
         self.config = config or PrivilegedConfig()
         self.rng = random.Random(f"perception-{seed}")  # detection draws
         self.gauss = GaussianStream(seed)  # measurement noise
-        self._frozen: tuple[DetectedObject, ...] = ()
+        self._frozen: tuple[tuple[str, DetectedObject], ...] = ()  # (actor id, object)
         self._tracks: dict[str, int] = {}  # actor id -> tick it was (re)acquired
         self.seen_ids: tuple[str, ...] = ()  # ground-truth ids behind the last detections
 
@@ -124,13 +153,14 @@ class PrivilegedPerception:
         c, w = self.config, obs.weather
         faults = obs.faults
         camera_ok = not any(f in faults for f in CAMERA_FAULTS)
-        self.seen_ids = ()
-        objects = self._detect(obs) if camera_ok else ()
-        if SensorFault.CAMERA_FROZEN in faults:
-            objects = self._frozen
-        elif camera_ok:
-            self._frozen = objects
         lidar_ok = not any(f in faults for f in LIDAR_FAULTS)
+        found = self._detect(obs, camera_ok, lidar_ok)
+        self.seen_ids = tuple(found)
+        objects = tuple(found.values())
+        if SensorFault.CAMERA_FROZEN in faults:  # the camera's last objects, the LiDAR's live
+            objects = tuple(o for i, o in self._frozen if i not in found) + objects
+        elif camera_ok:
+            self._frozen = tuple(found.items())
         front = self._free_space(obs, lidar_ok or camera_ok, 1.0 if lidar_ok else 3.0)
         limitation = self._limitation(obs)
         true_lane = obs.lane
@@ -166,26 +196,40 @@ class PrivilegedPerception:
 
     # --- objects ---------------------------------------------------------------------------
 
-    def _detect(self, obs: Observation) -> tuple[DetectedObject, ...]:
-        w = obs.weather
-        reach, fov = camera_range_m(w), self.config.camera_fov_half_deg
-        sigma_gain = 1.0 + self.config.noise_limitation_gain * perception_limitation(w)
-        found, tracks = [], {}
+    def _detect(self, obs: Observation, camera: bool, lidar: bool) -> dict[str, DetectedObject]:
+        """The objects the working sensors see, by actor id (module docstring): the camera's
+        field of view and range, and the LiDAR's near field at every bearing."""
+        c, w = self.config, obs.weather
+        reach, fov = camera_range_m(w), c.camera_fov_half_deg
+        near = min(c.near_field_m, lidar_range_m(w)) if lidar else -1.0
+        p_lidar = c.lidar_detection_base * (1.0 - lidar_dropout(w))
+        sigma_gain = 1.0 + c.noise_limitation_gain * perception_limitation(w)
+        found, tracks = {}, {}
+        blockers: list[ActorState] | None = None  # standing vehicles, when first needed
         for actor, rel in zip(obs.actors, _relative(obs), strict=True):
-            if rel.distance > reach or abs(rel.bearing) > fov or rel.occluded:
+            in_view = abs(rel.bearing) <= fov
+            if camera and in_view and rel.distance <= reach:
+                p = detection_probability(w, rel.distance)  # the camera's rule
+            elif rel.distance <= near:
+                p = p_lidar  # the LiDAR's near field
+            else:
                 continue
-            p = detection_probability(w, rel.distance)
+            if rel.occluded:
+                continue
+            if not in_view:
+                blockers = _standing_vehicles(obs) if blockers is None else blockers
+                if _hidden_from_lidar(obs, actor, blockers):
+                    continue
             acquired = self._tracks.get(actor.id)
-            if acquired is not None and obs.tick - acquired <= self.config.track_hold_ticks:
+            if acquired is not None and obs.tick - acquired <= c.track_hold_ticks:
                 tracks[actor.id] = acquired  # still tracked
             elif self.rng.random() < p:
                 tracks[actor.id] = obs.tick  # (re-)acquired by the detector
             else:
                 continue
-            found.append(self._noisy(actor, rel, p, sigma_gain, obs))
+            found[actor.id] = self._noisy(actor, rel, p, sigma_gain, obs)
         self._tracks = tracks  # out of view or missed: the track is lost
-        self.seen_ids = tuple(tracks)
-        return tuple(found)
+        return found
 
     def _noisy(
         self,
@@ -204,7 +248,7 @@ class PrivilegedPerception:
             confidence=clamp(p + g(0.0, c.confidence_jitter), 0.05, 1.0),
             distance_m=max(distance + g(0.0, sigma), 0.0),
             closing_speed_mps=closing + g(0.0, c.speed_noise_mps * gain),
-            bearing_deg=clamp(bearing + g(0.0, c.bearing_noise_deg * gain), -180.0, 180.0),
+            bearing_deg=wrap_degrees(bearing + g(0.0, c.bearing_noise_deg * gain)),
             lane=lane,
             on_crosswalk=lane is LaneRelation.CROSSING and actor.kind is ObjectClass.PEDESTRIAN,
             speed_mps=max(actor.speed_mps + g(0.0, c.speed_noise_mps), 0.0),
@@ -248,6 +292,19 @@ class PrivilegedPerception:
         return clamp(total, 0.0, 1.0)
 
 
+def _hidden_from_lidar(obs: Observation, actor: ActorState, blockers: list[ActorState]) -> bool:
+    """Whether a standing vehicle's body (of ``blockers``) is on the line from the LiDAR mount
+    (the ego's centre) to ``actor``: the occlusion the world does not judge beyond the camera's
+    field of view (buildings are not judged there)."""
+    return body_hides((obs.ego.x, obs.ego.y), actor.x, actor.y, actor.id, blockers)
+
+
+def _standing_vehicles(obs: Observation) -> list[ActorState]:
+    return [
+        a for a in obs.actors if a.kind is ObjectClass.VEHICLE and (a.parked or a.speed_mps < 0.5)
+    ]
+
+
 def sector_distances(
     obs: Observation, config: PrivilegedConfig, reach: float
 ) -> tuple[float, float, float]:
@@ -280,7 +337,7 @@ def sector_distances(
 class _Relative(NamedTuple):
     """One actor relative to the ego's front bumper."""
 
-    distance: float  # from the front bumper to the actor's nearest extent (approx.)
+    distance: float  # from the front bumper to the actor's centre less half its length
     centre_range: float  # from the front bumper to the actor's centre
     bearing: float  # [deg], > 0 left
     closing: float  # [m/s], > 0 approaching

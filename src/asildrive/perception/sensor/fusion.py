@@ -10,7 +10,9 @@ Per tick (Section 3.1 of the paper):
 2. markings (``markings.MarkingDetector``): crosswalk and stop line ahead and their distances,
    the lane width; the junction's topology (approach, control, exits) is the map's;
 3. objects: the detector's boxes (simulated or YOLO11) with ranges from LiDAR clusters, lane
-   relations against the detected lane, speeds from a tracker (``objects.ObjectFusion``);
+   relations against the detected lane, speeds from a tracker (``objects.ObjectFusion``); the
+   road-user clusters no box explains, at every bearing within the 30 m near field (beside and
+   behind the car too), as LiDAR-only objects classed by their track or their size;
 4. traffic light: the colour read inside the detected light's box (``lights.classify_light``);
    which light governs the ego and its stop line are the map's; without a readable light the
    state is unknown (the rules treat that with caution);
@@ -341,6 +343,7 @@ def _trace(
                 "range_source": f.range_source,
                 "x": round(f.x_m, 2),
                 "y": round(f.y_m, 2),
+                **({} if f.range_source != "lidar_only" else {"kind_source": f.kind_source}),
             }
             for f in fused
         ],

@@ -75,6 +75,7 @@ class LidarCluster:
     extent: tuple[float, float, float]  # max - min of its points along x, y, z
     n_points: int
     structure: bool = False  # a building's
+    top_m: float = 0.0  # its highest return, ego frame (the road near the car is at z = 0)
 
 
 @dataclasses.dataclass(frozen=True, slots=True)
@@ -279,12 +280,18 @@ class LidarProcessor:
         starts = np.flatnonzero(np.r_[True, labels[1:] != labels[:-1]])
         counts = np.diff(np.r_[starts, len(labels)])
         centroid = np.add.reduceat(pts, starts, axis=0) / counts[:, None]
-        extent = np.maximum.reduceat(pts, starts, axis=0) - np.minimum.reduceat(pts, starts, axis=0)
+        high = np.maximum.reduceat(pts, starts, axis=0)
+        extent = high - np.minimum.reduceat(pts, starts, axis=0)
         walls = structure[keep][order][starts]  # one kind per cluster
         return tuple(
-            LidarCluster(tuple(m), tuple(e), n, w)  # type: ignore[arg-type]
-            for m, e, n, w in zip(
-                centroid.tolist(), extent.tolist(), counts.tolist(), walls.tolist(), strict=True
+            LidarCluster(tuple(m), tuple(e), n, w, t)  # type: ignore[arg-type]
+            for m, e, n, w, t in zip(
+                centroid.tolist(),
+                extent.tolist(),
+                counts.tolist(),
+                walls.tolist(),
+                high[:, 2].tolist(),
+                strict=True,
             )
         )
 

@@ -15,6 +15,24 @@ Per detection box:
 - closing speed and own speed from a tracker: detections are matched to last tick's tracks of
   the same kind by nearest map-frame position within ``gate_m`` (the ego's pose from
   localisation); velocities are smoothed with ``alpha``.
+
+Road-user clusters no box explains (outside the camera's 90 deg view: beside and behind the car,
+or missed by the detector, or all of them with the camera out) are *LiDAR-only* objects, at every
+bearing (the roof LiDAR sees 360 deg), within ``lidar_only_range_m`` (30 m, the privileged
+model's near field ``PrivilegedConfig.near_field_m``) of the front bumper, from a live LiDAR (a
+frozen one's clusters are stale: none). Their range is from the front bumper to the nearest
+point of the cluster's footprint (so a car behind is at least the ego's length away), their
+bearing that of the cluster's centroid seen from the front bumper (up to +-180 deg), their lane
+relation as for boxes, their confidence ``lidar_only_confidence``. Their class:
+
+- a cluster that continues a track (within ``gate_m``, of any class) keeps the track's class:
+  a walker the camera saw stays a walker when it passes beside the car;
+- else from its size (:func:`classify_cluster`): a footprint at least ``vehicle_min_m`` long,
+  or a top higher than ``vehicle_min_height_m`` (no walker or rider is that tall), is a vehicle;
+  one at least ``cyclist_min_m`` long a cyclist; a smaller one a pedestrian: a walker when its
+  highest return is ``pedestrian_min_height_m`` up, otherwise a cluster that cannot be
+  classified (a child, a partial view, one ring of returns, a bollard), read at its worst: as a
+  pedestrian, the most vulnerable class, never as nothing.
 """
 
 from __future__ import annotations
@@ -25,7 +43,8 @@ import math
 import numpy as np
 
 from asildrive.defaults import TICK_S
-from asildrive.messages import DetectedObject, LaneGeometry, LaneRelation, ObjectClass
+from asildrive.messages import DetectedObject, LaneGeometry, LaneRelation, ObjectClass, SensorFault
+from asildrive.perception.privileged import PrivilegedConfig
 from asildrive.perception.sensor.detector import Detection
 from asildrive.perception.sensor.lidar import LidarCluster
 from asildrive.world.base import Observation
@@ -42,8 +61,14 @@ class ObjectFusionConfig:
     crossing_ratio: float = 0.7  # lateral share of a mover's velocity that makes it "crossing"
     crossing_min_mps: float = 0.4
     crosswalk_half_depth_m: float = 3.0  # a walker this close to a detected crosswalk is on it
-    lidar_only_range_m: float = 30.0  # unexplained road-user clusters reported this close
+    lidar_only_range_m: float = PrivilegedConfig.near_field_m  # unexplained road-user clusters
+    # reported this close to the front bumper, at any bearing (the near field)
     lidar_only_confidence: float = 0.5
+    vehicle_min_m: float = 2.5  # a cluster's footprint this long is a vehicle ...
+    vehicle_min_height_m: float = 2.2  # ... and so is one this tall (a bus or truck end on)
+    cyclist_min_m: float = 1.2  # ... this long a cyclist; smaller: a pedestrian ...
+    pedestrian_min_height_m: float = 1.0  # ... this tall a walker; lower: unclassified (read as
+    # a pedestrian)
     heading_min_age: int = 10  # a track's direction of travel is reported from this age ...
     heading_speed_mps: tuple[tuple[ObjectClass, float, float], ...] = (  # ... within these
         (ObjectClass.PEDESTRIAN, 0.8, 3.0),  # speeds: slower is centroid jitter (a parked car
@@ -73,6 +98,7 @@ class FusedObject:
     range_source: str  # "lidar" or "ground"
     x_m: float  # ego frame
     y_m: float
+    kind_source: str = "camera"  # LiDAR-only: "track", "size" or "unclassified" (module doc)
 
 
 class ObjectFusion:
@@ -95,7 +121,8 @@ class ObjectFusion:
         crosswalk_m: float | None,
         dt: float = TICK_S,
     ) -> tuple[FusedObject, ...]:
-        spans = self._cluster_spans(clusters) if clusters else []
+        users = [k for k in clusters if not k.structure] if clusters else []
+        spans = self._cluster_spans(users)
         fused, tracks = [], []
         matched: set[int] = set()
         for det in detections:
@@ -109,9 +136,10 @@ class ObjectFusion:
             track = self._track(det.kind, x, y, rng, obs, dt)
             tracks.append(track)
             fused.append(self._object(det, track, x, y, rng, source, lane, obs, crosswalk_m))
-        for k, span in enumerate(spans):
-            if k not in matched:
-                lidar_only = self._lidar_object(span, lane, obs, dt, crosswalk_m)
+        live = SensorFault.LIDAR_FROZEN not in obs.faults  # a frozen LiDAR's clusters are stale
+        for k, cluster in enumerate(users):
+            if k not in matched and live:
+                lidar_only = self._lidar_object(cluster, lane, obs, dt, crosswalk_m)
                 if lidar_only is not None:
                     tracks.append(lidar_only[1])
                     fused.append(lidar_only[0])
@@ -120,33 +148,36 @@ class ObjectFusion:
 
     def _lidar_object(
         self,
-        span: tuple[float, float, float, float, float, LidarCluster],
+        cluster: LidarCluster,
         lane: LaneGeometry,
         obs: Observation,
         dt: float,
         crosswalk_m: float | None,
     ) -> tuple[FusedObject, _Track] | None:
-        """A road-user cluster no camera box explains (outside the camera's view, or missed):
-        reported with a class guessed from its footprint and a lower confidence."""
+        """A road-user cluster no camera box explains (outside the camera's view, or missed),
+        at any bearing within the near field: reported with the class of the track it
+        continues, else the one its size gives, and a lower confidence (module docstring)."""
         c = self.config
-        cluster = span[5]
         cx, cy = cluster.centroid[0], cluster.centroid[1]
         ex, ey = cluster.extent[0], cluster.extent[1]
         front = obs.ego.length_m / 2.0
-        if cx + ex / 2.0 < front - 1.0 or math.hypot(cx - front, cy) > c.lidar_only_range_m:
-            return None
-        size = max(ex, ey)
-        kind = (
-            ObjectClass.VEHICLE
-            if size >= 2.5
-            else ObjectClass.CYCLIST
-            if size >= 1.2
-            else ObjectClass.PEDESTRIAN
+        rng = math.hypot(
+            _gap(cx - ex / 2.0 - front, cx + ex / 2.0 - front), _gap(cy - ey / 2.0, cy + ey / 2.0)
         )
-        rng = math.hypot(max(cx - ex / 2.0 - front, 0.0), max(abs(cy) - ey / 2.0, 0.0))
+        if rng > c.lidar_only_range_m:
+            return None
+        e = obs.ego
+        cos, sin = math.cos(e.yaw), math.sin(e.yaw)
+        previous = self._nearest(None, e.x + cos * cx - sin * cy, e.y + sin * cx + cos * cy)
+        if previous is not None:
+            kind, source = previous.kind, "track"
+        else:
+            kind, classified = classify_cluster(cluster, c)
+            source = "size" if classified else "unclassified"
         track = self._track(kind, cx, cy, rng, obs, dt)
         det = Detection(kind, c.lidar_only_confidence, (0.0, 0.0, 0.0, 0.0))
-        return self._object(det, track, cx, cy, rng, "lidar_only", lane, obs, crosswalk_m), track
+        fused = self._object(det, track, cx, cy, rng, "lidar_only", lane, obs, crosswalk_m)
+        return dataclasses.replace(fused, kind_source=source), track
 
     # --- geometry --------------------------------------------------------------------------
 
@@ -170,17 +201,17 @@ class ObjectFusion:
         return math.atan2(self.spec.width / 2.0 - u, self.spec.focal_px)
 
     def _cluster_spans(
-        self, clusters: tuple[LidarCluster, ...]
+        self, clusters: list[LidarCluster]
     ) -> list[tuple[float, float, float, float, float, LidarCluster]]:
         """(angle low, angle high, near range from the camera, x, y, cluster) per road-user
-        cluster ahead of the camera."""
+        cluster, index for index; the ones behind the camera get an empty span (no box can
+        match them: they are left to the LiDAR-only objects)."""
         out = []
         for c in clusters:
-            if c.structure:
-                continue  # a building wall, not a road user
             dx, dy = c.centroid[0] - self.spec.x_m, c.centroid[1] - self.spec.y_m
             r = math.hypot(dx, dy)
-            if r < 0.5 or dx <= -3.0:  # behind the camera: kept for LiDAR-only objects
+            if r < 0.5 or dx <= -3.0:  # behind the camera
+                out.append((math.inf, -math.inf, math.inf, c.centroid[0], c.centroid[1], c))
                 continue
             half = math.atan2(0.5 * math.hypot(c.extent[0], c.extent[1]), r)
             a = math.atan2(dy, dx)
@@ -240,10 +271,11 @@ class ObjectFusion:
         closing = (1 - a) * prev.closing + a * (prev.range_m - rng) / dt
         return _Track(kind, mx, my, vx, vy, rng, closing, prev.age + 1)
 
-    def _nearest(self, kind: ObjectClass, x: float, y: float) -> _Track | None:
+    def _nearest(self, kind: ObjectClass | None, x: float, y: float) -> _Track | None:
+        """Last tick's nearest track of ``kind`` (None: of any kind) within the gate."""
         best, best_d = None, self.config.gate_m
         for t in self._tracks:
-            if t.kind is not kind:
+            if kind is not None and t.kind is not kind:
                 continue
             d = math.hypot(t.x - x, t.y - y)
             if d < best_d:
@@ -330,6 +362,29 @@ class ObjectFusion:
         if off < 0:
             return LaneRelation.RIGHT_LANE
         return LaneRelation.UNKNOWN
+
+
+def classify_cluster(
+    cluster: LidarCluster, config: ObjectFusionConfig | None = None
+) -> tuple[ObjectClass, bool]:
+    """The class a cluster's footprint (x, y extent) and height (its highest return) give, and
+    whether it could be told (module docstring): vehicle, cyclist or pedestrian; a small cluster
+    too low to be called a walker cannot be classified and is read as a pedestrian (False), the
+    worst case for safety. The height is the top, not the extent: within about 2 m of the car
+    the LiDAR's lowest ray passes over a walker's legs (its mount is 2.4 m up, its lowest ray
+    30 deg down)."""
+    c = config or ObjectFusionConfig()
+    length, height = max(cluster.extent[0], cluster.extent[1]), cluster.top_m
+    if length >= c.vehicle_min_m or height >= c.vehicle_min_height_m:
+        return ObjectClass.VEHICLE, True
+    if length >= c.cyclist_min_m:
+        return ObjectClass.CYCLIST, True
+    return ObjectClass.PEDESTRIAN, height >= c.pedestrian_min_height_m
+
+
+def _gap(lo: float, hi: float) -> float:
+    """Distance from 0 to the interval [lo, hi] (0 inside it)."""
+    return lo if lo > 0.0 else -hi if hi < 0.0 else 0.0
 
 
 def _lane_centre(lane: LaneGeometry, x: float) -> float:
