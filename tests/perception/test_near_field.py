@@ -132,7 +132,7 @@ def _track(kind: ObjectClass, x: float, y: float):
     [
         ((4.4, 1.7, 1.2), 1.5, ObjectClass.VEHICLE, True),  # a car's side
         ((0.3, 1.8, 1.2), 1.5, ObjectClass.CYCLIST, True),  # a car end on: a cyclist (a VRU)
-        ((0.6, 0.8, 2.9), 3.2, ObjectClass.VEHICLE, True),  # too tall for a person: a truck
+        ((0.1, 0.1, 2.9), 3.3, ObjectClass.STATIC, True),  # thin, too tall for anyone: a pole
         ((1.7, 0.5, 1.4), 1.7, ObjectClass.CYCLIST, True),
         ((0.4, 0.4, 1.5), 1.8, ObjectClass.PEDESTRIAN, True),  # small and tall: a walker
         ((0.4, 0.4, 0.5), 1.8, ObjectClass.PEDESTRIAN, True),  # its legs under the lowest ray

@@ -25,14 +25,16 @@ point of the cluster's footprint (so a car behind is at least the ego's length a
 bearing that of the cluster's centroid seen from the front bumper (up to +-180 deg), their lane
 relation as for boxes, their confidence ``lidar_only_confidence``. Their class:
 
-- a cluster that continues a track (within ``gate_m``, of any class) keeps the track's class:
-  a walker the camera saw stays a walker when it passes beside the car;
-- else from its size (:func:`classify_cluster`): a footprint at least ``vehicle_min_m`` long,
-  or a top higher than ``vehicle_min_height_m`` (no walker or rider is that tall), is a vehicle;
-  one at least ``cyclist_min_m`` long a cyclist; a smaller one a pedestrian: a walker when its
-  highest return is ``pedestrian_min_height_m`` up, otherwise a cluster that cannot be
-  classified (a child, a partial view, one ring of returns, a bollard), read at its worst: as a
-  pedestrian, the most vulnerable class, never as nothing.
+- a cluster outside the camera's view that continues a track (within ``gate_m``, of any class)
+  keeps the track's class: a walker the camera saw stays a walker when it passes beside the car
+  (in the view, where boxes explain what the camera sees, the size decides);
+- else from its size (:func:`classify_cluster`): a footprint at least ``vehicle_min_m`` long
+  is a vehicle; one at least ``cyclist_min_m`` long a cyclist; a smaller one whose top is
+  higher than ``static_min_height_m`` (taller than any walker or rider: a light pole, a sign
+  post) static; a smaller, lower one a pedestrian: a walker when its highest return is
+  ``pedestrian_min_height_m`` up, otherwise a cluster that cannot be classified (a child, a
+  partial view, a slice of a car between two of the LiDAR's columns, a bollard), read at its
+  worst: as a pedestrian, the most vulnerable class, never as nothing.
 """
 
 from __future__ import annotations
@@ -65,8 +67,8 @@ class ObjectFusionConfig:
     # reported this close to the front bumper, at any bearing (the near field)
     lidar_only_confidence: float = 0.5
     vehicle_min_m: float = 2.5  # a cluster's footprint this long is a vehicle ...
-    vehicle_min_height_m: float = 2.2  # ... and so is one this tall (a bus or truck end on)
-    cyclist_min_m: float = 1.2  # ... this long a cyclist; smaller: a pedestrian ...
+    cyclist_min_m: float = 1.2  # ... this long a cyclist; smaller and this tall: static (a pole)
+    static_min_height_m: float = 2.2  # ... smaller and lower: a pedestrian ...
     pedestrian_min_height_m: float = 1.0  # ... this tall a walker; lower: unclassified (read as
     # a pedestrian)
     heading_min_age: int = 10  # a track's direction of travel is reported from this age ...
@@ -168,7 +170,9 @@ class ObjectFusion:
             return None
         e = obs.ego
         cos, sin = math.cos(e.yaw), math.sin(e.yaw)
-        previous = self._nearest(None, e.x + cos * cx - sin * cy, e.y + sin * cx + cos * cy)
+        previous = None
+        if abs(math.atan2(cy, cx - self.spec.x_m)) > math.radians(self.spec.fov_deg / 2.0):
+            previous = self._nearest(None, e.x + cos * cx - sin * cy, e.y + sin * cx + cos * cy)
         if previous is not None:
             kind, source = previous.kind, "track"
         else:
@@ -368,17 +372,19 @@ def classify_cluster(
     cluster: LidarCluster, config: ObjectFusionConfig | None = None
 ) -> tuple[ObjectClass, bool]:
     """The class a cluster's footprint (x, y extent) and height (its highest return) give, and
-    whether it could be told (module docstring): vehicle, cyclist or pedestrian; a small cluster
-    too low to be called a walker cannot be classified and is read as a pedestrian (False), the
-    worst case for safety. The height is the top, not the extent: within about 2 m of the car
-    the LiDAR's lowest ray passes over a walker's legs (its mount is 2.4 m up, its lowest ray
-    30 deg down)."""
+    whether it could be told (module docstring): vehicle, cyclist, static (a pole) or
+    pedestrian; a small cluster too low to be called a walker cannot be classified and is read
+    as a pedestrian (False), the worst case for safety. The height is the top, not the extent:
+    within about 2 m of the car the LiDAR's lowest ray passes over a walker's legs (its mount is
+    2.4 m up, its lowest ray 30 deg down)."""
     c = config or ObjectFusionConfig()
     length, height = max(cluster.extent[0], cluster.extent[1]), cluster.top_m
-    if length >= c.vehicle_min_m or height >= c.vehicle_min_height_m:
+    if length >= c.vehicle_min_m:
         return ObjectClass.VEHICLE, True
     if length >= c.cyclist_min_m:
         return ObjectClass.CYCLIST, True
+    if height >= c.static_min_height_m:
+        return ObjectClass.STATIC, True  # thin and taller than anyone: a pole, a sign post
     return ObjectClass.PEDESTRIAN, height >= c.pedestrian_min_height_m
 
 
