@@ -13,12 +13,14 @@ Model (numbers in :class:`PrivilegedConfig`):
   front bumper, i.e. about 25 m behind the rear bumper) and within the LiDAR range of the
   weather is seen when it is not occluded and a draw succeeds with the LiDAR's detection
   probability ``lidar_detection_base * (1 - lidar_dropout(weather))`` (an active sensor: no
-  night penalty, but rain and fog scatter its returns). Inside the camera's view and range the
-  camera's rule and probability hold; the near field covers the rest (beside, behind, and
-  ahead beyond the camera's range in a storm). The world judges occlusion only inside the
-  camera's field of view (``WorldConfig.camera_fov_half_deg``); beyond it an actor is occluded
-  when a standing vehicle's body is on the line from the LiDAR mount (buildings are not judged
-  there: within 30 m beside and behind the car they rarely stand between it and a road user).
+  night penalty, but rain and fog scatter its returns), from draws of its own (the camera's
+  objects get the same draws and noise as without the near field). Inside the camera's view
+  and range the camera's rule and probability hold; the near field covers the rest (beside,
+  behind, and ahead beyond the camera's range in a storm). The world judges occlusion only
+  inside the camera's field of view (``WorldConfig.camera_fov_half_deg``); beyond it an actor
+  is occluded when a standing vehicle's body is on the line from the LiDAR mount (buildings
+  are not judged there: within 30 m beside and behind the car they rarely stand between it and
+  a road user).
   30 m is the sensor mode's LiDAR-only range (``ObjectFusionConfig.lidar_only_range_m``): both
   modes report the same near field. A car returns points at every bearing within it; a walker,
   with the LiDAR's 4.1 deg azimuth step, is hit in every scan only within about 7 m (in some
@@ -145,6 +147,10 @@ class PrivilegedPerception:
         self.config = config or PrivilegedConfig()
         self.rng = random.Random(f"perception-{seed}")  # detection draws
         self.gauss = GaussianStream(seed)  # measurement noise
+        # the LiDAR near field's own draws: the camera's objects get the noise they got before
+        # the near field, whatever it adds
+        self.lidar_rng = random.Random(f"perception-lidar-{seed}")
+        self.lidar_gauss = GaussianStream(seed + 0x4C494441)  # "LIDA"
         self._frozen: tuple[tuple[str, DetectedObject], ...] = ()  # (actor id, object)
         self._tracks: dict[str, int] = {}  # actor id -> tick it was (re)acquired
         self.seen_ids: tuple[str, ...] = ()  # ground-truth ids behind the last detections
@@ -209,9 +215,9 @@ class PrivilegedPerception:
         for actor, rel in zip(obs.actors, _relative(obs), strict=True):
             in_view = abs(rel.bearing) <= fov
             if camera and in_view and rel.distance <= reach:
-                p = detection_probability(w, rel.distance)  # the camera's rule
-            elif rel.distance <= near:
-                p = p_lidar  # the LiDAR's near field
+                p, rng, gauss = detection_probability(w, rel.distance), self.rng, self.gauss
+            elif rel.distance <= near:  # the LiDAR's near field
+                p, rng, gauss = p_lidar, self.lidar_rng, self.lidar_gauss
             else:
                 continue
             if rel.occluded:
@@ -223,11 +229,11 @@ class PrivilegedPerception:
             acquired = self._tracks.get(actor.id)
             if acquired is not None and obs.tick - acquired <= c.track_hold_ticks:
                 tracks[actor.id] = acquired  # still tracked
-            elif self.rng.random() < p:
+            elif rng.random() < p:
                 tracks[actor.id] = obs.tick  # (re-)acquired by the detector
             else:
                 continue
-            found[actor.id] = self._noisy(actor, rel, p, sigma_gain, obs)
+            found[actor.id] = self._noisy(actor, rel, p, sigma_gain, obs, gauss)
         self._tracks = tracks  # out of view or missed: the track is lost
         return found
 
@@ -238,8 +244,9 @@ class PrivilegedPerception:
         p: float,
         gain: float,
         obs: Observation,
+        g: GaussianStream,
     ) -> DetectedObject:
-        c, g = self.config, self.gauss
+        c = self.config
         distance, bearing, closing = rel.distance, rel.bearing, rel.closing
         sigma = (c.distance_noise_frac * distance + c.distance_noise_floor_m) * gain
         lane = obs.relations.get(actor.id, LaneRelation.UNKNOWN)
@@ -252,17 +259,17 @@ class PrivilegedPerception:
             lane=lane,
             on_crosswalk=lane is LaneRelation.CROSSING and actor.kind is ObjectClass.PEDESTRIAN,
             speed_mps=max(actor.speed_mps + g(0.0, c.speed_noise_mps), 0.0),
-            heading_deg=self._heading(actor, obs, gain),
+            heading_deg=self._heading(actor, obs, gain, g),
         )
 
-    def _heading(self, actor: ActorState, obs: Observation, gain: float) -> float | None:
+    def _heading(
+        self, actor: ActorState, obs: Observation, gain: float, g: GaussianStream
+    ) -> float | None:
         """Direction of travel relative to the ego (noisy), None for a standing actor."""
         c = self.config
         if actor.parked or actor.speed_mps < c.moving_mps:
             return None
-        relative = math.degrees(actor.yaw - obs.ego.yaw) + self.gauss(
-            0.0, c.heading_noise_deg * gain
-        )
+        relative = math.degrees(actor.yaw - obs.ego.yaw) + g(0.0, c.heading_noise_deg * gain)
         return (relative + 180.0) % 360.0 - 180.0
 
     # --- free space ------------------------------------------------------------------------
