@@ -143,7 +143,7 @@ def test_side_sectors_and_the_bend() -> None:
     on_arc = _car(BUMPER + x + 2.25, 0.5 * kappa * x * x, math.atan(kappa * x), "arc")
     assert _process(
         observation((on_arc,), lane=LaneGeometry(curvature_1pm=kappa))
-    ).front_distance_m == pytest.approx(x, abs=0.5)
+    ).front_distance_m == pytest.approx(x, abs=1.0)  # measured along the arc: a little more
     assert _process(observation((on_arc,))).front_distance_m == 50.0  # not with a straight corridor
 
 
@@ -209,3 +209,16 @@ def test_front_distance_to_a_real_lead_in_sumo(world) -> None:
         assert truth == pytest.approx(gap, abs=3.0)  # the hazard put it there
         result = proc.process(sim.scan(obs, 1), obs.lane.curvature_1pm)
         assert abs(result.front_distance_m - truth) <= 0.5, (gap, truth, result)
+
+
+def test_the_front_sector_follows_the_planned_path() -> None:
+    # a car 12 m straight ahead; the planned path turns right before it: beside the path
+    car = _car(BUMPER + 12.0 + 2.25, 0.0, math.pi / 2, "waiting")
+    cloud = LidarSimulator(None).scan(observation((car,)), 1)
+    turn = tuple((float(x), 0.0) for x in range(1, 6)) + tuple(
+        (5.0, -float(y)) for y in range(1, 30)
+    )
+    straight = LidarProcessor().process(cloud, 0.0)
+    turning = LidarProcessor().process(cloud, 0.0, turn)
+    assert straight.front_distance_m < 14.0  # its near side, 13.35 m ahead
+    assert turning.front_distance_m == pytest.approx(turning.range_m)

@@ -65,7 +65,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from asildrive.corridor import Corridor, bumper_frame
+from asildrive.corridor import Corridor
 from asildrive.messages import (
     DetectedObject,
     LaneGeometry,
@@ -80,6 +80,7 @@ from asildrive.messages import (
     WeatherTrend,
 )
 from asildrive.numeric import clamp
+from asildrive.perception.base import planned_path
 from asildrive.world.base import ActorState, Observation
 from asildrive.world.geometry import wrap_degrees
 from asildrive.world.oracles import body_hides
@@ -370,25 +371,6 @@ def _corners(a: ActorState) -> tuple[tuple[float, float], ...]:
         (a.x + u * hl * c - v * hw * s, a.y + u * hl * s + v * hw * c)
         for u, v in ((1, 1), (1, -1), (-1, -1), (-1, 1))
     )
-
-
-PATH_REACH_M = 50.0  # the planned path reported in the perception state, this far ahead
-_path_cache: list = [None, ()]  # the last observation's planned path in the bumper frame
-
-
-def planned_path(obs: Observation) -> tuple[tuple[float, float], ...]:
-    """The observation's planned path ahead in the bumper frame (cm steps, ``PATH_REACH_M``
-    far; points behind the bumper left out), computed once per observation."""
-    if _path_cache[0] is obs:
-        return _path_cache[1]
-    fx, fy = obs.ego.front_bumper
-    out = []
-    for x, y in bumper_frame(obs.path, fx, fy, obs.ego.yaw):
-        if x > 0.0 and math.hypot(x, y) <= PATH_REACH_M:
-            out.append((round(x, 2), round(y, 2)))
-    path = tuple(out)
-    _path_cache[0], _path_cache[1] = obs, path
-    return path
 
 
 class _Relative(NamedTuple):

@@ -43,7 +43,7 @@ from asildrive.messages import (
     WeatherTrend,
 )
 from asildrive.numeric import clamp
-from asildrive.perception.base import PerceptionOptions
+from asildrive.perception.base import PerceptionOptions, planned_path
 from asildrive.perception.privileged import PrivilegedConfig
 from asildrive.perception.sensor.detector import Detection, Detector, make_detector
 from asildrive.perception.sensor.lanes import LaneDetector
@@ -123,7 +123,8 @@ class SensorPerception:
         marks = self.markings.detect(image, lane_raw) if image is not None else None
         clock.lap("markings")
         cloud = frame.lidar
-        lidar = self.lidar.process(cloud, lane.curvature_1pm) if cloud is not None else None
+        path = planned_path(obs)
+        lidar = self.lidar.process(cloud, lane.curvature_1pm, path) if cloud is not None else None
         clock.lap("lidar")
         detections = self.detector.detect(image, obs) if image is not None else ()
         clock.lap("detector")
@@ -159,6 +160,7 @@ class SensorPerception:
             visibility=Visibility(visibility_range_m(w), obs.cross_traffic_observable),
             road=obs.road,
             sensors=SensorHealth(faults, limitation),
+            path=path,
         )
         clock.lap("lights_fusion")
         self.stage_ms = clock.laps

@@ -40,6 +40,7 @@ import math
 import cv2
 import numpy as np
 
+from asildrive.corridor import Corridor, Points
 from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
 from asildrive.perception.privileged import PrivilegedConfig
 from asildrive.world.sensors.spec import LidarSpec
@@ -107,8 +108,11 @@ class LidarProcessor:
         self._join = np.ones((size, size), dtype=np.uint8)
         self._near = np.ones((3, 3), dtype=np.uint8)
 
-    def process(self, points: np.ndarray, curvature_1pm: float = 0.0) -> LidarResult:
-        """Ground, clusters and sector distances of one cloud, float (N, >= 3) in the ego frame."""
+    def process(
+        self, points: np.ndarray, curvature_1pm: float = 0.0, path: Points = ()
+    ) -> LidarResult:
+        """Ground, clusters and sector distances of one cloud, float (N, >= 3) in the ego frame;
+        the sectors along the planned ``path`` (bumper frame; empty: the lane's arc)."""
         c = self.config
         xyz = self._own_body_removed(np.asarray(points, dtype=np.float64)[:, :3])
         reach = self._reach(xyz)
@@ -117,13 +121,13 @@ class LidarProcessor:
         tall = height > c.max_height_m
         obstacles = xyz[~ground & ~tall]
         cells = self._cells(obstacles)
-        structure = self._structures(xyz, height, obstacles, cells, curvature_1pm)
+        structure = self._structures(xyz, height, obstacles, cells, curvature_1pm, path)
         users = ~structure
         labels = self._split_labels(cells, users)
         front, left, right = self.sector_distances(
-            obstacles[users], curvature_1pm, reach, labels[users]
+            obstacles[users], curvature_1pm, reach, labels[users], path
         )
-        wall = self.sector_distances(obstacles[structure], curvature_1pm, reach)[0]
+        wall = self.sector_distances(obstacles[structure], curvature_1pm, reach, path=path)[0]
         return LidarResult(
             front_distance_m=front,
             front_left_distance_m=left,
@@ -141,13 +145,14 @@ class LidarProcessor:
         curvature_1pm: float,
         reach: float,
         labels: np.ndarray | None = None,
+        path: Points = (),
     ) -> tuple[float, float, float]:
         """Front, front-left, front-right distances (m) of obstacle points (M, >= 2) in the ego
         frame, capped at ``reach``. With cluster ``labels`` (M,), as for an actor in the
         privileged model, a cluster in front counts there only, and one reaching back beside
         the ego (behind the front bumper) in no side sector."""
         s = self.config.sectors
-        x, y = self._bumper_frame(obstacles, curvature_1pm)
+        x, y = self._bumper_frame(obstacles, curvature_1pm, path)
         ahead = x > 0.0
         front = self._front_corridor(x, y)
         side = ahead & (x <= s.side_sector_range_m)
@@ -167,11 +172,15 @@ class LidarProcessor:
     # --- steps -----------------------------------------------------------------------------
 
     def _bumper_frame(
-        self, points: np.ndarray, curvature_1pm: float
+        self, points: np.ndarray, curvature_1pm: float, path: Points = ()
     ) -> tuple[np.ndarray, np.ndarray]:
-        """x ahead of the front bumper and y off the lane's arc (the bent sectors' frame)."""
+        """Station along the corridor (the planned path, else the lane's arc) from the front
+        bumper and offset from it (``asildrive.corridor``): the sectors' frame."""
         x = points[:, 0] - self.config.ego_length_m / 2.0
-        return x, points[:, 1] - 0.5 * curvature_1pm * x * x
+        if not len(x):
+            return x, points[:, 1]
+        station, offset, _ = Corridor.of(path, curvature_1pm).project(x, points[:, 1])
+        return station, offset
 
     def _front_corridor(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         return (x > 0.0) & (np.abs(y) <= self.config.sectors.corridor_half_width_m)
@@ -231,6 +240,7 @@ class LidarProcessor:
         obstacles: np.ndarray,
         cells: np.ndarray,
         curvature_1pm: float,
+        path: Points = (),
     ) -> np.ndarray:
         """Bool per obstacle point: a building's (step 3 of the module docstring)."""
         c = self.config
@@ -240,7 +250,7 @@ class LidarProcessor:
         top = self._view_top(xyz[near_wall]) - c.fov_top_margin_m
         near_wall[near_wall] = height[near_wall] > top
         if near_wall.any():
-            beside = ~self._front_corridor(*self._bumper_frame(obstacles, curvature_1pm))
+            beside = ~self._front_corridor(*self._bumper_frame(obstacles, curvature_1pm, path))
             structure |= beside & self._structure(self._cells(xyz[near_wall]), cells)
         return structure
 
