@@ -90,8 +90,11 @@ class Corridor:
         gap = (t - tc) ** 2 + n * n
         best = np.argmin(gap, axis=1)
         rows = np.arange(len(px))
-        station = self._start[best] + t[rows, best]
-        offset = n[rows, best]
+        # the foot on the nearest segment (a vertex when the point lies past a segment's end:
+        # a point beyond the corner of a turn is that far from the corner, not on the line)
+        station = self._start[best] + tc[rows, best]
+        side = np.where(n[rows, best] < 0.0, -1.0, 1.0)
+        offset = side * np.sqrt(gap[rows, best])
         heading = self._heading[best]
         return station.reshape(shape), offset.reshape(shape), heading.reshape(shape)
 
