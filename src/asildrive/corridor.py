@@ -22,6 +22,9 @@ from asildrive.messages import LaneRelation, ObjectClass, PerceptionState
 from asildrive.numeric import finite_or
 
 MIN_AHEAD_M = 1.0  # path points nearer the bumper than this are left out (the ego is there)
+BODY_M = 10.0  # behind the bumper the corridor is the ego's own axis, this long (its body
+# and more): a car beside the front corner is judged against the ego's sides, not against the
+# line from the bumper to a path point that the ego, off its lane's centre, has yet to reach
 ARC_LENGTH_M = 60.0  # the arc without a path: this long, in steps of ARC_STEP_M
 ARC_STEP_M = 2.0
 
@@ -34,9 +37,12 @@ class Corridor:
     __slots__ = ("_a", "_d", "_heading", "_len", "_start", "length_m")
 
     def __init__(self, points: np.ndarray) -> None:
+        """``points``: the polyline ahead from the bumper ``(0, 0)``; the ego's axis behind it
+        (``BODY_M``) is put in front of them, and stations count from the bumper."""
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         if len(pts) < 2:
             pts = np.array([[0.0, 0.0], [1.0, 0.0]])
+        pts = np.vstack(([-BODY_M, 0.0], pts))
         self._a = pts[:-1]
         d = pts[1:] - pts[:-1]
         self._len = np.hypot(d[:, 0], d[:, 1])
@@ -45,9 +51,9 @@ class Corridor:
         if not len(self._len):
             self._a, d, self._len = np.zeros((1, 2)), np.array([[1.0, 0.0]]), np.ones(1)
         self._d = d / self._len[:, None]
-        self._start = np.concatenate(([0.0], np.cumsum(self._len)[:-1]))
+        self._start = np.concatenate(([0.0], np.cumsum(self._len)[:-1])) - BODY_M
         self._heading = np.arctan2(self._d[:, 1], self._d[:, 0])
-        self.length_m = float(self._start[-1] + self._len[-1])
+        self.length_m = float(self._start[-1] + self._len[-1])  # ahead of the bumper
 
     @classmethod
     def of(cls, path: Points, curvature_1pm: float) -> Corridor:
@@ -70,7 +76,7 @@ class Corridor:
     @property
     def straight(self) -> bool:
         """One direction all along (a straight road ahead)."""
-        return bool(np.ptp(self._heading) < 1e-6) if len(self._heading) else True
+        return bool(np.ptp(self._heading) < 1e-6)
 
     def project(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Station, offset and the corridor's heading there (rad, from the ego's x axis) of
