@@ -30,6 +30,7 @@ import numpy as np
 
 from asildrive.agents.base import SafetyAssessment
 from asildrive.agents.roster import DEFAULT_AGENTS, base_weights
+from asildrive.agents.safety import TYPICAL_SIZE_M
 from asildrive.corridor import corridor_of, vru_in_path
 from asildrive.frozen import frozen
 from asildrive.messages import (
@@ -194,10 +195,12 @@ def _line_makeable(distance_m: float, safety: SafetyAssessment, config: ArbiterC
 def path_distance_m(state: PerceptionState, within_m: float, half_width_m: float) -> float:
     """The free space in the path: the front distance, or a detected object (any class but a
     light) nearer than ``within_m`` in the ego lane or in no known lane, ahead (within +-60
-    deg: the range is to its nearest point, the bearing to its centre, so one beside the bumper
-    is not in the path) and within ``half_width_m`` of the corridor's line (the planned path,
-    ``asildrive.corridor``: a turn's too). An object in a known other lane (a parked car, the
-    next lane) is the front distance's to judge."""
+    deg of its centre) and over the corridor (the planned path, ``asildrive.corridor``: a
+    turn's too): its centre, ``distance + half its typical length`` along its bearing, within
+    ``half_width_m`` plus half its typical width of the corridor's line. (The range is to its
+    nearest point, the bearing to its centre: the point at that range on that bearing is not
+    on the object, and for a car beside the bumper it lies in front of it.) An object in a
+    known other lane (a parked car, the next lane) is the front distance's to judge."""
     nearest = state.front_distance_m
     near = [
         o
@@ -209,15 +212,17 @@ def path_distance_m(state: PerceptionState, within_m: float, half_width_m: float
     ]
     if not near:
         return nearest
+    sizes = [TYPICAL_SIZE_M.get(o.kind, _SMALL) for o in near]
     b = np.radians([o.bearing_deg for o in near])
-    r = np.array([o.distance_m for o in near], dtype=float)
+    r = np.array([o.distance_m + size[0] / 2.0 for o, size in zip(near, sizes, strict=True)])
     _, offset, _ = corridor_of(state).project(r * np.cos(b), r * np.sin(b))
-    for o, y in zip(near, offset, strict=True):
-        if not abs(y) > half_width_m:  # NaN: in the path
+    for o, y, size in zip(near, offset, sizes, strict=True):
+        if not abs(y) > half_width_m + size[1] / 2.0:  # NaN: in the path
             nearest = min(nearest, o.distance_m)
     return nearest
 
 
+_SMALL = (0.6, 0.6)  # [m] the typical size of an object of no listed class (a static one)
 _AHEAD_DEG = 60.0
 _OWN_LANE = (LaneRelation.EGO_LANE, LaneRelation.UNKNOWN)
 
