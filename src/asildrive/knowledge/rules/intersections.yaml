@@ -7,16 +7,17 @@ rules:
   - id: 70
     name: stop_sign_full_stop
     category: intersections
-    condition: "junction_control == 'stop' and approaching_intersection and intersection_distance_m < 30 and ego_speed_kmh > 3"
+    condition: "junction_control == 'stop' and approaching_intersection and intersection_distance_m < 30 and ego_speed_kmh > 1"
     action: {type: stop_before, distance: intersection_distance_m, margin_m: 1.5, decel_mps2: 2.0}
     severity: critical
     rationale: A stop sign requires a full stop at the line; once stopped the vehicle may creep on.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: released below 1 km/h, a stop (at 3 km/h the car crept on without ever stopping: 0.5 m/s is the stop oracle)'}
     examples:
       fires:
         - {junction_control: stop, approaching_intersection: true, intersection_distance_m: 20, ego_speed_kmh: 25}
+        - {junction_control: stop, approaching_intersection: true, intersection_distance_m: 3, ego_speed_kmh: 2.5}
       quiet:
-        - {junction_control: stop, approaching_intersection: true, intersection_distance_m: 20, ego_speed_kmh: 2}
+        - {junction_control: stop, approaching_intersection: true, intersection_distance_m: 20, ego_speed_kmh: 0.5}
 
   - id: 71
     name: yield_sign_slow_approach
