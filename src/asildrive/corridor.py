@@ -82,7 +82,10 @@ class Corridor:
         """Station, offset and the corridor's heading there (rad, from the ego's x axis) of
         each point (arrays of equal shape). Before the start: along the first segment's line;
         past the end: along the last one's."""
-        px, py = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        with np.errstate(over="ignore", invalid="ignore"):  # absurd inputs: inf / NaN out
+            return self._project(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+
+    def _project(self, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         shape = px.shape
         px, py = px.reshape(-1, 1), py.reshape(-1, 1)
         rx, ry = px - self._a[:, 0], py - self._a[:, 1]

@@ -29,7 +29,7 @@ import numpy as np
 
 from asildrive.agents.base import SafetyAssessment
 from asildrive.corridor import Corridor
-from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M
+from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M, TICK_S
 from asildrive.knowledge.engine import QUIET, RuleEngine
 from asildrive.knowledge.rules import default_engine
 from asildrive.messages import (
@@ -85,7 +85,7 @@ class SafetyConfig:
     path_horizon_s: float = 5.0  # [s] how far ahead the paths are followed
     path_range_m: float = 30.0  # [m] objects beyond this are left to the TTC ahead
     path_margin_m: float = 0.2  # [m] added around the ego's box
-    path_step_s: float = 0.05  # [s] the boxes are compared this often (one tick)
+    path_step_s: float = TICK_S  # [s] the boxes are compared this often (one tick)
     ego_length_m: float = EGO_LENGTH_M  # [m] the ego's box (the perception state does not carry it)
     ego_width_m: float = EGO_WIDTH_M
     # recommendations
