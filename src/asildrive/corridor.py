@@ -42,7 +42,7 @@ class Corridor:
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         if len(pts) < 2:
             pts = np.array([[0.0, 0.0], [1.0, 0.0]])
-        pts = np.vstack(([-BODY_M, 0.0], pts))
+        pts = _simplified(np.vstack(([-BODY_M, 0.0], pts)))
         self._a = pts[:-1]
         d = pts[1:] - pts[:-1]
         self._len = np.hypot(d[:, 0], d[:, 1])
@@ -119,6 +119,19 @@ class Corridor:
         )
 
 
+def _simplified(pts: np.ndarray, tolerance_m: float = 0.02) -> np.ndarray:
+    """The polyline without the inner points that lie on the line through their neighbours (a
+    straight road is one segment ahead of the body's, whatever its point spacing)."""
+    if len(pts) < 3:
+        return pts
+    a, b, c = pts[:-2], pts[1:-1], pts[2:]
+    d = c - a
+    length = np.hypot(d[:, 0], d[:, 1])
+    cross = np.abs(d[:, 0] * (b[:, 1] - a[:, 1]) - d[:, 1] * (b[:, 0] - a[:, 0]))
+    bent = ~(cross <= tolerance_m * np.maximum(length, 1e-9))
+    return pts[np.concatenate(([True], bent, [True]))]
+
+
 def bumper_frame(
     points: Points, x0: float, y0: float, yaw: float
 ) -> tuple[tuple[float, float], ...]:
@@ -140,15 +153,18 @@ CROSSWALK_BAND_M = 5.0  # a walker on a crosswalk this near the path's centre li
 LOOKAHEAD_MAX_S = 3.0  # how far ahead a walker's motion towards the path is followed
 _VRU = (ObjectClass.PEDESTRIAN, ObjectClass.CYCLIST)
 _PATH_LANES = (LaneRelation.EGO_LANE, LaneRelation.CROSSING, LaneRelation.UNKNOWN)
-_cache: list = [None, None]  # the last state's corridor
+_cache: list = [None, None, None]  # the last corridor: its path, its curvature, the corridor
+_vru_cache: list = [None, None]  # the last answer of vru_in_path: its key and value
 
 
 def corridor_of(state: PerceptionState) -> Corridor:
-    """The state's corridor (its path, else the lane's arc), built once per state."""
-    if _cache[0] is state:
-        return _cache[1]
-    corridor = Corridor.of(state.path, state.lane.curvature_1pm)
-    _cache[0], _cache[1] = state, corridor
+    """The state's corridor (its path, else the lane's arc), built once for a path: the raw
+    and the checked state of a tick share it."""
+    path, k = state.path, state.lane.curvature_1pm
+    if _cache[0] is path and (_cache[1] == k or (not path and _cache[1] is k)):
+        return _cache[2]
+    corridor = Corridor.of(path, k)
+    _cache[0], _cache[1], _cache[2] = path, k, corridor
     return corridor
 
 
@@ -159,6 +175,17 @@ def vru_in_path(state: PerceptionState) -> tuple[bool, ...]:
     half width plus ``KERB_MARGIN_M``) once its motion towards the path over the time the ego
     needs to get there (at most ``LOOKAHEAD_MAX_S``) is counted. A walker on the sidewalk or
     beside the path is not in it; an unknown number puts it in the path (worst case)."""
+    objects = state.objects
+    key = (objects, state.path, state.lane.curvature_1pm, state.ego_speed_kmh)
+    last = _vru_cache[0]
+    if last is not None and all(a is b or a == b for a, b in zip(last, key, strict=True)):
+        return _vru_cache[1]
+    answer = _vru_in_path(state)
+    _vru_cache[0], _vru_cache[1] = key, answer
+    return answer
+
+
+def _vru_in_path(state: PerceptionState) -> tuple[bool, ...]:
     objects = state.objects
     vru = [o.kind in _VRU and (o.lane in _PATH_LANES or o.on_crosswalk) for o in objects]
     if not any(vru):

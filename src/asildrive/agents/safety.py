@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from asildrive.agents.base import SafetyAssessment
-from asildrive.corridor import Corridor
+from asildrive.corridor import corridor_of
 from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M, TICK_S
 from asildrive.knowledge.engine import QUIET, RuleEngine
 from asildrive.knowledge.rules import default_engine
@@ -85,7 +85,7 @@ class SafetyConfig:
     path_horizon_s: float = 5.0  # [s] how far ahead the paths are followed
     path_range_m: float = 30.0  # [m] objects beyond this are left to the TTC ahead
     path_margin_m: float = 0.2  # [m] added around the ego's box
-    path_step_s: float = TICK_S  # [s] the boxes are compared this often (one tick)
+    path_step_s: float = 2 * TICK_S  # [s] the boxes are compared this often (two ticks)
     ego_length_m: float = EGO_LENGTH_M  # [m] the ego's box (the perception state does not carry it)
     ego_width_m: float = EGO_WIDTH_M
     # recommendations
@@ -186,29 +186,54 @@ TYPICAL_SIZE_M = {
 def path_conflict_s(state: PerceptionState, config: SafetyConfig) -> float:
     """Earliest time at which a moving object's box meets the ego's box (inf: none within the
     horizon): the object at constant velocity, the ego at its speed along its planned path
-    (``asildrive.corridor``: the swept path of a turn, the lane's arc without a path), both
-    boxes sampled every ``path_step_s``. Objects in the ego lane are left to the TTC ahead.
-    This is what sees a car turning across the ego's front corner, which the front sector
-    reaches only at contact, and what keeps a car waiting in the oncoming lane out of a turn's
-    path even while the ego, half-way through the turn, points at it."""
+    (``asildrive.corridor``: the swept path of a turn, the lane's arc without a path). On a
+    straight corridor both drive straight and the times come in closed form; on a bent one
+    the boxes are sampled every ``path_step_s`` (separating axes). Objects in the ego lane are
+    left to the TTC ahead. This is what sees a car turning across the ego's front corner, which
+    the front sector reaches only at contact, and what keeps a car waiting in the oncoming lane
+    out of a turn's path even while the ego, half-way through the turn, points at it."""
     movers = _movers(state, config)
     if not movers:
         return math.inf
     c = config
     v = max(kmh_to_mps(finite_or(state.ego_speed_kmh, 0.0)), 0.0)
+    corridor = corridor_of(state)
+    if corridor.straight:
+        return min(_straight_conflict_s(m, v, c) for m in movers)
     t = np.arange(0.0, c.path_horizon_s + c.path_step_s / 2, c.path_step_s)
-    ex, ey, eh = Corridor.of(state.path, finite_or(state.lane.curvature_1pm, 0.0)).pose_at(v * t)
-    eu = np.stack((np.cos(eh), np.sin(eh)))  # (2, T) the ego's heading along its path
+    ex, ey, eh = corridor.pose_at(v * t)
     half_l, half_w = c.ego_length_m / 2.0 + c.path_margin_m, c.ego_width_m / 2.0 + c.path_margin_m
-    ecx, ecy = ex - (c.ego_length_m / 2.0) * eu[0], ey - (c.ego_length_m / 2.0) * eu[1]
-    best = math.inf
-    for x, y, h, speed, length, width in movers:
-        ou = np.array([math.cos(h), math.sin(h)])
-        dx, dy = x + speed * ou[0] * t - ecx, y + speed * ou[1] * t - ecy
-        k = _first_overlap(dx, dy, eu, (half_l, half_w), ou, (length / 2.0, width / 2.0))
-        if k is not None:
-            best = min(best, float(t[k]))
-    return best
+    ecx, ecy = ex - (c.ego_length_m / 2.0) * np.cos(eh), ey - (c.ego_length_m / 2.0) * np.sin(eh)
+    m = np.array(movers)  # (M, 6): x, y, heading, speed, length, width
+    h = m[:, 2:3]
+    dx = m[:, 0:1] + m[:, 3:4] * np.cos(h) * t - ecx  # (M, T): its centre less the ego's
+    dy = m[:, 1:2] + m[:, 3:4] * np.sin(h) * t - ecy
+    hit = _overlap(dx, dy, eh, h, (half_l, half_w), m[:, 4:5] / 2.0, m[:, 5:6] / 2.0)
+    first = np.where(hit.any(axis=1), hit.argmax(axis=1), -1)
+    times = [float(t[k]) for k in first if k >= 0]
+    return min(times, default=math.inf)
+
+
+def _straight_conflict_s(mover: tuple[float, ...], v: float, c: SafetyConfig) -> float:
+    """The first time a mover's box meets the ego's, both driving straight (closed form: the
+    intervals in which the boxes overlap along and across the ego's axis)."""
+    x, y, h, speed, length, width = mover
+    ch, sh = math.cos(h), math.sin(h)
+    half_x = (abs(ch) * length + abs(sh) * width) / 2.0  # its extent along the ego's axes
+    half_y = (abs(sh) * length + abs(ch) * width) / 2.0
+    reach_y = c.ego_width_m / 2.0 + half_y + c.path_margin_m
+    lo_y, hi_y = _inside(y, speed * sh, -reach_y, reach_y)
+    lo_x, hi_x = _inside(x, speed * ch - v, -c.ego_length_m - half_x, half_x + c.path_margin_m)
+    start, end = max(lo_y, lo_x, 0.0), min(hi_y, hi_x, c.path_horizon_s)
+    return start if start <= end else math.inf
+
+
+def _inside(p: float, rate: float, lo: float, hi: float) -> tuple[float, float]:
+    """The times at which ``p + rate t`` lies in [lo, hi] (an empty interval: start > end)."""
+    if abs(rate) < 1e-9:
+        return (-math.inf, math.inf) if lo <= p <= hi else (math.inf, -math.inf)
+    a, b = (lo - p) / rate, (hi - p) / rate
+    return (a, b) if a <= b else (b, a)
 
 
 def _movers(state: PerceptionState, c: SafetyConfig) -> list[tuple[float, ...]]:
@@ -231,30 +256,31 @@ def _movers(state: PerceptionState, c: SafetyConfig) -> list[tuple[float, ...]]:
     return out
 
 
-def _first_overlap(
+def _overlap(
     dx: np.ndarray,
     dy: np.ndarray,
-    eu: np.ndarray,
+    ego_heading: np.ndarray,
+    heading: np.ndarray,
     ego_half: tuple[float, float],
-    ou: np.ndarray,
-    obj_half: tuple[float, float],
-) -> int | None:
-    """The first sample at which two rectangles overlap (separating-axis test), or None.
-    ``dx, dy``: the object's centre less the ego's per sample; ``eu`` (2, T): the ego's heading
-    per sample; ``ou`` (2,): the object's."""
-    en = np.stack((-eu[1], eu[0]))
-    on = np.array([-ou[1], ou[0]])
-    apart = np.zeros(dx.shape, dtype=bool)
-    for ax, ay in ((eu[0], eu[1]), (en[0], en[1]), (ou[0], ou[1]), (on[0], on[1])):
-        reach = (
-            ego_half[0] * np.abs(eu[0] * ax + eu[1] * ay)
-            + ego_half[1] * np.abs(en[0] * ax + en[1] * ay)
-            + obj_half[0] * np.abs(ou[0] * ax + ou[1] * ay)
-            + obj_half[1] * np.abs(on[0] * ax + on[1] * ay)
-        )
-        apart |= np.abs(dx * ax + dy * ay) > reach
-    hits = np.flatnonzero(~apart)
-    return int(hits[0]) if len(hits) else None
+    half_length: np.ndarray,
+    half_width: np.ndarray,
+) -> np.ndarray:
+    """(M, T) bool: mover m's box overlaps the ego's at sample t (separating axes: the two
+    boxes' own axes). ``dx, dy`` (M, T): the mover's centre less the ego's; ``ego_heading``
+    (T,) and ``heading`` (M, 1) [rad]; ``half_length``, ``half_width`` (M, 1)."""
+    ec, es = np.cos(ego_heading), np.sin(ego_heading)
+    oc, os_ = np.cos(heading), np.sin(heading)
+    rel = heading - ego_heading
+    c, s = np.abs(np.cos(rel)), np.abs(np.sin(rel))
+    along, across = dx * ec + dy * es, dy * ec - dx * es  # in the ego's axes
+    o_along, o_across = dx * oc + dy * os_, dy * oc - dx * os_  # in the mover's
+    hl, hw = ego_half
+    return (
+        (np.abs(along) <= hl + half_length * c + half_width * s)
+        & (np.abs(across) <= hw + half_length * s + half_width * c)
+        & (np.abs(o_along) <= half_length + hl * c + hw * s)
+        & (np.abs(o_across) <= half_width + hl * s + hw * c)
+    )
 
 
 def _lead_closing_speed(state: PerceptionState, match_m: float) -> float | None:
