@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "4239f6232bc9f853d11f59d9e3ba86ec5696dda2"
+BEHAVIOUR_COMMIT = "9a966fc8abfefd7fe2fd4aeadacaefae40736887"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
