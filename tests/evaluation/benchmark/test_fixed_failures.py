@@ -1,0 +1,49 @@
+"""Route failures the stack had and must not have again (issue 16), each a route, a seed and
+what must not happen, driven in-process for the first stretch of the route where it failed.
+
+- ``town_02`` seed 1: half-way through its right turn at the junction exit the ego pointed at
+  the queue of the oncoming lane; the straight free-space sector read that queue as 2 m ahead
+  and held the car for the rest of the episode (blocked at 40 m).
+- ``town_06`` seed 0: at the stop line of the T junction three cars waited at their own line
+  for the ego, rule 72 waited for them (a crossing vehicle within 30 m) until the route was
+  blocked at 21 m.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from asildrive.defaults import TICK_S
+from asildrive.drivers.stack import StackDriver
+from asildrive.episode import run_episode
+from asildrive.evaluation.benchmark.monitor import RouteMonitor
+from asildrive.evaluation.benchmark.run import MIN_TIMEOUT_S, RouteJob
+from asildrive.world.route import route_scenario, select_routes
+
+# (route, seed, ticks driven, the distance [m] it must get beyond by then)
+FIXED = (("town_02", 1, 1200, 80.0), ("town_06", 0, 1500, 60.0))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("name", "seed", "ticks", "beyond_m"), FIXED)
+def test_a_fixed_route_failure_stays_fixed(
+    world, name: str, seed: int, ticks: int, beyond_m: float
+) -> None:
+    route = next(r for r in select_routes(["town"]) if r.name == name)
+    job = RouteJob(route, seed, "stack", None, None)  # type: ignore[arg-type]
+    plan = world.plan_route(route)
+    longest = int((MIN_TIMEOUT_S + plan.length_m / (0.1 * plan.speed_limit_mps)) / TICK_S)
+    scenario = route_scenario(route, plan, longest)
+    result = run_episode(
+        world,
+        StackDriver(),
+        None,
+        scenario,
+        job.world_seed,
+        steps=ticks,
+        monitor=RouteMonitor(plan),
+    )
+    s = result.summary
+    assert s["distance_m"] > beyond_m, (name, seed, s["outcome"], s["distance_m"])
+    assert s["collisions"]["total"] == 0 and s["stop_sign_violations"] == 0
+    assert s["red_light_violations"] == 0 and s["crosswalk_yield_failures"] == 0
