@@ -39,9 +39,10 @@ VETO = {
 
 
 def _old(seed: int) -> dict:
-    """A committed episode summary of the stack, from before the breakdown existed."""
+    """A committed episode summary of the stack, as one from before the breakdown existed
+    (its ``decisions`` taken out)."""
     summary = json.loads((COMMITTED / f"{ROUTE}_seed{seed}" / "summary.json").read_text())
-    assert "decisions" not in summary
+    summary.pop("decisions", None)
     return summary
 
 
