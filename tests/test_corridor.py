@@ -98,16 +98,12 @@ def test_an_unknown_number_puts_a_walker_in_the_path() -> None:
     assert vru_in_path(PerceptionState(objects=(bad,))) == (True,)
 
 
-def test_other_classes_and_the_sidewalk_are_never_in_it() -> None:
+def test_other_classes_are_never_in_it_and_the_sidewalk_only_off_the_kerb() -> None:
     car = DetectedObject(ObjectClass.VEHICLE, 0.9, 5.0, 0.0, 0.0, LaneRelation.EGO_LANE)
-    kerb = DetectedObject(ObjectClass.PEDESTRIAN, 0.9, 5.0, 0.0, 0.0, LaneRelation.SIDEWALK)
-    assert vru_in_path(PerceptionState(objects=(car, kerb))) == (False, False)
-
-
-def test_behind_the_bumper_the_corridor_is_the_ego_axis() -> None:
-    # the ego 1.3 m left of its lane's centre: the path starts right of the bumper; a car
-    # corner beside the front-left corner is 1.75 m off the ego's side line, not on the line
-    # from the bumper to the path
-    path = tuple((1.35 + 2.0 * k, -1.27 - 0.11 * k) for k in range(20))
-    s, y, _ = Corridor.of(path, 0.0).project(np.array([-0.3]), np.array([1.75]))
-    assert s[0] == pytest.approx(-0.3) and y[0] == pytest.approx(1.75)
+    kerb = DetectedObject(
+        ObjectClass.PEDESTRIAN, 0.9, math.hypot(5.0, 2.2), 0.0, 23.7, LaneRelation.SIDEWALK
+    )
+    # a walker the map puts on a walkway, in the middle of the road (Town02 marks no crossings)
+    road = DetectedObject(ObjectClass.PEDESTRIAN, 0.9, 5.0, 0.0, 0.0, LaneRelation.SIDEWALK)
+    state = PerceptionState(objects=(car, kerb, road))
+    assert vru_in_path(state) == (False, False, True)

@@ -148,11 +148,18 @@ def bumper_frame(
 
 PATH_HALF_WIDTH_M = 1.3  # the corridor's half width: the ego's half width and a margin
 KERB_MARGIN_M = 1.0  # a walker or cyclist this far beside the corridor is in the path
+SIDEWALK_MARGIN_M = 0.5  # ... one the map puts on a sidewalk only this far (a walker who has
+# stepped off it, or a walkway the map calls one where no crosswalk is marked, as in Town02)
 CROSSWALK_BAND_M = 5.0  # a walker on a crosswalk this near the path's centre line is in the
 # yield zone (the crosswalk oracle judges walkers within 3 m + half the ego's length of its centre)
 LOOKAHEAD_MAX_S = 3.0  # how far ahead a walker's motion towards the path is followed
 _VRU = (ObjectClass.PEDESTRIAN, ObjectClass.CYCLIST)
-_PATH_LANES = (LaneRelation.EGO_LANE, LaneRelation.CROSSING, LaneRelation.UNKNOWN)
+_PATH_LANES = (
+    LaneRelation.EGO_LANE,
+    LaneRelation.CROSSING,
+    LaneRelation.UNKNOWN,
+    LaneRelation.SIDEWALK,
+)
 _cache: list = [None, None, None]  # the last corridor: its path, its curvature, the corridor
 _vru_cache: list = [None, None]  # the last answer of vru_in_path: its key and value
 
@@ -170,11 +177,12 @@ def corridor_of(state: PerceptionState) -> Corridor:
 
 def vru_in_path(state: PerceptionState) -> tuple[bool, ...]:
     """Per object: a pedestrian or cyclist in the path (False for the other classes). In the
-    path: in the ego lane, on a crossing or in no known lane, ahead of the ego's rear, and
-    within the band of the corridor (``CROSSWALK_BAND_M`` on a crosswalk, else the corridor's
-    half width plus ``KERB_MARGIN_M``) once its motion towards the path over the time the ego
-    needs to get there (at most ``LOOKAHEAD_MAX_S``) is counted. A walker on the sidewalk or
-    beside the path is not in it; an unknown number puts it in the path (worst case)."""
+    path: ahead of the ego's rear and within the band of the corridor (``CROSSWALK_BAND_M`` on
+    a crosswalk; else the corridor's half width plus ``KERB_MARGIN_M``, or plus
+    ``SIDEWALK_MARGIN_M`` where the map says sidewalk) once its motion towards the path over
+    the time the ego needs to get there (at most ``LOOKAHEAD_MAX_S``) is counted. A walker on
+    the sidewalk beside the road is not in it, one crossing the road wherever the map calls
+    its ground is; an unknown number puts it in the path (worst case)."""
     objects = state.objects
     key = (objects, state.path, state.lane.curvature_1pm, state.ego_speed_kmh)
     last = _vru_cache[0]
@@ -209,6 +217,11 @@ def _vru_in_path(state: PerceptionState) -> tuple[bool, ...]:
             lateral = o.speed_mps * math.sin(math.radians(o.heading_deg) - float(heading[i]))
             toward = max(-math.copysign(1.0, y) * lateral, 0.0) if math.isfinite(lateral) else 0.0
         lookahead = min(max(s, 0.0) / v, LOOKAHEAD_MAX_S)
-        band = CROSSWALK_BAND_M if o.on_crosswalk else PATH_HALF_WIDTH_M + KERB_MARGIN_M
+        band = (
+            CROSSWALK_BAND_M
+            if o.on_crosswalk
+            else PATH_HALF_WIDTH_M
+            + (SIDEWALK_MARGIN_M if o.lane is LaneRelation.SIDEWALK else KERB_MARGIN_M)
+        )
         out.append(s > -PATH_HALF_WIDTH_M and abs(y) - toward * lookahead <= band)
     return tuple(out)

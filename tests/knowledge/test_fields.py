@@ -219,7 +219,7 @@ def test_pedestrian_on_crosswalk_within_30_m_ahead() -> None:
     [
         (LaneRelation.EGO_LANE, True),
         (LaneRelation.CROSSING, True),
-        (LaneRelation.SIDEWALK, False),
+        (LaneRelation.SIDEWALK, True),  # on the path's line: off the kerb, whatever the map says
         (LaneRelation.LEFT_LANE, False),
         (LaneRelation.UNKNOWN, True),  # no known lane, on the path's line: read at its worst
     ],
