@@ -168,7 +168,7 @@ def corridor_of(state: PerceptionState) -> Corridor:
     """The state's corridor (its path, else the lane's arc), built once for a path: the raw
     and the checked state of a tick share it."""
     path, k = state.path, state.lane.curvature_1pm
-    if _cache[0] is path and (_cache[1] == k or (not path and _cache[1] is k)):
+    if _cache[0] is path and _cache[1] == k:  # (a NaN curvature builds it again)
         return _cache[2]
     corridor = Corridor.of(path, k)
     _cache[0], _cache[1], _cache[2] = path, k, corridor

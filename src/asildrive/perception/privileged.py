@@ -381,11 +381,7 @@ class _Relative(NamedTuple):
     bearing: float  # [deg], > 0 left
     closing: float  # [m/s], > 0 approaching
     occluded: bool  # not in line of sight
-    x_near: float  # the actor's nearest x ahead of the front bumper, in the ego frame
-    x_far: float  # its farthest x ahead of the front bumper
-    x_centre: float  # its centre's x ahead of the front bumper
-    y: float  # its lateral position in the ego frame, > 0 left
-    half_width: float  # its half extent across the ego's heading
+    x_far: float  # its farthest x ahead of the front bumper, in the ego frame
 
 
 _relative_cache: list = [None, None]  # the last observation's: read by detection and free space
@@ -420,11 +416,7 @@ def _relative(obs: Observation) -> list[_Relative]:
                 bearing,
                 closing,
                 a.id in hidden,
-                along - half_length,
                 along + half_length,
-                along,
-                -s * dx + c * dy,
-                (as_ * a.length_m + ac * a.width_m) / 2,
             )
         )
     _relative_cache[0], _relative_cache[1] = obs, out
