@@ -127,8 +127,9 @@ def _simplified(pts: np.ndarray, tolerance_m: float = 0.02) -> np.ndarray:
     a, b, c = pts[:-2], pts[1:-1], pts[2:]
     d = c - a
     length = np.hypot(d[:, 0], d[:, 1])
-    cross = np.abs(d[:, 0] * (b[:, 1] - a[:, 1]) - d[:, 1] * (b[:, 0] - a[:, 0]))
-    bent = ~(cross <= tolerance_m * np.maximum(length, 1e-9))
+    with np.errstate(over="ignore", invalid="ignore"):  # an absurd arc: every point kept
+        cross = np.abs(d[:, 0] * (b[:, 1] - a[:, 1]) - d[:, 1] * (b[:, 0] - a[:, 0]))
+        bent = ~(cross <= tolerance_m * np.maximum(length, 1e-9))
     return pts[np.concatenate(([True], bent, [True]))]
 
 
