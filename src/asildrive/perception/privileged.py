@@ -82,7 +82,7 @@ from asildrive.messages import (
 from asildrive.numeric import clamp
 from asildrive.perception.base import planned_path
 from asildrive.world.base import ActorState, Observation
-from asildrive.world.geometry import wrap_degrees
+from asildrive.world.geometry import box_corners, wrap_degrees
 from asildrive.world.oracles import body_hides
 from asildrive.world.weather import (
     camera_range_m,
@@ -343,7 +343,8 @@ def sector_distances(
     cs, sn = math.cos(e.yaw), math.sin(e.yaw)
     xs, ys = [], []
     for i in keep:
-        for x, y in _corners(obs.actors[i]):
+        a = obs.actors[i]
+        for x, y in box_corners(a.x, a.y, a.yaw, a.length_m, a.width_m):
             dx, dy = x - fx, y - fy
             xs.append(cs * dx + sn * dy)
             ys.append(-sn * dx + cs * dy)
@@ -361,16 +362,6 @@ def sector_distances(
             elif 0.0 < -hi <= width:
                 right = min(right, math.hypot(near, hi))
     return front, left, right
-
-
-def _corners(a: ActorState) -> tuple[tuple[float, float], ...]:
-    """The four corners of an actor's box (world frame)."""
-    c, s = math.cos(a.yaw), math.sin(a.yaw)
-    hl, hw = a.length_m / 2.0, a.width_m / 2.0
-    return tuple(
-        (a.x + u * hl * c - v * hw * s, a.y + u * hl * s + v * hw * c)
-        for u, v in ((1, 1), (1, -1), (-1, -1), (-1, 1))
-    )
 
 
 class _Relative(NamedTuple):
