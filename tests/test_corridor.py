@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from asildrive.corridor import Corridor, bumper_frame, vru_in_path
+from asildrive.corridor import Corridor, bumper_frame, crosswalk_pass_m, vru_in_path
 from asildrive.messages import DetectedObject, LaneRelation, ObjectClass, PerceptionState
 
 # straight 10 m, then a right turn onto a road heading -y (the ego's right)
@@ -29,8 +29,35 @@ def test_stations_follow_a_turn() -> None:
     assert s[0] == pytest.approx(18.0) and y[0] == pytest.approx(0.0)
     assert y[1] == pytest.approx(1.5)  # left of the exit road's line (its direction is -y)
     assert h[0] == pytest.approx(-math.pi / 2) and not c.straight
-    x, yy, _ = c.pose_at(np.array([5.0, 18.0, 60.0]))
-    assert np.allclose(x, [5.0, 10.0, 10.0]) and np.allclose(yy, [0.0, -8.0, -50.0])
+    z, u = c.pose_at(np.array([5.0, 18.0, 60.0]))
+    assert np.allclose(z.real, [5.0, 10.0, 10.0]) and np.allclose(z.imag, [0.0, -8.0, -50.0])
+    assert np.allclose(u, [1.0, -1j, -1j])
+
+
+def test_a_densely_sampled_turn_keeps_its_shape() -> None:
+    """Points 0.5 m apart on a 10 m radius each lie near the line through their neighbours;
+    the corridor still follows the arc, not its chord."""
+    a = np.arange(0.0, math.pi / 2, 0.05)
+    c = Corridor.of(tuple(zip(10.0 * np.sin(a), 10.0 - 10.0 * np.cos(a), strict=True)), 0.0)
+    mid = math.pi / 4
+    s, y, h = c.project(np.array([10.0 * math.sin(mid)]), np.array([10.0 - 10.0 * math.cos(mid)]))
+    assert abs(y[0]) < 0.02 and s[0] == pytest.approx(10.0 * mid, abs=0.1)  # (the join: 8 cm)
+    assert h[0] == pytest.approx(mid, abs=0.05) and not c.straight
+
+
+def test_a_car_off_its_path_drives_on_where_it_points_before_it_joins_it() -> None:
+    """The path 1.5 m left of the bumper, the car pointing straight on: a walker 4 m straight
+    ahead is in its corridor (it gets there before its steering brings it onto the path); one
+    on the path 20 m on is too, and a walker 2 m right of the path that far is not."""
+    path = tuple((x, 1.5) for x in np.arange(2.0, 40.0, 2.0))
+    ahead = _walker(4.0, 0.0, crosswalk=False, heading=180.0, speed=1.2)
+    far_on_path = _walker(20.0, 1.5, crosswalk=False)
+    far_beside = _walker(20.0, -1.0, crosswalk=False)
+    state = PerceptionState(ego_speed_kmh=20.0, objects=(ahead, far_on_path, far_beside), path=path)
+    assert vru_in_path(state) == (True, True, False)
+    c = Corridor.of(path, 0.0)
+    _, y, _ = c.project(np.array([3.0, 10.0]), np.array([0.0, 1.5]))
+    assert abs(y[0]) < 0.9 and abs(y[1]) < 0.01  # near its axis at first, on the path after
 
 
 def test_an_arc_bends_with_the_curvature() -> None:
@@ -72,8 +99,31 @@ def _walker(
     [(4.5, True, True), (6.0, True, False), (2.0, False, True), (3.0, False, False)],
 )
 def test_the_band_of_the_path(y: float, crosswalk: bool, expected: bool) -> None:
-    state = PerceptionState(ego_speed_kmh=20.0, objects=(_walker(15.0, y, crosswalk=crosswalk),))
+    walker = _walker(15.0, y, crosswalk=crosswalk, heading=0.0, speed=1.0)  # walking along
+    state = PerceptionState(ego_speed_kmh=20.0, objects=(walker,))
     assert vru_in_path(state) == (expected,)
+
+
+@pytest.mark.parametrize(("y", "expected"), [(1.5, True), (2.5, False), (-2.5, False)])
+def test_a_walker_standing_on_a_crosswalk_has_the_kerbs_band(y: float, expected: bool) -> None:
+    """One waiting at the crosswalk's end beside the lane has not stepped into the path; the
+    ego still passes it at walking pace (``crosswalk_pass_m``)."""
+    state = PerceptionState(ego_speed_kmh=20.0, objects=(_walker(4.0, y, crosswalk=True),))
+    assert vru_in_path(state) == (expected,)
+
+
+def test_the_pass_room_ends_where_the_ego_comes_within_the_oracles_radius() -> None:
+    def room(x: float, y: float, crosswalk: bool = True) -> float:
+        state = PerceptionState(objects=(_walker(x, y, crosswalk=crosswalk),))
+        return crosswalk_pass_m(state)
+
+    # 4 m beside the path, 20 m ahead: the centre (2.3 m behind the bumper) comes within
+    # 5.5 m once it is sqrt(5.5^2 - 4^2) = 3.77 m short of it
+    assert room(20.0, 4.0) == pytest.approx(20.0 - math.sqrt(5.5**2 - 16.0) + 2.3, abs=0.01)
+    assert room(1.0, 4.0) == 0.0  # beside the car now
+    assert room(20.0, 6.0) == math.inf  # passed farther off than the radius
+    assert room(-9.0, 2.0) == math.inf  # behind the ego's centre by more than the radius
+    assert room(20.0, 4.0, crosswalk=False) == math.inf  # not on a crosswalk
 
 
 def test_a_walker_heading_for_the_path_is_in_it_early() -> None:

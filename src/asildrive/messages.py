@@ -292,7 +292,7 @@ class IntersectionInfo:
     distance_m: float = 100.0  # to the junction entry (stop line)
     control: JunctionControl = JunctionControl.NONE
     crosswalk_ahead: bool = False
-    crosswalk_distance_m: float = 100.0
+    crosswalk_distance_m: float = 100.0  # from the front bumper to the crosswalk's near edge
     exits: tuple[JunctionExit, ...] = ()
 
 

@@ -8,7 +8,9 @@ Target speed = min of: the speed limit; the curve speed ``sqrt(a_lat_max / |curv
 junction speed in a junction (lower when turning), reached at its entry by a comfortable
 deceleration on the approach (``sqrt(v_j^2 + 2 a d)``); the constant time-gap
 following speed :func:`~asildrive.knowledge.following.time_gap_speed_kmh` for the nearest vehicle
-ahead in the ego lane.
+ahead in the ego lane; the same law on the free space ahead (the front distance along the
+planned path: a car standing across the path inside a junction is approached as a stopped lead,
+not at speed until the TTC check brakes). The two gap speeds bind over fusion.
 
 Turns (rule-based, the default): the first time a junction with exits is seen, each exit scores
 ``w_distance * min(free_length / length_norm, 1) + exploration * U[0, 1)
@@ -204,6 +206,8 @@ def speed_caps(
     gap = nearest_leader_gap_m(state.objects, config)
     if gap is not None:
         caps["following"] = time_gap_speed_kmh(gap, config.standstill_m, config.time_gap_s)
+    free = max(finite_or(state.front_distance_m, 0.0), 0.0)  # unknown: no free space
+    caps["free_space"] = time_gap_speed_kmh(free, config.standstill_m, config.time_gap_s)
     return caps
 
 
@@ -327,7 +331,7 @@ class PlanningAgent:
             confidence=planning_confidence(state.lane.confidence, self.config),
             reasoning=tuple(reasoning),
             turn=turn,
-            speed_cap_kmh=caps.get("following"),  # the lead's gap binds over fusion
+            speed_cap_kmh=min(caps.get("following", math.inf), caps["free_space"]),  # gaps bind
             metrics=self._metrics(caps, binding, turn),
         )
 

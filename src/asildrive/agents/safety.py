@@ -22,13 +22,14 @@ Paper, section 3.2. Formulas as pure functions (tested with the paper's numbers)
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import Any
 
 import numpy as np
 
 from asildrive.agents.base import SafetyAssessment
-from asildrive.corridor import corridor_of
+from asildrive.corridor import TYPICAL_SIZE_M, corridor_of
 from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M, TICK_S
 from asildrive.knowledge.engine import QUIET, RuleEngine
 from asildrive.knowledge.rules import default_engine
@@ -89,9 +90,10 @@ class SafetyConfig:
     ego_length_m: float = EGO_LENGTH_M  # [m] the ego's box (the perception state does not carry it)
     ego_width_m: float = EGO_WIDTH_M
     # recommendations
-    caution_speed_factor: float = 0.8  # of the speed limit
-    warning_speed_factor: float = 0.5
+    caution_speed_factor: float = 0.8  # of the speed limit (of the speed now for a path
+    warning_speed_factor: float = 0.5  # conflict with a mover: the car gives way)
     degraded_speed_factor: float = 0.7
+    yield_creep_kmh: float = 5.0  # ... of at least this: a car that gave way creeps on
     stop_confidence: float = 0.95
     nominal_confidence: float = 0.9
     perception_confidence_loss: float = 0.3  # confidence *= 1 - loss * L_perception
@@ -175,12 +177,7 @@ def safe_state(holistic: float, r_collision: float, config: SafetyConfig) -> Saf
     return SafeState.NORMAL
 
 
-# typical (length, width) per class [m]: the perception message has no object size
-TYPICAL_SIZE_M = {
-    ObjectClass.VEHICLE: (4.6, 1.9),
-    ObjectClass.CYCLIST: (1.8, 0.7),
-    ObjectClass.PEDESTRIAN: (0.6, 0.6),
-}
+_YIELD_TIERS = (TtcTier.WARNING, TtcTier.CAUTION)
 
 
 def path_conflict_s(state: PerceptionState, config: SafetyConfig) -> float:
@@ -200,18 +197,33 @@ def path_conflict_s(state: PerceptionState, config: SafetyConfig) -> float:
     corridor = corridor_of(state)
     if corridor.straight:
         return min(_straight_conflict_s(m, v, c) for m in movers)
-    t = np.arange(0.0, c.path_horizon_s + c.path_step_s / 2, c.path_step_s)
-    ex, ey, eh = corridor.pose_at(v * t)
+    t = _samples(c.path_horizon_s, c.path_step_s)
+    ez, eu = corridor.pose_at(v * t)  # the ego's bumper and heading (complex) at each sample
+    ec = ez - (c.ego_length_m / 2.0) * eu  # its centre
     half_l, half_w = c.ego_length_m / 2.0 + c.path_margin_m, c.ego_width_m / 2.0 + c.path_margin_m
-    ecx, ecy = ex - (c.ego_length_m / 2.0) * np.cos(eh), ey - (c.ego_length_m / 2.0) * np.sin(eh)
     m = np.array(movers)  # (M, 6): x, y, heading, speed, length, width
-    h = m[:, 2:3]
-    dx = m[:, 0:1] + m[:, 3:4] * np.cos(h) * t - ecx  # (M, T): its centre less the ego's
-    dy = m[:, 1:2] + m[:, 3:4] * np.sin(h) * t - ecy
-    hit = _overlap(dx, dy, eh, h, (half_l, half_w), m[:, 4:5] / 2.0, m[:, 5:6] / 2.0)
+    p0 = (m[:, 0] + 1j * m[:, 1])[:, None]
+    uh = np.exp(1j * m[:, 2:3])  # its heading
+    dz = p0 + (m[:, 3:4] * uh) * t - ec  # (M, T): its centre less the ego's
+    # boxes overlap only where their circumcircles do: the exact test runs on those movers
+    reach = math.hypot(half_l, half_w) + np.hypot(m[:, 4:5], m[:, 5:6]) / 2.0
+    near = np.abs(dz) <= reach
+    rows = np.flatnonzero(near.any(axis=1))
+    if not len(rows):
+        return math.inf
+    m, uh, dz = m[rows], uh[rows], dz[rows]
+    hit = near[rows] & _overlap(dz, eu, uh, (half_l, half_w), m[:, 4:5] / 2.0, m[:, 5:6] / 2.0)
     first = np.where(hit.any(axis=1), hit.argmax(axis=1), -1)
     times = [float(t[k]) for k in first if k >= 0]
     return min(times, default=math.inf)
+
+
+@functools.lru_cache(maxsize=8)
+def _samples(horizon_s: float, step_s: float) -> np.ndarray:
+    """The sample times of the swept path, 0 to the horizon."""
+    t = np.arange(0.0, horizon_s + step_s / 2, step_s)
+    t.flags.writeable = False
+    return t
 
 
 def _straight_conflict_s(mover: tuple[float, ...], v: float, c: SafetyConfig) -> float:
@@ -257,8 +269,7 @@ def _movers(state: PerceptionState, c: SafetyConfig) -> list[tuple[float, ...]]:
 
 
 def _overlap(
-    dx: np.ndarray,
-    dy: np.ndarray,
+    dz: np.ndarray,
     ego_heading: np.ndarray,
     heading: np.ndarray,
     ego_half: tuple[float, float],
@@ -266,20 +277,19 @@ def _overlap(
     half_width: np.ndarray,
 ) -> np.ndarray:
     """(M, T) bool: mover m's box overlaps the ego's at sample t (separating axes: the two
-    boxes' own axes). ``dx, dy`` (M, T): the mover's centre less the ego's; ``ego_heading``
-    (T,) and ``heading`` (M, 1) [rad]; ``half_length``, ``half_width`` (M, 1)."""
-    ec, es = np.cos(ego_heading), np.sin(ego_heading)
-    oc, os_ = np.cos(heading), np.sin(heading)
-    rel = heading - ego_heading
-    c, s = np.abs(np.cos(rel)), np.abs(np.sin(rel))
-    along, across = dx * ec + dy * es, dy * ec - dx * es  # in the ego's axes
-    o_along, o_across = dx * oc + dy * os_, dy * oc - dx * os_  # in the mover's
+    boxes' own axes). ``dz`` (M, T): the mover's centre less the ego's (complex ``x + iy``);
+    ``ego_heading`` (T,) and ``heading`` (M, 1): unit headings (complex); ``half_length``,
+    ``half_width`` (M, 1)."""
+    rel = heading * ego_heading.conj()  # the mover's heading in the ego's axes
+    c, s = np.abs(rel.real), np.abs(rel.imag)
+    ego = dz * ego_heading.conj()  # the offset in the ego's axes: along, across
+    own = dz * heading.conj()  # ... in the mover's
     hl, hw = ego_half
     return (
-        (np.abs(along) <= hl + half_length * c + half_width * s)
-        & (np.abs(across) <= hw + half_length * s + half_width * c)
-        & (np.abs(o_along) <= half_length + hl * c + hw * s)
-        & (np.abs(o_across) <= half_width + hl * s + hw * c)
+        (np.abs(ego.real) <= hl + half_length * c + half_width * s)
+        & (np.abs(ego.imag) <= hw + half_length * s + half_width * c)
+        & (np.abs(own.real) <= half_length + hl * c + hw * s)
+        & (np.abs(own.imag) <= half_width + hl * s + hw * c)
     )
 
 
@@ -396,7 +406,14 @@ class SafetyAgent:
         c = self.config
         stop = a.rules.stop or a.safe_state in (SafeState.SAFE_STOP, SafeState.MINIMAL_RISK)
         limit = max(finite_or(state.road.speed_limit_kmh, 0.0), 0.0)
-        target = 0.0 if stop else min(limit * self._speed_factor(a), a.rules.speed_envelope_kmh)
+        base = limit
+        if a.ttc_source is TtcSource.PATH_CONFLICT and a.ttc_tier in _YIELD_TIERS:
+            # a mover crossing the swept path: the tier's factor of the speed now, so that the
+            # car keeps slowing while the conflict lasts (gives way before the conflict zone)
+            # instead of holding a town speed below the limit's factor until the TTC check
+            # brakes it inside the zone
+            base = min(limit, max(finite_or(state.ego_speed_kmh, 0.0), c.yield_creep_kmh))
+        target = 0.0 if stop else min(base * self._speed_factor(a), a.rules.speed_envelope_kmh)
         confidence = (
             c.stop_confidence
             if stop

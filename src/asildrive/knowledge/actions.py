@@ -44,6 +44,8 @@ class ActionSpec:
     doc: str = ""
 
 
+NO_CAP_KMH = 1000.0  # an approach's default cap: none
+
 ACTIONS: dict[str, ActionSpec] = {
     "emergency_stop": ActionSpec({}, DrivingMode.EMERGENCY, True, "brake at full force now"),
     "stop": ActionSpec({}, DrivingMode.DEFENSIVE, True, "controlled stop"),
@@ -54,10 +56,11 @@ ACTIONS: dict[str, ActionSpec] = {
         "graded stop: speed profile sqrt(2 a (d - margin)) reaching 0 before the line",
     ),
     "approach": ActionSpec(
-        {"distance": None, "factor": None, "decel_mps2": 2.0},
+        {"distance": None, "factor": None, "decel_mps2": 2.0, "cap_kmh": NO_CAP_KMH},
         DrivingMode.CAUTIOUS,
         False,
-        "reach factor x limit at the point: speed profile sqrt(v^2 + 2 a d), never a stop",
+        "reach min(factor x limit, cap_kmh) at the point: speed profile sqrt(v^2 + 2 a d), "
+        "never a stop",
     ),
     "speed_factor": ActionSpec(
         {"factor": None}, DrivingMode.CAUTIOUS, False, "target = factor x speed limit"
@@ -225,7 +228,9 @@ def compile_action(action: Action, index: Mapping[str, int]) -> EffectFn:
     if action.type == "stop_before":
         return _stop_before(index[p["distance"]], p["margin_m"], p["decel_mps2"], mode)
     if action.type == "approach":
-        return _approach(index[p["distance"]], p["factor"], p["decel_mps2"], mode, limit)
+        return _approach(
+            index[p["distance"]], p["factor"], p["decel_mps2"], mode, limit, p["cap_kmh"]
+        )
     if action.type == "time_gap":
         return _time_gap(index["lead_distance_m"], p["time_gap_s"], p["standstill_m"], mode, limit)
     if action.type == "speed_cap":
@@ -257,12 +262,14 @@ def _approach(
     decel: float,
     mode: DrivingMode,
     limit: Callable[[Sequence[Any]], float],
+    cap_kmh: float = NO_CAP_KMH,
 ) -> EffectFn:
-    """At most ``factor`` x the limit at the point ``slot`` names, and on the way there no
-    faster than a ``decel`` braking can bring down to it (an unknown distance: at the point)."""
+    """At most ``factor`` x the limit (and ``cap_kmh``) at the point ``slot`` names, and on the
+    way there no faster than a ``decel`` braking can bring down to it (an unknown distance: at
+    the point)."""
 
     def effect(facts: Sequence[Any]) -> Effect:
-        at_point = factor * limit(facts) / 3.6
+        at_point = min(factor * limit(facts), cap_kmh) / 3.6
         distance = facts[slot]
         room = 0.0 if distance is None else max(distance, 0.0)
         speed_kmh = math.sqrt(at_point * at_point + 2.0 * decel * room) * 3.6

@@ -14,7 +14,7 @@ import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from asildrive.corridor import vru_in_path
+from asildrive.corridor import crosswalk_pass_m, vru_in_path
 from asildrive.messages import (
     JunctionControl,
     LaneRelation,
@@ -222,6 +222,12 @@ _FIELDS: tuple[Field, ...] = (
         _scene("oncoming_vehicle_distance_m"),
     ),
     _num("pedestrian_distance_m", "m", "nearest pedestrian ahead", _scene("pedestrian_distance_m")),
+    _num(
+        "pedestrian_path_distance_m",
+        "m",
+        "nearest pedestrian in the path (asildrive.corridor.vru_in_path; inf: none)",
+        _scene("pedestrian_path_distance_m"),
+    ),
     _bool(
         "pedestrian_in_path",
         "a pedestrian ahead in the path's band (asildrive.corridor.vru_in_path)",
@@ -231,6 +237,13 @@ _FIELDS: tuple[Field, ...] = (
         "pedestrian_on_crosswalk",
         "a pedestrian on a crosswalk within 30 m ahead, in the path's yield band",
         _scene("pedestrian_on_crosswalk"),
+    ),
+    _num(
+        "crosswalk_pedestrian_pass_m",
+        "m",
+        "bumper travel until the ego passes within 5.5 m of a pedestrian on a crosswalk, in "
+        "the path or beside it (asildrive.corridor.crosswalk_pass_m; inf: none)",
+        lambda s, _: crosswalk_pass_m(s),
     ),
     _bool(
         "pedestrian_near_road",
@@ -268,6 +281,7 @@ def _empty_scene() -> dict[str, Any]:
         "crossing_vehicle_arrival_s": INF,
         "oncoming_vehicle_distance_m": INF,
         "pedestrian_distance_m": INF,
+        "pedestrian_path_distance_m": INF,
         "pedestrian_in_path": False,
         "pedestrian_on_crosswalk": False,
         "pedestrian_near_road": False,
@@ -316,6 +330,7 @@ def _note_pedestrian(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool
     scene["pedestrian_distance_m"] = min(scene["pedestrian_distance_m"], d)
     if in_path:
         scene["pedestrian_in_path"] = True
+        scene["pedestrian_path_distance_m"] = min(scene["pedestrian_path_distance_m"], d)
         if obj.on_crosswalk and d <= CROSSWALK_RANGE_M:
             scene["pedestrian_on_crosswalk"] = True
     if obj.lane is LaneRelation.SIDEWALK and d <= NEAR_RANGE_M:
@@ -353,7 +368,9 @@ def scene_facts(state: PerceptionState) -> dict[str, Any]:
         noter = _NOTERS.get(obj.kind)
         if noter is None or obj.distance_m != obj.distance_m:  # skip NaN distances
             continue
-        ahead = abs(obj.bearing_deg) <= AHEAD_BEARING_DEG
+        # ahead: within +-60 deg of the heading, or (a walker or cyclist) in the path: one on
+        # the crosswalk just in front of the bumper is 60-90 deg off the heading
+        ahead = abs(obj.bearing_deg) <= AHEAD_BEARING_DEG or path
         noter(scene, obj, ahead, path)
         if ahead and obj.confidence < scene["min_object_confidence"]:
             scene["min_object_confidence"] = obj.confidence

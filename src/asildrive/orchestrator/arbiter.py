@@ -26,12 +26,9 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 
-import numpy as np
-
 from asildrive.agents.base import SafetyAssessment
 from asildrive.agents.roster import DEFAULT_AGENTS, base_weights
-from asildrive.agents.safety import TYPICAL_SIZE_M
-from asildrive.corridor import corridor_of, vru_in_path
+from asildrive.corridor import SMALL_SIZE_M, TYPICAL_SIZE_M, corridor_of, vru_in_path
 from asildrive.frozen import frozen
 from asildrive.messages import (
     AgentWeight,
@@ -202,9 +199,10 @@ def path_distance_m(state: PerceptionState, within_m: float, half_width_m: float
     on the object, and for a car beside the bumper it lies in front of it.) An object in a
     known other lane (a parked car, the next lane) is the front distance's to judge."""
     nearest = state.front_distance_m
+    objects = state.objects
     near = [
-        o
-        for o in state.objects
+        i
+        for i, o in enumerate(objects)
         if o.distance_m < min(within_m, nearest)
         and o.kind is not ObjectClass.TRAFFIC_LIGHT
         and o.lane in _OWN_LANE
@@ -212,17 +210,15 @@ def path_distance_m(state: PerceptionState, within_m: float, half_width_m: float
     ]
     if not near:
         return nearest
-    sizes = [TYPICAL_SIZE_M.get(o.kind, _SMALL) for o in near]
-    b = np.radians([o.bearing_deg for o in near])
-    r = np.array([o.distance_m + size[0] / 2.0 for o, size in zip(near, sizes, strict=True)])
-    _, offset, _ = corridor_of(state).project(r * np.cos(b), r * np.sin(b))
-    for o, y, size in zip(near, offset, sizes, strict=True):
-        if not abs(y) > half_width_m + size[1] / 2.0:  # NaN: in the path
+    _, offset, _ = corridor_of(state).placed(objects).centre
+    for i in near:
+        o = objects[i]
+        width = TYPICAL_SIZE_M.get(o.kind, SMALL_SIZE_M)[1]
+        if not abs(offset[i]) > half_width_m + width / 2.0:  # NaN: in the path
             nearest = min(nearest, o.distance_m)
     return nearest
 
 
-_SMALL = (0.6, 0.6)  # [m] the typical size of an object of no listed class (a static one)
 _AHEAD_DEG = 60.0
 _OWN_LANE = (LaneRelation.EGO_LANE, LaneRelation.UNKNOWN)
 

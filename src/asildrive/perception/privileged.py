@@ -286,9 +286,12 @@ class PrivilegedPerception:
             return reach, reach, reach  # blind: the watchdog and faults take over
         front, left, right = sector_distances(obs, self.config, reach)
         sigma = 0.03 * noise
+        # three draws whatever the sectors hold: the noise of the objects that follow does not
+        # shift when a change to the corridor moves a body into or out of a sector
+        draws = (self.gauss(0.0, sigma), self.gauss(0.0, sigma), self.gauss(0.0, sigma))
         return tuple(
-            clamp(v + self.gauss(0.0, sigma), 0.0, reach) if v < reach else reach
-            for v in (front, left, right)
+            clamp(v + e, 0.0, reach) if v < reach else reach
+            for v, e in zip((front, left, right), draws, strict=True)
         )  # type: ignore[return-value]
 
     def _limitation(self, obs: Observation) -> float:

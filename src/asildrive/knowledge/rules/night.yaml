@@ -48,16 +48,16 @@ rules:
   - id: 104
     name: night_pedestrian_in_path_stop_early
     category: night
-    condition: "is_night and pedestrian_in_path and pedestrian_distance_m < 50"
-    action: {type: stop_before, distance: pedestrian_distance_m, margin_m: 6.0, decel_mps2: 2.0}
+    condition: "is_night and pedestrian_in_path and pedestrian_path_distance_m < 50"
+    action: {type: stop_before, distance: pedestrian_path_distance_m, margin_m: 6.0, decel_mps2: 2.0}
     severity: critical
     rationale: A pedestrian in the path at night may be seen late, so begin braking at once with a large margin.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead'}
     examples:
       fires:
-        - {is_night: true, pedestrian_in_path: true, pedestrian_distance_m: 45, ego_speed_kmh: 30}
+        - {is_night: true, pedestrian_in_path: true, pedestrian_path_distance_m: 45, ego_speed_kmh: 30}
       quiet:
-        - {is_night: true, pedestrian_in_path: true, pedestrian_distance_m: 55, ego_speed_kmh: 30}
+        - {is_night: true, pedestrian_in_path: true, pedestrian_path_distance_m: 55, ego_speed_kmh: 30}
 
   - id: 105
     name: night_poor_visibility_slow

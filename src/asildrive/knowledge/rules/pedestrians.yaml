@@ -1,7 +1,8 @@
 # Pedestrian rules (ids 20-41): crosswalks, pedestrians in the path, pedestrians near the road,
 # reduced visibility and wet roads. Generated offline by the LLM, mapped to executable
 # conditions/actions and reviewed by a human. pedestrian_distance_m is the nearest pedestrian
-# ahead (inf: none).
+# ahead (inf: none), pedestrian_path_distance_m the nearest one in the path (the in-path rules
+# stop before that one, not before a walker on the sidewalk nearer by).
 
 rules:
   - id: 20
@@ -22,58 +23,72 @@ rules:
     name: crosswalk_pedestrian_keep_clear
     category: pedestrians
     condition: "pedestrian_on_crosswalk"
-    action: {type: stop_before, distance: pedestrian_distance_m, margin_m: 5.0, decel_mps2: 3.0}
+    action: {type: stop_before, distance: pedestrian_path_distance_m, margin_m: 5.0, decel_mps2: 3.0}
     severity: critical
     rationale: Never drive onto a crosswalk occupied by a pedestrian; hold well short of the pedestrian.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead'}
     examples:
       fires:
-        - {pedestrian_on_crosswalk: true, pedestrian_distance_m: 18, ego_speed_kmh: 25}
+        - {pedestrian_on_crosswalk: true, pedestrian_path_distance_m: 18, ego_speed_kmh: 25}
       quiet:
-        - {pedestrian_on_crosswalk: false, pedestrian_near_road: true, pedestrian_distance_m: 18, ego_speed_kmh: 25}
+        - {pedestrian_on_crosswalk: false, pedestrian_near_road: true, pedestrian_path_distance_m: 18, ego_speed_kmh: 25}
 
   - id: 22
     name: pedestrian_in_path_emergency_stop
     category: pedestrians
-    condition: "pedestrian_in_path and pedestrian_distance_m < 8 and ego_speed_kmh > 1"
+    condition: "pedestrian_in_path and pedestrian_path_distance_m < 8 and ego_speed_kmh > 1"
     action: {type: emergency_stop}
     severity: critical
     rationale: A pedestrian this close in the path leaves no room for a comfortable stop; brake at full force.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead'}
     examples:
       fires:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 6, ego_speed_kmh: 20}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 6, ego_speed_kmh: 20}
       quiet:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 9, ego_speed_kmh: 20}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 9, ego_speed_kmh: 20}
 
   - id: 23
     name: pedestrian_in_path_stop
     category: pedestrians
-    condition: "pedestrian_in_path and pedestrian_distance_m < 15"
-    action: {type: stop_before, distance: pedestrian_distance_m, margin_m: 4.0, decel_mps2: 2.5}
+    condition: "pedestrian_in_path and pedestrian_path_distance_m < 15"
+    action: {type: stop_before, distance: pedestrian_path_distance_m, margin_m: 4.0, decel_mps2: 2.5}
     severity: critical
     rationale: A pedestrian in or crossing the lane close ahead means the vehicle must stop short of them and wait.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead'}
     examples:
       fires:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 12, ego_speed_kmh: 25}
-        - {pedestrian_in_path: true, pedestrian_distance_m: 4, ego_speed_kmh: 0}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 12, ego_speed_kmh: 25}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 4, ego_speed_kmh: 0}
       quiet:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 16, ego_speed_kmh: 25}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 16, ego_speed_kmh: 25}
 
   - id: 24
     name: pedestrian_in_path_brake_early
     category: pedestrians
-    condition: "pedestrian_in_path and pedestrian_distance_m < 40"
-    action: {type: stop_before, distance: pedestrian_distance_m, margin_m: 6.0, decel_mps2: 2.5}
+    condition: "pedestrian_in_path and pedestrian_path_distance_m < 40"
+    action: {type: stop_before, distance: pedestrian_path_distance_m, margin_m: 6.0, decel_mps2: 2.5}
     severity: high
     rationale: A pedestrian in the path further ahead calls for a smooth stop that ends well short of them.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead'}
     examples:
       fires:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 30, ego_speed_kmh: 30}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 30, ego_speed_kmh: 30}
       quiet:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 45, ego_speed_kmh: 30}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 45, ego_speed_kmh: 30}
+
+  - id: 25
+    name: crosswalk_pedestrian_pass_at_walking_pace
+    category: pedestrians
+    condition: "crosswalk_pedestrian_pass_m < 30"
+    action: {type: approach, distance: crosswalk_pedestrian_pass_m, factor: 1.0, cap_kmh: 3.4, decel_mps2: 2.0}
+    severity: high
+    rationale: Pass a pedestrian on a crosswalk, one standing at its end beside the lane or crossing the next road, at walking pace (below 1 m/s), never at speed.
+    provenance: {source: human, model: "", reviewed: human, added: 'issue 16: the crosswalk oracle fails a pass above 1 m/s within 3 m + half a car of a pedestrian on a crossing, and rule 20 yields only to one in the path'}
+    examples:
+      fires:
+        - {crosswalk_pedestrian_pass_m: 12, speed_limit_kmh: 30, ego_speed_kmh: 25}
+      quiet:
+        - {crosswalk_pedestrian_pass_m: .inf, speed_limit_kmh: 30, ego_speed_kmh: 25}
 
   - id: 26
     name: pedestrian_near_road_slow
@@ -120,16 +135,16 @@ rules:
   - id: 29
     name: pedestrian_in_path_wet_road
     category: pedestrians
-    condition: "pedestrian_in_path and pedestrian_distance_m < 50 and (precipitation >= 50 or wetness >= 50)"
-    action: {type: stop_before, distance: pedestrian_distance_m, margin_m: 6.0, decel_mps2: 1.8}
+    condition: "pedestrian_in_path and pedestrian_path_distance_m < 50 and (precipitation >= 50 or wetness >= 50)"
+    action: {type: stop_before, distance: pedestrian_path_distance_m, margin_m: 6.0, decel_mps2: 1.8}
     severity: critical
     rationale: On a wet road braking for a pedestrian must begin earlier because grip is reduced.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead'}
     examples:
       fires:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 45, precipitation: 70, ego_speed_kmh: 30}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 45, precipitation: 70, ego_speed_kmh: 30}
       quiet:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 45, precipitation: 40, wetness: 40, ego_speed_kmh: 30}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 45, precipitation: 40, wetness: 40, ego_speed_kmh: 30}
 
   - id: 31
     name: crosswalk_with_pedestrians_nearby
@@ -218,13 +233,13 @@ rules:
   - id: 39
     name: pedestrian_in_path_low_visibility
     category: pedestrians
-    condition: "pedestrian_in_path and pedestrian_distance_m < 50 and (fog_density >= 40 or visibility_m < 40)"
-    action: {type: stop_before, distance: pedestrian_distance_m, margin_m: 6.0, decel_mps2: 2.0}
+    condition: "pedestrian_in_path and pedestrian_path_distance_m < 50 and (fog_density >= 40 or visibility_m < 40)"
+    action: {type: stop_before, distance: pedestrian_path_distance_m, margin_m: 6.0, decel_mps2: 2.0}
     severity: critical
     rationale: A pedestrian in the path in fog is detected late, so brake earlier and keep a larger margin.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead'}
     examples:
       fires:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 40, fog_density: 60, ego_speed_kmh: 30}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 40, fog_density: 60, ego_speed_kmh: 30}
       quiet:
-        - {pedestrian_in_path: true, pedestrian_distance_m: 40, fog_density: 30, visibility_m: 60, ego_speed_kmh: 30}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 40, fog_density: 30, visibility_m: 60, ego_speed_kmh: 30}

@@ -254,7 +254,9 @@ class SensorPerception:
             prior,
             distance_m=distance,
             crosswalk_ahead=crosswalk is not None,
-            crosswalk_distance_m=100.0 if crosswalk is None else min(crosswalk, 100.0),
+            crosswalk_distance_m=100.0
+            if crosswalk is None
+            else min(_crosswalk_near(marks, obs), 100.0),
         )
 
 
@@ -279,7 +281,14 @@ def _stop_distance(marks: Any, obs: Observation) -> float | None:
     return max(marks.stop_distance_m(obs.ego.length_m / 2.0), 0.0)
 
 
+def _crosswalk_near(marks: Any, obs: Observation) -> float:
+    """The seen crosswalk's near edge in the world's convention (from the front bumper; 0 on
+    it): ``IntersectionInfo.crosswalk_distance_m``."""
+    return max(marks.crosswalk_near_m - obs.ego.length_m / 2.0, 0.0)
+
+
 def _crosswalk_distance(marks: Any) -> float | None:
+    """The seen crosswalk's middle from the ego origin (the objects' on-crosswalk test)."""
     if marks is None or not marks.crosswalk:
         return None
     return float(marks.crosswalk_m)

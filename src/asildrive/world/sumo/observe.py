@@ -74,7 +74,7 @@ class Observer:
         ]
         self._signals: dict[tuple[str, int, str], SignalState] = {}
         self._signal_groups = _group_stop_lines(stop_lines)
-        self._crossings_cache: tuple[object, tuple[float, ...]] = (None, ())
+        self._crossings_cache: tuple[object, tuple[tuple[float, float], ...]] = (None, ())
 
     # --- actors ----------------------------------------------------------------------------
 
@@ -153,7 +153,7 @@ class Observer:
         approaching = real and not in_junction and distance <= self.config.approach_distance_m
         exits = route.exits() if approaching else ()
         control = route.exit.control if route.exit else JunctionControl.NONE
-        crosswalk = self._crosswalk_distance(route, s)
+        crosswalk = self._crosswalk_distance(route, s + front)
         return IntersectionInfo(
             at_intersection=in_junction,
             approaching=approaching,
@@ -165,12 +165,18 @@ class Observer:
         )
 
     def _crosswalk_distance(self, route: EgoRoute, s: float) -> float | None:
-        """Distance along the path to the nearest crosswalk it crosses ahead (within 60 m)."""
-        ahead = [c - s for c in self._crossing_s(route) if 0.0 <= c - s <= 60.0]
+        """Distance along the path from ``s`` (the front bumper) to the near edge of the
+        nearest crosswalk it crosses whose far edge lies ahead (within 60 m; 0 on it)."""
+        ahead = [
+            max(near - s, 0.0)
+            for near, far in self._crossing_s(route)
+            if far >= s and near - s <= 60.0
+        ]
         return min(ahead) if ahead else None
 
-    def _crossing_s(self, route: EgoRoute) -> tuple[float, ...]:
-        """Arc lengths of the crosswalks on the current path (cached per path)."""
+    def _crossing_s(self, route: EgoRoute) -> tuple[tuple[float, float], ...]:
+        """Arc lengths of the near and far edges of the crosswalks on the current path
+        (cached per path)."""
         path = route.path
         if self._crossings_cache[0] is path:
             return self._crossings_cache[1]
@@ -178,7 +184,8 @@ class Observer:
         for crossing in self.network.crossings_at(self.network.junction_of(route.current)):
             i, lateral = path.project(*_midpoint(crossing.shape), hint=0, window=10_000)
             if abs(lateral) < 4.0:
-                found.append(path.s_list[i])
+                centre = path.s_list[i]
+                found.append((centre - crossing.width_m / 2.0, centre + crossing.width_m / 2.0))
         self._crossings_cache = (path, tuple(found))
         return self._crossings_cache[1]
 
