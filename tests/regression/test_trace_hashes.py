@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "a4ad28028351d173a7f31b15c0ff0829c85226e7"
+BEHAVIOUR_COMMIT = "2428136186b12932adced840a96689a81047cbc9"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
