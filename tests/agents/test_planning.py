@@ -304,3 +304,18 @@ def test_any_state_gives_a_sane_recommendation(states: list[PerceptionState], se
         assert 0.0 <= rec.confidence <= 1.0
         assert isinstance(rec.turn, Turn)
         assert all(math.isfinite(v) for v in rec.metrics.values() if isinstance(v, float))
+
+
+def test_the_free_space_ahead_binds_like_a_stopped_lead() -> None:
+    """A car standing across the path inside a junction is in no lane of the ego's: the front
+    distance (14 m) caps the speed by the time-gap law, over fusion (town_17 seed 0: the ego
+    drove at 15 km/h up to it until the TTC check braked it 1.2 m short)."""
+    crossing = _lead(14.0, lane=LaneRelation.CROSSING)
+    state = dataclasses.replace(
+        CRUISE, road=RoadInfo(speed_limit_kmh=50.0), objects=(crossing,), front_distance_m=14.0
+    )
+    rec = PlanningAgent(seed=0).recommend(state)
+    assert rec.target_speed_kmh == pytest.approx(18.0)  # (14 - 4) / 2 m/s
+    assert rec.metrics["binding"] == "free_space" and rec.speed_cap_kmh == pytest.approx(18.0)
+    unknown = dataclasses.replace(state, front_distance_m=math.nan)
+    assert PlanningAgent(seed=0).recommend(unknown).speed_cap_kmh == 0.0  # no free space known

@@ -25,6 +25,7 @@ from asildrive.messages import (
     LaneRelation,
     ObjectClass,
     PerceptionState,
+    RoadInfo,
     SafeState,
     SensorFault,
     SensorHealth,
@@ -299,3 +300,22 @@ def test_a_walker_crossing_the_turns_exit_is_a_conflict_of_the_turn() -> None:
         PerceptionState(ego_speed_kmh=12.0, objects=(walker,), path=_TURN), CFG
     )
     assert turning < 3.0 and straight == math.inf
+
+
+def test_a_path_conflict_in_the_caution_or_warning_tier_slows_from_the_speed_now() -> None:
+    """At 14 km/h in a 30 km/h town the limit's factors (24 and 15 km/h) did nothing and the car
+    braked only at TTC 1.5 s, inside the conflict zone (town_05 seed 0, an oncoming cyclist):
+    the tier's factor applies to the speed now (at least the creep speed), so the car gives
+    way while the conflict lasts."""
+    car = _mover(math.hypot(12.0, 8.0) - 2.3, math.degrees(math.atan2(8.0, 12.0)), -90.0, 4.0)
+    agent = SafetyAgent(engine=NO_RULES)
+    for kmh in (14.0, 18.0):
+        state = PerceptionState(ego_speed_kmh=kmh, objects=(car,), road=RoadInfo(30.0))
+        a = agent.assess(state)
+        assert a.ttc_source is TtcSource.PATH_CONFLICT
+        assert a.ttc_tier in (TtcTier.CAUTION, TtcTier.WARNING)
+        factor = (
+            CFG.warning_speed_factor if a.ttc_tier is TtcTier.WARNING else CFG.caution_speed_factor
+        )
+        rec = agent.recommendation(state, a)
+        assert rec.target_speed_kmh == pytest.approx(factor * max(kmh, CFG.yield_creep_kmh))

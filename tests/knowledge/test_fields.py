@@ -330,3 +330,20 @@ def test_unknown_lead_closing_speed_itself_is_unknown() -> None:
 def test_unknown_front_distance_gives_unknown_ttc() -> None:
     facts = scene(obj(V, 20.0, closing=5.0), front_distance_m=math.nan)
     assert _unknown(facts["ttc_s"])
+
+
+def test_a_walker_in_the_path_beside_the_bumper_is_ahead_whatever_its_bearing() -> None:
+    """On the crosswalk just in front of the bumper, 75 deg off the heading (walking across):
+    it was not "ahead" (+-60 deg) and released rule 20 (town_01 seed 1)."""
+    on = {"on_crosswalk": True, "lane": LaneRelation.CROSSING, "speed": 1.4}
+    facts = scene(obj(P, 4.0, bearing=-75.0, **on), ego_kmh=0.0)
+    assert facts["pedestrian_on_crosswalk"] is True and facts["pedestrian_in_path"] is True
+    assert facts["pedestrian_path_distance_m"] == 4.0
+
+
+def test_the_in_path_distance_is_the_walker_in_the_path_not_the_nearest_one() -> None:
+    on_sidewalk = obj(P, 5.0, bearing=-40.0, lane=LaneRelation.SIDEWALK)  # 3.2 m right: beside
+    in_lane = obj(P, 30.0)
+    facts = scene(on_sidewalk, in_lane)
+    assert facts["pedestrian_distance_m"] == 5.0
+    assert facts["pedestrian_path_distance_m"] == 30.0
