@@ -147,8 +147,13 @@ def test_no_throttle_with_an_object_in_the_path_inside_the_clearance(
 
 
 def test_it_pulls_away_once_the_path_is_clear() -> None:
-    state = PerceptionState(timestamp_s=1.0, front_distance_m=3.0)
-    decision, command = DecisionStack().step(state)
+    """Past the standstill clearance (2.5 m) the hold ends; the Planning agent's time-gap law
+    on the free space (issue 16) lets the car close in only beyond its 4 m standstill gap."""
+    near = PerceptionState(timestamp_s=1.0, front_distance_m=3.0)
+    decision, command = DecisionStack().step(near)
+    assert not decision.emergency and command.throttle == 0.0
+    clear = PerceptionState(timestamp_s=1.0, front_distance_m=6.0)
+    decision, command = DecisionStack().step(clear)
     assert not decision.stop and command.throttle > 0.0
 
 

@@ -112,7 +112,8 @@ class Corridor:
     def arc(cls, curvature_1pm: float) -> Corridor:
         """The lane's arc ahead (straight for an unknown curvature)."""
         k = curvature_1pm if math.isfinite(curvature_1pm) else 0.0
-        return cls(np.column_stack((_ARC_X, k * _ARC_HALF_X2)))
+        with np.errstate(over="ignore", invalid="ignore"):  # an absurd curvature: inf kept
+            return cls(np.column_stack((_ARC_X, k * _ARC_HALF_X2)))
 
     @property
     def straight(self) -> bool:

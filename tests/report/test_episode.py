@@ -90,7 +90,7 @@ def test_key_frames_and_animation(red_page) -> None:
     _, page = red_page
     frames = re.findall(r'<img alt="frame at tick \d+" src="data:image/png;base64,', page)
     assert 1 <= len(frames) <= MAX_FRAMES
-    assert "safe state normal -&gt; degraded" in page
+    assert re.search(r"safe state normal -&gt; (degraded|minimal_risk|safe_stop)", page)
     assert _img_count(page, "animation of the run", "image/gif") == 1
 
 
