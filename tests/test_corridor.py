@@ -157,3 +157,10 @@ def test_other_classes_are_never_in_it_and_the_sidewalk_only_off_the_kerb() -> N
     road = DetectedObject(ObjectClass.PEDESTRIAN, 0.9, 5.0, 0.0, 0.0, LaneRelation.SIDEWALK)
     state = PerceptionState(objects=(car, kerb, road))
     assert vru_in_path(state) == (False, False, True)
+
+
+def test_an_infinite_bearing_is_read_at_its_worst_not_raised() -> None:
+    walker = DetectedObject(
+        ObjectClass.PEDESTRIAN, 0.9, 5.0, 0.0, math.inf, LaneRelation.EGO_LANE, speed_mps=0.0
+    )
+    assert vru_in_path(PerceptionState(objects=(walker,))) == (True,)

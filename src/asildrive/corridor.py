@@ -156,14 +156,15 @@ class Corridor:
         if self._placed[0] is objects:
             return self._placed[1]
         xs, ys = [], []
-        for o in objects:
-            b = math.radians(o.bearing_deg)
-            c, s = math.cos(b), math.sin(b)
-            r = o.distance_m
-            xs.append(r * c)
-            ys.append(r * s)
-        for o in objects:
-            b = math.radians(o.bearing_deg)
+        # (an infinite bearing is no direction: NaN, which the judges read at its worst)
+        bearings = [
+            math.radians(b) if math.isfinite(b) else math.nan
+            for b in (o.bearing_deg for o in objects)
+        ]
+        for o, b in zip(objects, bearings, strict=True):
+            xs.append(o.distance_m * math.cos(b))
+            ys.append(o.distance_m * math.sin(b))
+        for o, b in zip(objects, bearings, strict=True):
             r = o.distance_m + TYPICAL_SIZE_M.get(o.kind, SMALL_SIZE_M)[0] / 2.0
             xs.append(r * math.cos(b))
             ys.append(r * math.sin(b))
