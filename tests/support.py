@@ -157,6 +157,18 @@ def pool_job_work(job: PoolJob) -> str:
     return job.name.upper()
 
 
+def pool_second_worker_late(flag: Path) -> None:
+    """A pool initializer: the first worker to start goes on, every other one starts 1 s late
+    (so a job the pool accepts can wait unstarted while the first worker dies)."""
+    import os
+    import time
+
+    try:
+        os.close(os.open(flag, os.O_CREAT | os.O_EXCL))
+    except FileExistsError:
+        time.sleep(1.0)
+
+
 # A 313 m route of our town with a red light: fast drivers finish it in seconds (benchmark tests)
 SHORT_ROUTE = """schema: asildrive.routes/1
 network: town

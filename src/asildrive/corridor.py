@@ -203,15 +203,16 @@ def _joined(pts: np.ndarray) -> np.ndarray:
     away from it, which drives on where it points before its steering brings it back (what
     stands there is in its path)."""
     p1 = pts[0]
-    step = np.hypot(*np.diff(pts, axis=0).T)
-    along = math.hypot(p1[0], p1[1]) + np.concatenate(([0.0], np.cumsum(step)))
-    chord = pts[1] - p1 if len(pts) > 1 else p1
-    norm = math.hypot(chord[0], chord[1])
-    tangent = chord / norm if norm > 1e-9 else np.array([1.0, 0.0])
-    line = p1 + (along - along[0])[:, None] * tangent
-    axis = np.column_stack((along, np.zeros(len(along))))
-    keep = 1.0 - np.minimum(along / JOIN_M, 1.0)
-    return np.concatenate((_ORIGIN, pts + keep[:, None] * (axis - line)))
+    with np.errstate(over="ignore", invalid="ignore"):  # absurd points: NaN, read at its worst
+        step = np.hypot(*np.diff(pts, axis=0).T)
+        along = math.hypot(p1[0], p1[1]) + np.concatenate(([0.0], np.cumsum(step)))
+        chord = pts[1] - p1 if len(pts) > 1 else p1
+        norm = math.hypot(chord[0], chord[1])
+        tangent = chord / norm if norm > 1e-9 else np.array([1.0, 0.0])
+        line = p1 + (along - along[0])[:, None] * tangent
+        axis = np.column_stack((along, np.zeros(len(along))))
+        keep = 1.0 - np.minimum(along / JOIN_M, 1.0)
+        return np.concatenate((_ORIGIN, pts + keep[:, None] * (axis - line)))
 
 
 def bumper_frame(

@@ -13,7 +13,7 @@ from asildrive.errors import UserError
 from asildrive.evaluation.batch import check_executor
 from asildrive.evaluation.campaign import run_campaign
 from asildrive.evaluation.executor import Worker, run_pool
-from support import PoolJob, pool_job_work
+from support import PoolJob, pool_job_work, pool_second_worker_late
 
 
 def _jobs(tmp_path: Path, *names: str) -> list[PoolJob]:
@@ -35,6 +35,18 @@ def test_a_dead_worker_and_a_raising_job_do_not_stop_the_batch(tmp_path: Path) -
     # the message, not "cannot pickle": the worker re-raises it as a plain error
     assert "RuntimeError: no valid route" in by["raise_unpicklable"].error
     assert sorted(o.job.name for o in seen) == sorted(by)  # every job reported once
+
+
+def test_a_job_the_broken_pool_never_started_gets_its_own_two_tries(tmp_path: Path) -> None:
+    # the first worker takes "die" and dies while the second is still starting: "die_once"
+    # was accepted but never ran, so it goes back to the queue untried, dies on its first try
+    # and succeeds on its second
+    late = Worker(pool_job_work, pool_second_worker_late, (tmp_path / "first",))
+    outcomes = run_pool(_jobs(tmp_path, "die", "die_once"), late, 2)
+    assert [(o.job.name, o.ok, o.attempts) for o in outcomes] == [
+        ("die", False, 2),
+        ("die_once", True, 2),
+    ]
 
 
 def test_unknown_executor_names_the_choices() -> None:
