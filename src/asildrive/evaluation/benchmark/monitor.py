@@ -31,7 +31,6 @@ from asildrive.world.base import EventKind, Observation
 from asildrive.world.route import RoutePlan
 
 BACKGROUND_RADIUS_M = 50.0  # background vehicles this near count for the minimum speed (ours)
-MOVING_MPS = 0.1  # a background vehicle slower than this is not moving
 TTC_LIMIT_S = 1.5
 _COLLISION = {
     EventKind.COLLISION_VEHICLE: "vehicle",
@@ -129,6 +128,11 @@ class RouteMonitor:
 
     @staticmethod
     def _background(obs: Observation) -> list[float]:
+        """The speeds of the background vehicles for the minimum speed: as the source's
+        ``MinimumSpeedRouteTest`` (every vehicle whose role is ``background``, standing or
+        moving), those within ``BACKGROUND_RADIUS_M`` (the Leaderboard's Background Activity
+        keeps its vehicles around the ego), parked cars and hazard actors (its scenario
+        actors) left out."""
         e, r2 = obs.ego, BACKGROUND_RADIUS_M**2
         return [
             a.speed_mps
@@ -136,7 +140,6 @@ class RouteMonitor:
             if a.kind is ObjectClass.VEHICLE
             and not a.parked
             and not a.scripted
-            and a.speed_mps > MOVING_MPS
             and (a.x - e.x) ** 2 + (a.y - e.y) ** 2 <= r2
         ]
 
