@@ -59,13 +59,22 @@ def test_every_driver_and_pair_with_the_figures_of_benchmark_json(benchmark_copy
         assert f"<td>{d['speed_ratio_to_background']:.3f}</td>" in page
         outcomes = ", ".join(f"{k} {v}" for k, v in d["outcomes"].items())
         assert f"<td>{outcomes}</td>" in page
+
+    def verdict(v: str) -> str:
+        cls = {"better": "good", "worse": "bad"}.get(v)
+        return f'<td><span class="{cls}">{v}</span></td>' if cls else f"<td>{v}</td>"
+
     for name, p in doc["pairs"].items():
-        lo, hi = p["ci95"]
+        (lo, hi), q = p["ci95"], p["lb21"]
         row = (
             f"<td>{name}</td><td>{p['driving_score_difference']:.2f}</td>"
-            f"<td>[{lo:.2f}, {hi:.2f}]</td><td>{p['routes']}</td>"
+            f"<td>[{lo:.2f}, {hi:.2f}]</td>{verdict(p['verdict'])}"
+            f"<td>{q['driving_score_difference']:.2f}</td>"
+            f"<td>[{q['ci95'][0]:.2f}, {q['ci95'][1]:.2f}]</td>{verdict(q['verdict'])}"
+            f"<td>{p['routes']}</td>"
         )
-        assert row in page and p["verdict"] in page
+        assert row in page
+    assert "By weather: the first driver against the others" in page
     assert "http://" not in page and "https://" not in page
 
 

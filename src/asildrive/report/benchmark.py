@@ -160,31 +160,56 @@ def _time_table(drivers: dict[str, dict[str, Any]]) -> str:
     return "".join(out)
 
 
+def _verdict(p: dict[str, Any] | None) -> tuple[str, str, str]:
+    """(difference, interval, coloured verdict) of one paired comparison."""
+    if not p:
+        return "-", "-", "-"
+    verdict = str(p.get("verdict", "-"))
+    cls = {"better": "good", "worse": "bad"}.get(verdict)
+    shown = f'<span class="{cls}">{html.esc(verdict)}</span>' if cls else html.esc(verdict)
+    ci = p.get("ci95") or [None, None]
+    return num(p.get("driving_score_difference"), 2), f"[{num(ci[0], 2)}, {num(ci[1], 2)}]", shown
+
+
 def _pairs_table(pairs: dict[str, Any]) -> str:
     head = "<h2>Pairwise driving-score differences</h2>"
     if not pairs:
         return head + html.note("no pair of drivers with routes in common")
-    rows = []
-    for name, p in pairs.items():
-        verdict = str(p.get("verdict", "-"))
-        cls = {"better": "good", "worse": "bad"}.get(verdict)
-        shown = f'<span class="{cls}">{html.esc(verdict)}</span>' if cls else html.esc(verdict)
-        ci = p.get("ci95") or [None, None]
-        rows.append(
-            (
-                name,
-                num(p.get("driving_score_difference"), 2),
-                f"[{num(ci[0], 2)}, {num(ci[1], 2)}]",
-                str(p.get("routes", "-")),
-                shown,
-            )
-        )
+    rows = [
+        (name, *_verdict(p), *_verdict(p.get("lb21")), str(p.get("routes", "-")))
+        for name, p in pairs.items()
+    ]
     text = (
-        "<p class=\"sub\">A - B: the mean over routes of A's driving score 2.0 minus B's "
-        "(paired bootstrap 95 % interval over the routes both drove); better / worse when the "
-        "interval excludes 0, else tied.</p>"
+        "<p class=\"sub\">A - B: the mean over routes of A's driving score minus B's, under "
+        "the 2.0 and the 2.1 formula (paired bootstrap 95 % interval over the routes both "
+        "drove); better / worse when the interval excludes 0, else tied.</p>"
     )
-    header = ("pair", "difference", "95 % CI", "routes", "verdict")
+    header = (
+        "pair",
+        "2.0 difference",
+        "95 % CI",
+        "verdict",
+        "2.1 difference",
+        "95 % CI",
+        "verdict",
+        "routes",
+    )
+    return head + html.table(header, rows, raw_cols=(3, 6)) + text
+
+
+def _weather_pairs_table(by_weather: dict[str, Any], first: str) -> str:
+    """The first driver against each other driver on the routes of each weather family."""
+    head = "<h2>By weather: the first driver against the others</h2>"
+    rows = [
+        (family, name, *_verdict(p), str(p.get("routes", "-")))
+        for family, pairs in by_weather.items()
+        for name, p in pairs.items()
+        if name.startswith(f"{first} - ")
+    ]
+    if not rows:
+        return head + html.note("no weather family with routes in common")
+    header = ("weather", "pair", "2.0 difference", "95 % CI", "verdict", "routes")
+    text = '<p class="sub">The same paired test on the routes of one weather family only.</p>'
     return head + html.table(header, rows, raw_cols=(4,)) + text
 
 
@@ -294,6 +319,7 @@ def write_benchmark_report(
     sections = [
         _drivers_table(drivers),
         _pairs_table(doc.get("pairs") or {}),
+        _weather_pairs_table(doc.get("pairs_by_weather") or {}, next(iter(drivers), "")),
         _time_table(drivers),
         _plots(folder, drivers),
         worst_section(folder, out, doc, frames=frames, animate=animate, warn=warn),

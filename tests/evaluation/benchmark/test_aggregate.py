@@ -124,3 +124,25 @@ def test_more_reasons_than_the_top_are_cut() -> None:
 def test_an_older_summary_still_counts_as_done_for_a_resume(seed: int) -> None:
     assert shape_problem(_old(seed), ROUTE_SUMMARY_SHAPE) is None
     assert "decisions" not in json.dumps(ROUTE_SUMMARY_SHAPE)
+
+
+def test_pairs_by_weather_family_and_under_the_2_1_formula() -> None:
+    names = [r.name for r in select_routes(["town02"])][:2]  # one clear, one at night here
+    routes = [r for r in select_routes(["town02"]) if r.name in names]
+    rows = []
+    for name, weather in zip(names, ("ClearNoon", "ClearNight"), strict=True):
+        for seed in range(3):
+            base = _old(seed)
+            base["scenario"], base["weather"] = name, weather
+            for driver, score in (("a", 60.0 + seed), ("b", 40.0 + seed)):
+                row = _as(driver, base)
+                row["route"]["driving_score_20"] = score
+                row["route"]["driving_score_21"] = score + (5.0 if driver == "a" else 0.0)
+                rows.append(row)
+    doc = aggregate_benchmark(rows, ["a", "b"], routes, {n: 300.0 for n in names}, 3)
+    pair = doc["pairs"]["a - b"]
+    assert pair["driving_score_difference"] == 20.0 and pair["routes"] == 2
+    assert pair["lb21"]["driving_score_difference"] == 25.0 and pair["lb21"]["verdict"] == "better"
+    by = doc["pairs_by_weather"]
+    assert by["clear"]["a - b"]["routes"] == 1 and by["night"]["a - b"]["routes"] == 1
+    assert by["rain"] == {}  # no route ran in rain

@@ -189,24 +189,46 @@ def _mean(values: Sequence[float], scale: float) -> float | None:
     return statistics.fmean(values) * scale if values else None
 
 
+def _ds21(row: dict[str, Any]) -> float:
+    return row["route"]["driving_score_21"]
+
+
+def _paired(
+    by_driver: dict[str, list[dict[str, Any]]], a: str, b: str, routes: list[Route], value: Any
+) -> dict[str, Any] | None:
+    """The paired bootstrap interval of ``value`` (a's route means less b's) over the routes
+    both drove, or None when they share none."""
+    ra = _per_route(_ok(by_driver[a]), routes, value)
+    rb = _per_route(_ok(by_driver[b]), routes, value)
+    common = sorted(set(ra) & set(rb))
+    if not common:
+        return None
+    mean, lo, hi = paired_bootstrap_ci([ra[k] for k in common], [rb[k] for k in common])
+    return {
+        "driving_score_difference": round(mean, 4),
+        "ci95": [round(lo, 4), round(hi, 4)],
+        "routes": len(common),
+        "verdict": "better" if lo > 0 else "worse" if hi < 0 else "tied",
+    }
+
+
 def _pairs(
     by_driver: dict[str, list[dict[str, Any]]], drivers: list[str], routes: list[Route]
 ) -> dict[str, Any]:
+    """Each pair's paired difference under the 2.0 formula, with the 2.1 formula's beside it
+    (``lb21``: the same keys)."""
     pairs = {}
     for a, b in itertools.combinations(drivers, 2):
-        ra = _per_route(_ok(by_driver[a]), routes, _ds20)
-        rb = _per_route(_ok(by_driver[b]), routes, _ds20)
-        common = sorted(set(ra) & set(rb))
-        if not common:
-            continue
-        mean, lo, hi = paired_bootstrap_ci([ra[k] for k in common], [rb[k] for k in common])
-        pairs[f"{a} - {b}"] = {
-            "driving_score_difference": round(mean, 4),
-            "ci95": [round(lo, 4), round(hi, 4)],
-            "routes": len(common),
-            "verdict": "better" if lo > 0 else "worse" if hi < 0 else "tied",
-        }
+        pair = _paired(by_driver, a, b, routes, _ds20)
+        if pair is not None:
+            pairs[f"{a} - {b}"] = {**pair, "lb21": _paired(by_driver, a, b, routes, _ds21)}
     return pairs
+
+
+def _route_families(summaries: list[dict[str, Any]], routes: list[Route]) -> dict[str, list[Route]]:
+    """The routes of each weather family (clear, rain, night), by the weather they ran in."""
+    family = {s["scenario"]: weather_family(s["weather"]) for s in summaries if "weather" in s}
+    return {f: [r for r in routes if family.get(r.name) == f] for f in ("clear", "rain", "night")}
 
 
 def aggregate_benchmark(
@@ -224,4 +246,8 @@ def aggregate_benchmark(
         "seeds": list(range(seeds)),
         "drivers": {d: _driver(by_driver[d], routes, lengths) for d in drivers},
         "pairs": _pairs(by_driver, drivers, routes),
+        "pairs_by_weather": {
+            family: _pairs(by_driver, drivers, of)
+            for family, of in _route_families(summaries, routes).items()
+        },
     }
