@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import math
 from pathlib import Path
 
@@ -34,16 +35,15 @@ def test_every_term_has_a_group() -> None:
 def test_lane_terms_by_hand() -> None:
     assert terms.lane_linear(BASE) == pytest.approx(-0.4)
     assert terms.lane_quadratic(BASE) == pytest.approx(-0.16)
-    assert terms.lane_huber_capped(BASE, max_lane=2.0, delta=0.5) == pytest.approx(
-        -0.08
-    )  # 0.5 x .16
+    # V2: the Huber loss with delta = max_lane 2: 0.5 x 0.4^2 inside, slope 2 beyond 2 m
+    assert terms.lane_huber_capped(BASE, max_lane=2.0) == pytest.approx(-0.08)
     far = dataclasses.replace(BASE, lane_error_m=5.0)
-    assert terms.lane_huber_capped(far, max_lane=2.0, delta=0.5) == -2.0  # capped
-    # two-stage at 0.4 m: huber(0.4, 0.25) = 0.25 * (0.4 - 0.125) = 0.06875, no hinge yet
-    assert terms.lane_two_stage(BASE) == pytest.approx(-0.06875)
-    # at 0.7 m: 0.25 * (0.7 - 0.125) + 2 * 0.2 = 0.14375 + 0.4
+    assert terms.lane_huber_capped(far, max_lane=2.0) == pytest.approx(-2.0 * (5.0 - 1.0))
+    # V3 two-stage at 0.4 m: huber(0.4, 0.5) = 0.08, no hinge yet
+    assert terms.lane_two_stage(BASE) == pytest.approx(-0.08)
+    # at 0.7 m: huber(0.7, 0.5) = 0.5 x (0.7 - 0.25) = 0.225, hinge 2 x 0.2 = 0.4
     assert terms.lane_two_stage(dataclasses.replace(BASE, lane_error_m=0.7)) == pytest.approx(
-        -0.54375
+        -0.625
     )
 
 
@@ -51,17 +51,29 @@ def test_smoothness_terms_by_hand() -> None:
     assert terms.steer_change(BASE) == pytest.approx(-0.3)
     assert terms.oscillation_curve_weighted(BASE, curve_weight=2.0) == -2.0  # 0.2 vs -0.1: a change
     assert terms.jerk(BASE) == pytest.approx(-0.4)  # 0.2 - 2 * (-0.1) + 0
-    assert terms.jerk_capped(BASE, max_jerk=0.3) == pytest.approx(-0.3)
+    assert terms.jerk_capped(BASE, max_jerk=0.5) == pytest.approx(-0.08)  # 0.5 x 0.4^2
+    assert terms.jerk_capped(BASE, max_jerk=0.3) == pytest.approx(-0.3 * (0.4 - 0.15))
+    # 1.5 x 0.25 = 0.375 in the curve, inside delta 1: 0.5 x 0.375^2
     assert terms.oscillation_rate(BASE, max_oscillation=1.0, curve_weight=1.5) == pytest.approx(
-        -0.375
+        -0.0703125
     )
     assert terms.action_derivative(BASE, deadband=0.05, max_jerk=0.5) == pytest.approx(-0.35)
 
 
 def test_curve_terms_by_hand() -> None:
-    assert terms.anticipation(BASE, lookahead_m=12.0) == pytest.approx(math.cos(0.3))
-    assert terms.anticipation_adaptive(BASE, sharp_curvature=0.03) == pytest.approx(math.cos(0.2))
-    assert terms.curve_survival(BASE, bonus=0.5) == 0.5
+    # no constant part: 0 when pointing at the waypoint, negative otherwise
+    assert terms.anticipation(BASE, lookahead_m=12.0) == pytest.approx(math.cos(0.3) - 1.0)
+    aligned = dataclasses.replace(BASE, wp_angle_6_rad=0.0, wp_angle_12_rad=0.0)
+    assert terms.anticipation(aligned) == 0.0 and terms.anticipation_adaptive(aligned) == 0.0
+    sharp = terms.anticipation_adaptive(BASE, sharp_curvature=0.03)  # |k| 0.04: the 6 m point
+    assert sharp == pytest.approx(math.cos(0.2) - 1.0)
+    gentle = dataclasses.replace(BASE, curvature_1pm=0.01)
+    assert terms.anticipation_adaptive(gentle) == pytest.approx(math.cos(0.3) - 1.0)
+    # the curve-survival bonus needs progress through the curve, and no failure
+    assert terms.curve_survival(BASE, bonus=0.05, min_progress_m=0.05) == 0.05
+    assert terms.curve_survival(dataclasses.replace(BASE, progress_m=0.01)) == 0.0
+    assert terms.curve_survival(dataclasses.replace(BASE, is_curve=False)) == 0.0
+    assert terms.curve_survival(dataclasses.replace(BASE, off_road=True)) == 0.0
     # feed-forward target -2 * 0.2 = -0.4 (sharp bend: 6 m lookahead); steer 0.2 -> -0.6
     assert terms.curvature_consistency(BASE, gain=2.0, sharp_curvature=0.03) == pytest.approx(-0.6)
     # waypoint 17 deg to the left, steering right: counter-steer
@@ -71,14 +83,18 @@ def test_curve_terms_by_hand() -> None:
         terms.counter_steer(dataclasses.replace(BASE, wp_angle_12_rad=0.1)) == 0.0
     )  # under 10 deg
     assert terms.heading_alignment_curve_weighted(BASE, curve_weight=2.0) == pytest.approx(
-        2 * math.cos(0.1)
+        2 * (math.cos(0.1) - 1.0)
     )
-    assert terms.survival_gated(BASE, bonus=0.3) == 0.0  # lane error 0.4 >= 0.35
-    assert terms.survival_gated(dataclasses.replace(BASE, lane_error_m=0.2), bonus=0.3) == 0.3
+    assert terms.survival_gated(BASE, bonus=0.05) == 0.0  # lane error 0.4 >= 0.35
+    tracked = dataclasses.replace(BASE, lane_error_m=0.2)
+    assert terms.survival_gated(tracked, bonus=0.05) == 0.05
+    assert terms.survival_gated(dataclasses.replace(tracked, heading_error_rad=0.4)) == 0.0
+    assert terms.survival_gated(dataclasses.replace(tracked, progress_m=0.0)) == 0.0
 
 
 def test_safety_and_progress_by_hand() -> None:
-    assert terms.terminal_failure(dataclasses.replace(BASE, collided=True)) == -10.0
+    assert terms.terminal_failure(dataclasses.replace(BASE, collided=True)) == -100.0
+    assert terms.terminal_failure(dataclasses.replace(BASE, off_road=True)) == -100.0
     assert terms.progress(BASE, per_m=1.0) == pytest.approx(0.4)
     assert terms.progress_gated(BASE, per_m=1.0, k=2.0) == pytest.approx(0.4 * math.exp(-1.0))
 
@@ -96,6 +112,57 @@ def test_shipped_versions_have_the_papers_group_weights() -> None:
         assert v.parent == f"v{int(name[1]) - 1}"
 
 
+def test_each_version_adds_to_its_parent_as_appendix_b_lists() -> None:
+    names = {v: [t.name for t in load_version(v).terms] for v in ("v0", "v1", "v2", "v3")}
+    assert names["v0"] == ["lane_linear", "steer_change", "progress", "terminal_failure"]
+    # V1 adds oscillation, jerk and anticipation, the lane penalty turns quadratic; V0's
+    # steering-change term stays (the paper adds, it does not remove)
+    assert set(names["v1"]) - set(names["v0"]) == {
+        "lane_quadratic",
+        "oscillation_curve_weighted",
+        "jerk",
+        "anticipation",
+    }
+    assert set(names["v0"]) - set(names["v1"]) == {"lane_linear"}
+    # V2 caps, rates, adapts the lookahead and adds the curve-survival bonus
+    assert set(names["v1"]) - set(names["v2"]) == {
+        "lane_quadratic",
+        "oscillation_curve_weighted",
+        "jerk",
+        "anticipation",
+    }
+    assert set(names["v2"]) - set(names["v1"]) == {
+        "lane_huber_capped",
+        "oscillation_rate",
+        "jerk_capped",
+        "anticipation_adaptive",
+        "curve_survival",
+    }
+    # V3 keeps V2's capped jerk, oscillation rate and adaptive anticipation
+    assert set(names["v2"]) - set(names["v3"]) == {
+        "lane_huber_capped",
+        "curve_survival",
+        "progress",
+    }
+    assert set(names["v3"]) - set(names["v2"]) == {
+        "lane_two_stage",
+        "curvature_consistency",
+        "counter_steer",
+        "heading_alignment_curve_weighted",
+        "survival_gated",
+        "progress_gated",
+    }
+
+
+def test_function_defaults_equal_the_shipped_values() -> None:
+    for name in version_names():
+        for t in load_version(name).terms:
+            signature = inspect.signature(TERMS[t.name][1])
+            defaults = {k: p.default for k, p in signature.parameters.items() if k != "c"}
+            assert dict(t.params) == defaults, (name, t.name)
+            assert t.weight == 1.0 and t.origin in ("paper", "ours")
+
+
 def test_v0_reward_by_hand() -> None:
     # -0.4 (lane) - 0.3 (steer change) + 0.4 (progress), all group weights 1
     assert load_version("v0").reward(BASE) == pytest.approx(-0.3)
@@ -103,7 +170,8 @@ def test_v0_reward_by_hand() -> None:
 
 def test_v1_reward_by_hand() -> None:
     v1 = load_version("v1")
-    expected = 0.75 * -0.16 + 0.80 * (-2.0 - 0.4) + 0.85 * 0.2 * math.cos(0.3) + 0.25 * 0.4
+    smooth = -0.3 - 2.0 - 0.4  # steer change, curve oscillation, jerk
+    expected = 0.75 * -0.16 + 0.80 * smooth + 0.85 * (math.cos(0.3) - 1.0) + 0.25 * 0.4
     assert v1.reward(BASE) == pytest.approx(expected)
 
 
@@ -112,13 +180,15 @@ def test_v2_caps_and_v3_gates() -> None:
     wild = dataclasses.replace(
         BASE, lane_error_m=9.0, steer=1.0, steer_prev=-1.0, steer_prev2=1.0, sign_change_rate=1.0
     )
-    assert v2.breakdown(wild)["lane_huber_capped"] == pytest.approx(0.60 * -2.0)
-    assert v2.breakdown(wild)["jerk_capped"] == pytest.approx(0.25 * -0.5)
+    # the Huber loss grows linearly past its delta: 2 (9 - 1), 0.5 (4 - 0.25), 1.5 - 0.5
+    assert v2.breakdown(wild)["lane_huber_capped"] == pytest.approx(0.60 * -16.0)
+    assert v2.breakdown(wild)["jerk_capped"] == pytest.approx(0.25 * -1.875)
     assert v2.breakdown(wild)["oscillation_rate"] == pytest.approx(0.25 * -1.0)
     # V3 pays almost no progress for tracking that bad
     assert v3.breakdown(wild)["progress_gated"] < 1e-6
     good = dataclasses.replace(BASE, lane_error_m=0.05, heading_error_rad=0.02)
     assert v3.breakdown(good)["progress_gated"] == pytest.approx(0.55 * 0.4 * math.exp(-0.14))
+    assert v3.breakdown(good)["survival_gated"] == pytest.approx(1.00 * 0.05)
     assert sum(v3.group_totals(good).values()) == pytest.approx(v3.reward(good))
 
 
@@ -138,6 +208,16 @@ def test_v2_caps_and_v3_gates() -> None:
         ),
         ("terms: [\n", "malformed YAML"),
         ("colour: red\n", "unknown key 'colour'"),
+        (
+            "version: x\ngroups: {lane_keeping: 1, smoothness: 1, curve_tracking: 1, safety: 1, "
+            "progress: 1}\nterms: [{term: jerk, origin: folklore}]\n",
+            "unknown origin 'folklore' (choose from: paper, ours)",
+        ),
+        (
+            "version: x\ngroups: {lane_keeping: 1, smoothness: 1, curve_tracking: 1, safety: 1, "
+            "progress: 1}\nterms: [{term: jerk, wieght: 2}]\n",
+            "unknown key 'wieght' (valid: term, weight, params, origin)",
+        ),
     ],
 )
 def test_bad_versions_are_one_line_errors(tmp_path: Path, text: str, message: str) -> None:

@@ -61,21 +61,20 @@ def lane_quadratic(c: StepContext) -> float:
     return -(c.lane_error_m**2)
 
 
-def lane_huber_capped(c: StepContext, max_lane: float = 2.0, delta: float = 0.5) -> float:
-    """V2: Huber penalty on the lane error, capped at ``max_lane``."""
-    return -min(huber(c.lane_error_m, delta), max_lane)
+def lane_huber_capped(c: StepContext, max_lane: float = 2.0) -> float:
+    """V2: the lane penalty capped with the Huber loss, ``delta = max_lane``: quadratic
+    (``e^2 / 2``) inside it, linear beyond, so its slope never exceeds ``max_lane`` (the Huber
+    loss caps the gradient, the error clipped to +-delta)."""
+    return -huber(c.lane_error_m, max_lane)
 
 
 def lane_two_stage(
-    c: StepContext,
-    delta: float = 0.25,
-    hinge_at: float = 0.5,
-    hinge_slope: float = 2.0,
-    max_lane: float = 2.0,
+    c: StepContext, delta: float = 0.5, hinge_at: float = 0.5, hinge_slope: float = 2.0
 ) -> float:
-    """V3: Huber near the centre plus a hinge beyond ``hinge_at`` (m), capped."""
+    """V3: the Huber loss near the centre (``delta``) plus a boundary hinge of slope
+    ``hinge_slope`` per metre beyond ``hinge_at`` (m)."""
     hinge = hinge_slope * max(c.lane_error_m - hinge_at, 0.0)
-    return -min(huber(c.lane_error_m, delta) + hinge, max_lane)
+    return -(huber(c.lane_error_m, delta) + hinge)
 
 
 # --- smoothness ----------------------------------------------------------------------------
@@ -98,16 +97,18 @@ def jerk(c: StepContext) -> float:
 
 
 def jerk_capped(c: StepContext, max_jerk: float = 0.5) -> float:
-    """V2: the jerk penalty capped at ``max_jerk``."""
-    return -min(abs(c.steer - 2.0 * c.steer_prev + c.steer_prev2), max_jerk)
+    """V2: the jerk penalty capped with the Huber loss, ``delta = max_jerk``."""
+    return -huber(c.steer - 2.0 * c.steer_prev + c.steer_prev2, max_jerk)
 
 
 def oscillation_rate(
     c: StepContext, max_oscillation: float = 1.0, curve_weight: float = 1.5
 ) -> float:
-    """V2: bounded oscillation: the recent sign-change rate in [0, 1], heavier in curves."""
+    """V2: the oscillation as a bounded rate, the recent share of steer sign changes in [0, 1],
+    ``curve_weight`` times heavier in curves (V1's stronger weighting kept), capped with the
+    Huber loss, ``delta = max_oscillation``."""
     weight = curve_weight if c.is_curve else 1.0
-    return -min(weight * c.sign_change_rate, max_oscillation)
+    return -huber(weight * c.sign_change_rate, max_oscillation)
 
 
 def action_derivative(c: StepContext, deadband: float = 0.05, max_jerk: float = 0.5) -> float:
@@ -120,21 +121,34 @@ def action_derivative(c: StepContext, deadband: float = 0.05, max_jerk: float = 
 
 
 def anticipation(c: StepContext, lookahead_m: float = 12.0) -> float:
-    """V1: heading towards the far waypoint: cos of its angle (1 when aligned)."""
+    """V1: curve anticipation, heading towards the far waypoint: ``cos(angle) - 1``, 0 when
+    the car points at it, down to -2 pointing away (no constant part: a per-step payment for
+    merely driving on would drown the signal)."""
     angle = c.wp_angle_12_rad if lookahead_m >= 9.0 else c.wp_angle_6_rad
-    return math.cos(angle)
+    return math.cos(angle) - 1.0
+
+
+def _adaptive_angle(c: StepContext, sharp_curvature: float) -> float:
+    """The waypoint angle at the curvature-adaptive lookahead: 6 m in sharp bends, 12 m else."""
+    return c.wp_angle_6_rad if abs(c.curvature_1pm) >= sharp_curvature else c.wp_angle_12_rad
 
 
 def anticipation_adaptive(c: StepContext, sharp_curvature: float = 0.03) -> float:
-    """V2: curvature-adaptive lookahead, 6 m in sharp bends (|k| >= 0.03 1/m), 12 m else."""
-    sharp = abs(c.curvature_1pm) >= sharp_curvature
-    return math.cos(c.wp_angle_6_rad if sharp else c.wp_angle_12_rad)
+    """V2: the anticipation at the curvature-adaptive lookahead (6 m where ``|k| >=
+    sharp_curvature`` 1/m, 12 m else)."""
+    return math.cos(_adaptive_angle(c, sharp_curvature)) - 1.0
 
 
-def curve_survival(c: StepContext, bonus: float = 0.5) -> float:
-    """V2: a bonus per step survived inside a curve."""
+def _curve_progress(c: StepContext, min_progress_m: float) -> bool:
+    """A curve step that kept making progress and did not end the episode."""
     alive = not (c.collided or c.off_road)
-    return bonus if c.is_curve and alive else 0.0
+    return c.is_curve and alive and c.progress_m >= min_progress_m
+
+
+def curve_survival(c: StepContext, bonus: float = 0.05, min_progress_m: float = 0.05) -> float:
+    """V2: the curve-survival bonus, per curve step that keeps progressing (at least
+    ``min_progress_m`` a step) without failure."""
+    return bonus if _curve_progress(c, min_progress_m) else 0.0
 
 
 def curvature_consistency(
@@ -142,8 +156,7 @@ def curvature_consistency(
 ) -> float:
     """V3: -|steer - feed-forward target|, the target ``-gain * wp_angle`` (clipped to [-1, 1])
     from the adaptive-lookahead waypoint angle (steer > 0 is right, the angle > 0 is left)."""
-    angle = c.wp_angle_6_rad if abs(c.curvature_1pm) >= sharp_curvature else c.wp_angle_12_rad
-    target = max(-1.0, min(1.0, -gain * angle))
+    target = max(-1.0, min(1.0, -gain * _adaptive_angle(c, sharp_curvature)))
     return -abs(c.steer - target)
 
 
@@ -156,23 +169,28 @@ def counter_steer(c: StepContext, threshold_deg: float = 10.0) -> float:
 
 
 def heading_alignment_curve_weighted(c: StepContext, curve_weight: float = 2.0) -> float:
-    """V3: cos(heading error), weighted up in curves."""
-    return (curve_weight if c.is_curve else 1.0) * math.cos(c.heading_error_rad)
+    """V3: heading alignment, ``cos(heading error) - 1`` (0 aligned), ``curve_weight`` times
+    heavier in curves."""
+    return (curve_weight if c.is_curve else 1.0) * (math.cos(c.heading_error_rad) - 1.0)
 
 
 def survival_gated(
-    c: StepContext, bonus: float = 0.3, max_lane: float = 0.35, max_heading: float = 0.3
+    c: StepContext,
+    bonus: float = 0.05,
+    max_lane: float = 0.35,
+    max_heading: float = 0.3,
+    min_progress_m: float = 0.05,
 ) -> float:
-    """V3: survival bonus only while lane error < 0.35 m and heading error < 0.3 rad."""
-    alive = not (c.collided or c.off_road)
+    """V3: the curve-survival bonus, now only while the lane error is below ``max_lane`` (m)
+    and the heading error below ``max_heading`` (rad)."""
     ok = c.lane_error_m < max_lane and c.heading_error_rad < max_heading
-    return bonus if alive and ok else 0.0
+    return bonus if ok and _curve_progress(c, min_progress_m) else 0.0
 
 
 # --- safety --------------------------------------------------------------------------------
 
 
-def terminal_failure(c: StepContext, collision: float = 10.0, off_road: float = 10.0) -> float:
+def terminal_failure(c: StepContext, collision: float = 100.0, off_road: float = 100.0) -> float:
     """All versions: a large penalty on collision or leaving the road (the episode ends)."""
     return -(collision * c.collided + off_road * c.off_road)
 

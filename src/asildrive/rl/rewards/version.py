@@ -29,12 +29,17 @@ class RewardVersionError(UserError):
     """A reward version that cannot be used: one line naming the file and the choices."""
 
 
+ORIGINS = ("paper", "ours")  # a term Appendix B names, or one where the paper is silent
+TERM_KEYS = ("term", "weight", "params", "origin")
+
+
 @dataclasses.dataclass(frozen=True)
 class TermSpec:
     name: str
     group: str
     weight: float
     params: Mapping[str, float]
+    origin: str = "ours"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -165,6 +170,16 @@ def _term(raw: Any) -> TermSpec:
         )
     name = raw["term"]
     group, func = TERMS[name]
+    unknown = [k for k in raw if k not in TERM_KEYS]
+    if unknown:
+        raise RewardVersionError(
+            f"term {name!r} has an unknown key {unknown[0]!r} (valid: {', '.join(TERM_KEYS)})"
+        )
+    origin = raw.get("origin", "ours")
+    if origin not in ORIGINS:
+        raise RewardVersionError(
+            f"term {name!r}: unknown origin {origin!r} (choose from: {', '.join(ORIGINS)})"
+        )
     allowed = [p for p in inspect.signature(func).parameters if p != "c"]
     params = dict(raw.get("params") or {})
     for key, value in params.items():
@@ -173,4 +188,5 @@ def _term(raw: Any) -> TermSpec:
                 f"term {name!r} has no parameter {key!r} (takes: {', '.join(allowed) or '-'})"
             )
         params[key] = _number(value, f"{name}.{key}")
-    return TermSpec(name, group, _number(raw.get("weight", 1.0), f"{name}.weight"), params)
+    weight = _number(raw.get("weight", 1.0), f"{name}.weight")
+    return TermSpec(name, group, weight, params, origin)
