@@ -283,3 +283,11 @@ def test_run_the_rules_ablation_driver(tmp_path: Path) -> None:
     assert meta["driver"] == "stack_no_rules" and meta["driver_config"]["rules"] is False
     trace = [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
     assert all(t["decision"]["triggered_rules"] == [] for t in trace)
+
+
+def test_train_with_an_unknown_observation_names_the_choices(tmp_path: Path) -> None:
+    args = ("train", "--controller", "curve", "--observation", "full", "--out", str(tmp_path))
+    result = _run(*args)
+    assert result.exit_code == 2
+    assert "unknown observation 'full' (choose from: paper, ours)" in result.output
+    assert not any(tmp_path.iterdir())  # nothing written

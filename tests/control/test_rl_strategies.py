@@ -35,9 +35,9 @@ DECISION = Decision(
 )
 
 
-def _policy(folder: Path, controller: str, bias: float) -> None:
+def _policy(folder: Path, controller: str, bias: float, n_in: int | None = None) -> None:
     rng = np.random.default_rng(0)
-    n_in = 8 if controller == "curve" else 5
+    n_in = n_in or (8 if controller == "curve" else 5)
     policy = NumpyPolicy(
         (rng.normal(size=(16, n_in)) * 0.1, np.zeros((1, 16))), (np.zeros(16), np.array([bias]))
     )
@@ -71,6 +71,24 @@ def test_steering_does_not_jump_at_curve_entry(tmp_path: Path) -> None:
     jumps = np.abs(np.diff(steers))
     assert jumps.max() < 0.12  # the handover is spread over 0.5 s
     assert steers[-1] < steers[19] - 0.5  # and the RL steer did take over
+
+
+@pytest.mark.parametrize("inputs", [4, 8])
+def test_a_curve_policy_gets_the_observation_it_was_trained_on(tmp_path: Path, inputs) -> None:
+    # a 4-input policy (the paper's Table 3) and an 8-input one (ours) both steer
+    _policy(tmp_path, "curve", bias=-0.8, n_in=inputs)
+    strategy = make_strategy("curve", policies=tmp_path)
+    state = PerceptionState(ego_speed_kmh=25.0, lane=LaneGeometry(is_curve=True))
+    commands = [strategy.control(DECISION, state, 0.05) for _ in range(40)]
+    assert not any("fallback" in n for c in commands for n in c.notes)
+    assert commands[-1].steer < -0.5  # the policy's steer took over
+
+
+def test_a_curve_policy_of_another_size_falls_back_to_pid(tmp_path: Path) -> None:
+    _policy(tmp_path, "curve", bias=-0.8, n_in=6)
+    command = make_strategy("curve", policies=tmp_path).control(DECISION, PerceptionState(), 0.05)
+    assert command.is_valid()
+    assert any("takes 6 inputs, a curve policy 4 (paper), 8 (ours)" in n for n in command.notes)
 
 
 def test_numpy_policy_round_trip(tmp_path: Path) -> None:

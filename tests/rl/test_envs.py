@@ -13,10 +13,21 @@ from asildrive.rl import envs
 from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv, speed_reward
 
 
-def test_curve_env_passes_the_checker(world) -> None:
-    env = CurveSteeringEnv(reward="v3", steps=40, world=world)
+@pytest.mark.parametrize(("observation", "size"), [("paper", 4), ("ours", 8)])
+def test_curve_env_passes_the_checker(world, observation: str, size: int) -> None:
+    env = CurveSteeringEnv(reward="v3", steps=40, world=world, observation=observation)
     check_env(env, skip_render_check=True)
-    assert env.observation_space.shape == (8,)
+    assert env.observation_space.shape == (size,)
+    obs, _ = env.reset(seed=5)
+    state = env.episode.state  # Table 3: offset/2, 10 curvature, speed/50, front/50
+    expected = [state.lane.center_offset_m / 2, 10 * state.lane.curvature_1pm]
+    expected += [state.ego_speed_kmh / 50, state.front_distance_m / 50]
+    assert obs[:4] == pytest.approx(expected, abs=1e-6)
+
+
+def test_unknown_observation_names_the_choices(world) -> None:
+    with pytest.raises(ValueError, match=r"unknown observation 'full' \(choose from: paper, ours"):
+        CurveSteeringEnv(world=world, observation="full")
 
 
 def test_speed_env_passes_the_checker(world) -> None:

@@ -34,10 +34,17 @@ def experiment_curve_rewards(
     plot_only: Annotated[bool, typer.Option("--plot-only", help="Figures from the CSVs.")] = (
         False
     ),
+    observation: Annotated[
+        str,
+        typer.Option(help="The curve controller's observation: paper (Table 3) or ours."),
+    ] = "paper",
 ) -> None:
     """Train the curve controller with V0-V3, then the paper's two figures and a table."""
     from asildrive.rl.experiment import plot_curve_rewards, run_curve_rewards
     from asildrive.rl.rewards.version import load_version
+    from asildrive.rl.train import check_choices
+
+    check_choices("curve", observation)
 
     names = tuple(v.strip() for v in versions.split(",") if v.strip())
     for name in names:
@@ -49,7 +56,14 @@ def experiment_curve_rewards(
     else:
         batch = where(executor, jobs, address)
         run_curve_rewards(
-            out_dir, episodes, versions=names, seed=seed, where=batch, steps=steps, progress=True
+            out_dir,
+            episodes,
+            versions=names,
+            seed=seed,
+            where=batch,
+            steps=steps,
+            progress=True,
+            observation=observation,
         )
         result = plot_curve_rewards(out_dir, names)
     out.print(result["table"], markup=False)

@@ -37,16 +37,20 @@ def train(
             help="Folder of approved reward versions (e.g. v0.r1), searched after v0..v3.",
         ),
     ] = Path("reward_versions"),
+    observation: Annotated[
+        str,
+        typer.Option(
+            help="The curve controller's observation: paper (Table 3: offset, curvature, speed, "
+            "front distance) or ours (those and heading error, two waypoint angles, last steer)."
+        ),
+    ] = "paper",
 ) -> None:
     """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
     from asildrive.rl.rewards.version import load_version
-    from asildrive.rl.train import CONTROLLERS, TrainError
+    from asildrive.rl.train import check_choices
     from asildrive.rl.train import train as run_training
 
-    if controller not in CONTROLLERS:
-        raise TrainError(
-            f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
-        )
+    check_choices(controller, observation)
     load_version(reward, (versions_dir,))  # validate before any import of torch
     figures = run_training(
         controller,
@@ -57,5 +61,6 @@ def train(
         steps_per_episode=steps,
         envs=envs,
         versions=(versions_dir,),
+        observation=observation,
     )
     out.print_json(json.dumps(figures))

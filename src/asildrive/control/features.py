@@ -31,8 +31,23 @@ def clip(values: list[float]) -> np.ndarray:
     return np.clip(arr, -OBS_LIMIT, OBS_LIMIT)
 
 
+def paper_curve_features(state: PerceptionState) -> np.ndarray:
+    """The paper's Table 3 for the curve controller: [offset/2, 10 curvature, speed/50,
+    front/50]."""
+    lane = state.lane
+    return clip(
+        [
+            lane.center_offset_m / 2.0,
+            lane.curvature_1pm * 10.0,
+            state.ego_speed_kmh / 50.0,
+            state.front_distance_m / 50.0,
+        ]
+    )
+
+
 def curve_features(state: PerceptionState, previous_steer: float) -> np.ndarray:
-    """[offset/2, 10 curvature, speed/50, front/50, heading error, wp 6 m, wp 12 m, last steer]."""
+    """Ours, the richer observation (an ablation of the paper's): [offset/2, 10 curvature,
+    speed/50, front/50, heading error, wp 6 m, wp 12 m, last steer]."""
     lane = state.lane
     return clip(
         [
@@ -46,6 +61,22 @@ def curve_features(state: PerceptionState, previous_steer: float) -> np.ndarray:
             previous_steer,
         ]
     )
+
+
+# the curve controller's observations by name, with their sizes: Table 3's, and ours
+CURVE_OBSERVATIONS = {"paper": 4, "ours": 8}
+
+
+def curve_observation(kind: str, state: PerceptionState, previous_steer: float) -> np.ndarray:
+    """The curve controller's observation ``kind`` (``CURVE_OBSERVATIONS``)."""
+    if kind == "paper":
+        return paper_curve_features(state)
+    return curve_features(state, previous_steer)
+
+
+def observation_of_size(size: int) -> str | None:
+    """The curve observation a policy with ``size`` inputs was trained on, or None."""
+    return next((k for k, n in CURVE_OBSERVATIONS.items() if n == size), None)
 
 
 def speed_features(state: PerceptionState, target_kmh: float) -> np.ndarray:

@@ -30,6 +30,11 @@ class NumpyPolicy:
         value = float(y[0])
         return max(-1.0, min(1.0, value)) if value == value else math.nan
 
+    @property
+    def inputs(self) -> int:
+        """The size of the observation it takes."""
+        return int(self.weights[0].shape[1])
+
     def intact(self) -> bool:
         """Every weight and bias finite (a corrupted policy is not)."""
         return all(np.isfinite(a).all() for a in (*self.weights, *self.biases))

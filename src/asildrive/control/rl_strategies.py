@@ -18,7 +18,12 @@ from pathlib import Path
 from typing import Any
 
 from asildrive.control.blend import BlendConfig, CurveBlend
-from asildrive.control.features import curve_features, speed_features
+from asildrive.control.features import (
+    CURVE_OBSERVATIONS,
+    curve_observation,
+    observation_of_size,
+    speed_features,
+)
 from asildrive.control.policy import NumpyPolicy, load_policy
 from asildrive.control.strategy import BaseStrategy
 from asildrive.errors import UserError
@@ -71,6 +76,9 @@ def _load(
     if path is None:
         return None, (f"fallback to PID {controller}: no {controller} policy given",)
     policy, why = load_policy(path)
+    if policy is not None and controller == "curve" and observation_of_size(policy.inputs) is None:
+        sizes = ", ".join(f"{n} ({k})" for k, n in CURVE_OBSERVATIONS.items())
+        policy, why = None, f"{path} takes {policy.inputs} inputs, a curve policy {sizes}"
     return policy, (() if policy else (f"fallback to PID {controller}: {why}",))
 
 
@@ -106,7 +114,8 @@ class RLStrategy(BaseStrategy):
         alpha = self.blend.update(bool(state.lane.is_curve))
         pid_now: tuple[str, ...] = ()  # controllers on PID this tick: non-finite output
         if self.curve_policy is not None:
-            rl = self._act("curve", curve_features(state, self._last_steer))
+            kind = observation_of_size(self.curve_policy.inputs) or "ours"
+            rl = self._act("curve", curve_observation(kind, state, self._last_steer))
             if rl is None:
                 pid_now += ("curve",)
             elif alpha > 0.0:

@@ -12,8 +12,9 @@ ego in the running simulation, SUMO is not restarted; ``reset(seed=N)`` reloads 
 an explicit seed reproduces its episode), at most 600 ticks (30 s at 20 Hz), the
 episode ends on a collision or leaving the road (``world.oracles.THRESHOLDS``).
 
-- ``asildrive/CurveSteering-v0``: observation ``[offset/2, 10*curvature, speed/50, front/50,
-  heading_error, wp_angle_6m, wp_angle_12m, previous steer]`` (``rl.features``), action steer in
+- ``asildrive/CurveSteering-v0``: observation ``observation="paper"``, the paper's Table 3
+  ``[offset/2, 10*curvature, speed/50, front/50]``, or ``"ours"``, those and ``[heading_error,
+  wp_angle_6m, wp_angle_12m, previous steer]`` (``control.features``), action steer in
   [-1, 1]; speed from the stack's PID; reward from a reward version (``v0`` ... ``v3`` or a
   YAML file).
 - ``asildrive/SpeedControl-v0``: observation ``[speed/50, target/50, front/50, front_left/30,
@@ -31,7 +32,13 @@ import numpy as np
 
 from asildrive.control.blend import BlendConfig, CurveBlend
 from asildrive.control.clamp import safety_clamp
-from asildrive.control.features import OBS_LIMIT, curve_features, speed_features, waypoint_angle
+from asildrive.control.features import (
+    CURVE_OBSERVATIONS,
+    OBS_LIMIT,
+    curve_observation,
+    speed_features,
+    waypoint_angle,
+)
 from asildrive.drivers.stack import StackDriver
 from asildrive.episode import Episode
 from asildrive.messages import ControlCommand, Decision
@@ -159,11 +166,16 @@ class CurveSteeringEnv(_StackEnv):
         steps: int = THRESHOLDS.max_ticks,
         world: Any = None,
         straight_share: float = 0.0,
+        observation: str = "paper",
     ) -> None:
         super().__init__(steps, world)
+        if observation not in CURVE_OBSERVATIONS:
+            raise ValueError(f"unknown observation {observation!r} (choose from: paper, ours)")
         self.straight_share = straight_share
+        self.observation = observation
         self.reward_version = load_version(reward)
-        self.observation_space = gym.spaces.Box(-OBS_LIMIT, OBS_LIMIT, (8,), np.float32)
+        size = CURVE_OBSERVATIONS[observation]
+        self.observation_space = gym.spaces.Box(-OBS_LIMIT, OBS_LIMIT, (size,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
 
     def _on_reset(self) -> None:
@@ -176,7 +188,7 @@ class CurveSteeringEnv(_StackEnv):
         return self._metrics.summary(outcome)
 
     def _observation(self) -> np.ndarray:
-        return curve_features(self.episode.state, self._steers[-1])
+        return curve_observation(self.observation, self.episode.state, self._steers[-1])
 
     def _inject(self, command: ControlCommand, decision: Decision, value: float) -> ControlCommand:
         rl = float(np.clip(np.nan_to_num(value), -1.0, 1.0))

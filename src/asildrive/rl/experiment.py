@@ -71,6 +71,7 @@ class TrainJob:
     episodes: int
     out: Path
     steps: int
+    observation: str = "paper"
 
     @property
     def key(self) -> str:
@@ -88,6 +89,7 @@ def train_one(job: TrainJob) -> dict[str, Any]:
         job.out / job.version,
         seed=job.seed,
         steps_per_episode=job.steps,
+        observation=job.observation,
     )
 
 
@@ -100,12 +102,13 @@ def run_curve_rewards(
     where: Where | None = None,
     steps: int = EPISODE_TICKS,
     progress: bool = False,
+    observation: str = "paper",
 ) -> list[dict[str, Any]]:
     """Train each version (a worker each; libsumo allows one simulation per process), on the
     batch executor ``where`` (the process pool by default), with a bar of the training runs
-    done; a failed run raises."""
+    done; a failed run raises. ``observation``: the paper's (Table 3) or ours (an ablation)."""
     out.mkdir(parents=True, exist_ok=True)
-    jobs = [TrainJob(v, seed, episodes, out, steps) for v in versions]
+    jobs = [TrainJob(v, seed, episodes, out, steps, observation) for v in versions]
     with BatchProgress(len(jobs), 0, progress, unit="training runs") as bar:
         outcomes = (where or Where(workers=2)).run(jobs, Worker(train_one), bar.update)
     failed = [f"{o.job.version}: {o.error}" for o in outcomes if not o.ok]

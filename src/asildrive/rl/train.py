@@ -72,11 +72,13 @@ def _commit() -> str:
         return "unknown"
 
 
-def _make_env(controller: str, reward: str, seed: int, steps: int) -> Any:
+def _make_env(
+    controller: str, reward: str, seed: int, steps: int, observation: str = "paper"
+) -> Any:
     from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv
 
     env = (
-        CurveSteeringEnv(reward=reward, steps=steps)
+        CurveSteeringEnv(reward=reward, steps=steps, observation=observation)
         if controller == "curve"
         else (SpeedControlEnv(steps=steps))
     )
@@ -166,22 +168,27 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
 ENV_SEED_STRIDE = 1_000_000  # env k of a vectorised run draws worlds seed + k * stride + n
 
 
-def _vector_env(controller: str, reward: str, seed: int, steps: int, envs: int) -> Any:
+def _vector_env(
+    controller: str, reward: str, seed: int, steps: int, envs: int, observation: str
+) -> Any:
     """``envs`` environments, each in its own process (libsumo: one simulation per process)."""
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     factories = [
-        _factory(controller, reward, seed, steps, k * ENV_SEED_STRIDE) for k in range(envs)
+        _factory(controller, reward, seed, steps, k * ENV_SEED_STRIDE, observation)
+        for k in range(envs)
     ]
     return SubprocVecEnv(factories, start_method="spawn")
 
 
-def _factory(controller: str, reward: str, seed: int, steps: int, offset: int) -> Any:
+def _factory(
+    controller: str, reward: str, seed: int, steps: int, offset: int, observation: str
+) -> Any:
     def make() -> Any:
         import torch
 
         torch.set_num_threads(1)
-        env = _make_env(controller, reward, seed, steps)
+        env = _make_env(controller, reward, seed, steps, observation)
         env.seed_offset = offset
         return env
 
@@ -199,15 +206,14 @@ def train(
     config: PPOConfig | None = None,
     envs: int = 1,
     versions: Sequence[Path] = (),
+    observation: str = "paper",
 ) -> dict[str, Any]:
     """Train (or resume) a controller for ``episodes`` episodes; returns the figures.
 
-    ``reward`` is a version name (shipped, or in one of the ``versions`` folders) or a YAML file.
+    ``reward`` is a version name (shipped, or in one of the ``versions`` folders) or a YAML file;
+    ``observation`` the curve controller's (``paper``: Table 3's four features, ``ours``: eight).
     """
-    if controller not in CONTROLLERS:
-        raise TrainError(
-            f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
-        )
+    check_choices(controller, observation)
     from asildrive.rl.rewards.version import parse_version, version_file
 
     reward_file = version_file(reward, versions).resolve() if controller == "curve" else None
@@ -222,11 +228,14 @@ def train(
     csv_path = out_dir / "episodes.csv"
     done = _done_rows(csv_path)
     env = (
-        _make_env(controller, env_reward, seed + done, steps_per_episode)
+        _make_env(controller, env_reward, seed + done, steps_per_episode, observation)
         if envs == 1
-        else _vector_env(controller, env_reward, seed + done, steps_per_episode, envs)
+        else _vector_env(controller, env_reward, seed + done, steps_per_episode, envs, observation)
     )
-    command = f"asildrive train --controller {controller} --reward {reward} --episodes {episodes}"
+    command = (
+        f"asildrive train --controller {controller} --reward {reward} --episodes {episodes} "
+        f"--seed {seed}" + (f" --observation {observation}" if controller == "curve" else "")
+    )
     resumed = (out_dir / "model.zip").exists() and done
     model = _load_model(out_dir / "model.zip", env) if resumed else None
     callback = _logger(csv_path, command, seed, episodes, done)
@@ -251,7 +260,29 @@ def train(
         budget = (episodes - done) * steps_per_episode + cfg.n_steps
         model.learn(total_timesteps=budget, callback=callback, reset_num_timesteps=done == 0)
     seconds = time.perf_counter() - start
-    return _save(model, out_dir, controller, reward, version, episodes, seconds, cfg, seed)
+    figures = _save(model, out_dir, controller, reward, version, episodes, seconds, cfg, seed)
+    return _with_observation(out_dir, figures, observation if controller == "curve" else None)
+
+
+def check_choices(controller: str, observation: str) -> None:
+    """A one-line error for an unknown controller or curve observation."""
+    from asildrive.control.features import CURVE_OBSERVATIONS
+
+    if controller not in CONTROLLERS:
+        raise TrainError(
+            f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
+        )
+    if observation not in CURVE_OBSERVATIONS:
+        raise TrainError(
+            f"unknown observation {observation!r} (choose from: {', '.join(CURVE_OBSERVATIONS)})"
+        )
+
+
+def _with_observation(out_dir: Path, figures: dict[str, Any], observation: str | None) -> dict:
+    """``train.json`` with the observation the policy takes."""
+    figures = {**figures, "observation": observation}
+    (out_dir / "train.json").write_text(json.dumps(figures, indent=2))
+    return figures
 
 
 def _save(
