@@ -78,3 +78,33 @@ def test_speed_reward_by_hand() -> None:
     assert speed_reward(25.0, 28.0, 2.0, 0.0, False) == pytest.approx(-0.1)
     assert speed_reward(28.0, 28.0, 1.0, 0.2, False) == pytest.approx(-0.5 - 0.1)
     assert speed_reward(28.0, 28.0, 3.0, 0.0, True) == pytest.approx(-10.0)
+
+
+def _second_episode_world(world, steer: float, respawn: bool) -> tuple:
+    """The start of episode 1 after an episode 0 driven with a constant ``steer``."""
+    env = CurveSteeringEnv(reward="v0", steps=80, world=world, respawn=respawn)
+    env._seed = 40 - 1  # episode 0 on world 40, as train sets it
+    env.reset()
+    for _ in range(80):
+        *_, term, trunc, _ = env.step(np.array([steer], np.float32))
+        if term or trunc:
+            break
+    obs, info = env.reset()
+    actors = sorted((a.id, round(a.x, 6), round(a.y, 6)) for a in env.episode.obs.actors)
+    return info["seed"], obs.tolist(), actors
+
+
+def test_episode_k_of_every_run_drives_the_same_world(world) -> None:
+    # two policies that drove episode 0 differently start episode 1 in the same world: world 41
+    # as loaded fresh from its seed
+    left, right = (
+        _second_episode_world(world, -0.4, False),
+        _second_episode_world(world, 0.4, False),
+    )
+    fresh = CurveSteeringEnv(reward="v0", steps=80, world=world)
+    obs, _ = fresh.reset(seed=41)
+    actors = sorted((a.id, round(a.x, 6), round(a.y, 6)) for a in fresh.episode.obs.actors)
+    assert left[0] == right[0] == 41
+    assert left == right == (41, obs.tolist(), actors) and actors
+    # respawning the ego in the running simulation keeps episode 0's traffic moving instead
+    assert _second_episode_world(world, 0.4, True)[2] != actors

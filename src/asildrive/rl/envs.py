@@ -6,11 +6,13 @@ keeps its override authority: whatever the policy asks, a stop decision brakes (
 runs last on every command).
 
 Protocol (documented, the same for every experiment): randomised worlds (``random`` scenario:
-weather, light and spawn from the episode's seed; the first reset of a process also draws the
-traffic, pedestrians and cyclists, which then keep moving between episodes: a reset respawns the
-ego in the running simulation, SUMO is not restarted; ``reset(seed=N)`` reloads the world so
-an explicit seed reproduces its episode), at most 600 ticks (30 s at 20 Hz), the
-episode ends on a collision or leaving the road (``world.oracles.THRESHOLDS``).
+weather, light, spawn, traffic, pedestrians and cyclists from the episode's seed), episode ``k``
+of a run on world ``seed + k``, each reloaded from its seed, so episode ``k`` of every reward
+version drives the same world whatever the policies did before (paired worlds; a reload costs
+about 50 ms, 2 % of a 600-tick episode). ``respawn=True`` keeps SUMO running between episodes
+instead and only respawns the ego (faster, but the traffic then depends on the history: not
+paired). At most 600 ticks (30 s at 20 Hz); the episode ends on a collision or leaving the
+road (``world.oracles.THRESHOLDS``).
 
 - ``asildrive/CurveSteering-v0``: observation ``observation="paper"``, the paper's Table 3
   ``[offset/2, 10*curvature, speed/50, front/50]``, or ``"ours"``, those and ``[heading_error,
@@ -57,10 +59,13 @@ class _StackEnv(gym.Env):
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": []}
 
-    def __init__(self, steps: int = THRESHOLDS.max_ticks, world: Any = None) -> None:
+    def __init__(
+        self, steps: int = THRESHOLDS.max_ticks, world: Any = None, respawn: bool = False
+    ) -> None:
         from asildrive.world.factory import make_world
 
         self.world = world or make_world()
+        self.respawn = respawn
         self.driver = StackDriver()  # the stack's PID drives what the policy does not
         self.steps = steps
         self._seed = 0
@@ -76,9 +81,9 @@ class _StackEnv(gym.Env):
         else:
             self._seed += 1
         scenario = random_scenario(self._seed)
-        # an explicit seed reloads the world (reproducible); the training loop's plain reset()
-        # respawns the ego in the running simulation (fast, SUMO keeps going)
-        respawn = seed is None and self.episode is not None
+        # every episode reloads its world from its seed (paired across runs), unless the env
+        # was made to respawn the ego in the running simulation on a plain reset()
+        respawn = self.respawn and seed is None and self.episode is not None
         self.episode = Episode(
             self.world,
             self.driver,
@@ -167,8 +172,9 @@ class CurveSteeringEnv(_StackEnv):
         world: Any = None,
         straight_share: float = 0.0,
         observation: str = "paper",
+        respawn: bool = False,
     ) -> None:
-        super().__init__(steps, world)
+        super().__init__(steps, world, respawn)
         if observation not in CURVE_OBSERVATIONS:
             raise ValueError(f"unknown observation {observation!r} (choose from: paper, ours)")
         self.straight_share = straight_share
@@ -240,8 +246,10 @@ def speed_reward(
 
 
 class SpeedControlEnv(_StackEnv):
-    def __init__(self, steps: int = THRESHOLDS.max_ticks, world: Any = None) -> None:
-        super().__init__(steps, world)
+    def __init__(
+        self, steps: int = THRESHOLDS.max_ticks, world: Any = None, respawn: bool = False
+    ) -> None:
+        super().__init__(steps, world, respawn)
         self.observation_space = gym.spaces.Box(-OBS_LIMIT, OBS_LIMIT, (5,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
 

@@ -21,4 +21,4 @@ def test_sumo_args_run_at_the_paper_tick() -> None:
     assert args[args.index("--step-length") + 1] == "0.05"
     assert args[args.index("--seed") + 1] == "7"
     assert args[args.index("--collision.action") + 1] == "warn"
-    assert float(args[args.index("--time-to-teleport") + 1]) == session.JAM_TELEPORT_S > 45.0
+    assert args[args.index("--time-to-teleport") + 1] == "-1"

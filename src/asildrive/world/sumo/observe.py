@@ -57,7 +57,15 @@ class Observer:
             EGO_ID,
             tc.CMD_GET_VEHICLE_VARIABLE,
             r,
-            [tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE, tc.VAR_LANE_ID],
+            [
+                tc.VAR_POSITION,
+                tc.VAR_ANGLE,
+                tc.VAR_SPEED,
+                tc.VAR_TYPE,
+                tc.VAR_LANE_ID,
+                tc.VAR_LANEPOSITION,  # these two for the jams around the ego (.jams)
+                tc.VAR_WAITING_TIME,
+            ],
         )
         ls.vehicle.subscribeContext(
             EGO_ID,

@@ -12,12 +12,6 @@ from asildrive.defaults import TICK_S
 from asildrive.world.base import WorldError
 
 _started = False
-# [s] a background vehicle that has stood this long at the head of its lane is in a gridlock and
-# SUMO moves it on along its route (its jam teleport), as the Leaderboard's Background Activity
-# removes the jams of its traffic; a light's red (<= 45 s of a 90 s cycle, a red hazard 20 s)
-# stays shorter. The ego may be among them in SUMO's books: its pose is ours and the next
-# moveToXY puts it back where it stands
-JAM_TELEPORT_S = 60.0
 
 
 def sumo_module():
@@ -41,8 +35,8 @@ def sumo_args(net: Path, seed: int, additional: Path | None = None) -> list[str]
         str(seed),
         "--collision.action",
         "warn",
-        "--time-to-teleport",
-        str(JAM_TELEPORT_S),
+        "--time-to-teleport",  # off: it would take the ego's twin too (gridlocks: .jams)
+        "-1",
         # SUMO's own collision checks only warn (the oracles judge collisions on the ego's true
         # pose); inside junctions they cost a quarter of its step (callgrind), so lanes only
         "--collision.check-junctions",

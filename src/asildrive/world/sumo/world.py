@@ -29,6 +29,7 @@ from asildrive.world.scenario import Scenario
 from asildrive.world.sumo import session, spawn
 from asildrive.world.sumo.egoroute import EgoRoute
 from asildrive.world.sumo.hazards import Hazard, make_hazard
+from asildrive.world.sumo.jams import clear_jams
 from asildrive.world.sumo.mapbuild import map_view
 from asildrive.world.sumo.netbuild import town_additionals, town_net, town_polygons
 from asildrive.world.sumo.network import RoadNetwork, load_network
@@ -191,8 +192,10 @@ class SumoWorld:
         track.check_in_sumo()
         self.tick += 1
         self.time_s = self.tick * TICK_S
+        sensed = {} if track.lost else ls.vehicle.getContextSubscriptionResults(EGO_ID)
+        cleared = clear_jams(ls, sensed)
         self.traffic.replenish(
-            ls, ls.simulation.getArrivedNumber(), ls.simulation.getArrivedPersonNumber()
+            ls, ls.simulation.getArrivedNumber() + cleared, ls.simulation.getArrivedPersonNumber()
         )
         return self._observe(())
 
