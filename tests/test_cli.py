@@ -291,3 +291,9 @@ def test_train_with_an_unknown_observation_names_the_choices(tmp_path: Path) -> 
     assert result.exit_code == 2
     assert "unknown observation 'full' (choose from: paper, ours)" in result.output
     assert not any(tmp_path.iterdir())  # nothing written
+
+
+def test_train_with_an_unknown_acts_names_the_choices(tmp_path: Path) -> None:
+    result = _run("train", "--controller", "curve", "--acts", "sometimes", "--out", str(tmp_path))
+    assert result.exit_code == 2
+    assert "unknown --acts 'sometimes' (choose from: curves, everywhere)" in result.output

@@ -15,7 +15,11 @@ from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv, speed_reward
 
 @pytest.mark.parametrize(("observation", "size"), [("paper", 4), ("ours", 8)])
 def test_curve_env_passes_the_checker(world, observation: str, size: int) -> None:
-    env = CurveSteeringEnv(reward="v3", steps=40, world=world, observation=observation)
+    # (acts everywhere: a reset runs on to the first curve otherwise, slow for the checker's
+    # many resets; the curves-only protocol has its own test below)
+    env = CurveSteeringEnv(
+        reward="v3", steps=40, world=world, observation=observation, acts="everywhere"
+    )
     check_env(env, skip_render_check=True)
     assert env.observation_space.shape == (size,)
     obs, _ = env.reset(seed=5)
@@ -82,7 +86,7 @@ def test_speed_reward_by_hand() -> None:
 
 def _second_episode_world(world, steer: float, respawn: bool) -> tuple:
     """The start of episode 1 after an episode 0 driven with a constant ``steer``."""
-    env = CurveSteeringEnv(reward="v0", steps=80, world=world, respawn=respawn)
+    env = CurveSteeringEnv(reward="v0", steps=80, world=world, respawn=respawn, acts="everywhere")
     env._seed = 40 - 1  # episode 0 on world 40, as train sets it
     env.reset()
     for _ in range(80):
@@ -101,10 +105,38 @@ def test_episode_k_of_every_run_drives_the_same_world(world) -> None:
         _second_episode_world(world, -0.4, False),
         _second_episode_world(world, 0.4, False),
     )
-    fresh = CurveSteeringEnv(reward="v0", steps=80, world=world)
+    fresh = CurveSteeringEnv(reward="v0", steps=80, world=world, acts="everywhere")
     obs, _ = fresh.reset(seed=41)
     actors = sorted((a.id, round(a.x, 6), round(a.y, 6)) for a in fresh.episode.obs.actors)
     assert left[0] == right[0] == 41
     assert left == right == (41, obs.tolist(), actors) and actors
     # respawning the ego in the running simulation keeps episode 0's traffic moving instead
     assert _second_episode_world(world, 0.4, True)[2] != actors
+
+
+def _drive(env: CurveSteeringEnv, seed: int) -> tuple[int, list[bool], bool]:
+    """(agent steps, whether the policy steered the tick after each, truncated at the end)."""
+    env.reset(seed=seed)
+    steps, steers = 0, []
+    rng = np.random.default_rng(seed)
+    while True:
+        *_, term, trunc, _ = env.step(rng.uniform(-0.3, 0.3, 1).astype(np.float32))
+        steps += 1
+        if term or trunc:
+            return steps, steers, trunc
+        steers.append(env._policy_steers())
+
+
+def test_curves_only_the_policy_trains_on_the_ticks_it_steers(world) -> None:
+    env = CurveSteeringEnv(reward="v2", steps=600, world=world, acts="curves")
+    steps, steers, _ = _drive(env, 12)
+    assert all(steers)  # every transition the agent sees is one its action shares in
+    assert steps < env.episode.ticks  # PID drove the straights inside the steps
+    everywhere = CurveSteeringEnv(reward="v2", steps=600, world=world, acts="everywhere")
+    steps, steers, _ = _drive(everywhere, 12)
+    assert all(steers) and steps == everywhere.episode.ticks
+
+
+def test_unknown_acts_names_the_choices(world) -> None:
+    with pytest.raises(ValueError, match=r"unknown acts 'sometimes' \(choose from: curves, ever"):
+        CurveSteeringEnv(world=world, acts="sometimes")

@@ -18,8 +18,13 @@ TINY = PPOConfig(net_arch=(16, 16), n_steps=256, batch_size=64, n_epochs=2)
 @pytest.mark.parametrize("controller", ["curve", "speed"])
 def test_smoke_training_saves_reloads_and_drives(tmp_path: Path, controller: str) -> None:
     out = tmp_path / "policies" / controller
-    figures = train(controller, "v3", episodes=6, out_dir=out, steps_per_episode=120, config=TINY)
-    assert figures["episodes"] >= 6 and figures["timesteps"] >= 256
+    # curve: the policy's transitions only (PID's straights inside its steps), so more episodes
+    # for one PPO update (256 steps)
+    episodes = 12 if controller == "curve" else 6
+    figures = train(
+        controller, "v3", episodes=episodes, out_dir=out, steps_per_episode=120, config=TINY
+    )
+    assert figures["episodes"] >= episodes and figures["timesteps"] >= 256
     assert (out / "model.zip").exists() and (out / "policy.npz").exists()
     lines = (out / "episodes.csv").read_text().splitlines()
     assert lines[0].startswith("# command: asildrive train --controller")

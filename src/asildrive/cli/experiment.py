@@ -38,13 +38,16 @@ def experiment_curve_rewards(
         str,
         typer.Option(help="The curve controller's observation: paper (Table 3) or ours."),
     ] = "paper",
+    acts: Annotated[
+        str, typer.Option(help="Where the curve policy steers: curves or everywhere.")
+    ] = "curves",
 ) -> None:
     """Train the curve controller with V0-V3, then the paper's two figures and a table."""
     from asildrive.rl.experiment import plot_curve_rewards, run_curve_rewards
     from asildrive.rl.rewards.version import load_version
     from asildrive.rl.train import check_choices
 
-    check_choices("curve", observation)
+    check_choices("curve", observation, acts)
 
     names = tuple(v.strip() for v in versions.split(",") if v.strip())
     for name in names:
@@ -64,6 +67,7 @@ def experiment_curve_rewards(
             steps=steps,
             progress=True,
             observation=observation,
+            acts=acts,
         )
         result = plot_curve_rewards(out_dir, names)
     out.print(result["table"], markup=False)

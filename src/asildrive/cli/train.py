@@ -44,13 +44,20 @@ def train(
             "front distance) or ours (those and heading error, two waypoint angles, last steer)."
         ),
     ] = "paper",
+    acts: Annotated[
+        str,
+        typer.Option(
+            help="Where the curve policy steers in training: curves (PID on straights; the "
+            "ticks it has no share in do not train it) or everywhere."
+        ),
+    ] = "curves",
 ) -> None:
     """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
     from asildrive.rl.rewards.version import load_version
     from asildrive.rl.train import check_choices
     from asildrive.rl.train import train as run_training
 
-    check_choices(controller, observation)
+    check_choices(controller, observation, acts)
     load_version(reward, (versions_dir,))  # validate before any import of torch
     figures = run_training(
         controller,
@@ -62,5 +69,6 @@ def train(
         envs=envs,
         versions=(versions_dir,),
         observation=observation,
+        acts=acts,
     )
     out.print_json(json.dumps(figures))

@@ -26,6 +26,7 @@ road (``world.oracles.THRESHOLDS``).
 
 from __future__ import annotations
 
+import copy
 from collections import deque
 from typing import Any, ClassVar
 
@@ -161,22 +162,38 @@ class _StackEnv(gym.Env):
         raise NotImplementedError
 
 
+ACTS = ("curves", "everywhere")  # where the curve policy steers during training
+NO_CURVE_TRIES = 100  # worlds tried in a row for one whose policy gets to steer
+
+
 class CurveSteeringEnv(_StackEnv):
-    """``straight_share`` is the RL share of the steer outside curves (0: PID there, as the
-    Curve strategy; the same hysteresis blend hands over at curve entry and exit)."""
+    """``acts``: where the policy steers. ``curves`` (the Curve strategy's handover: PID on
+    straights, the same hysteresis blend at curve entry and exit): the ticks where the blend
+    gives the policy no share are not the policy's transitions, PID drives them inside one
+    ``step`` (their rewards are PID's and dropped; an episode that ends there is truncated, not
+    terminated: the end was not the policy's doing), and a reset runs on to the first tick the
+    policy steers (a world where it never would is skipped, for every run alike: the pairing
+    holds). ``everywhere``: the policy steers every tick, as the paper's controller.
+    ``straight_share`` (the Hybrid's PID + RL share on straights) overrides ``acts``."""
 
     def __init__(
         self,
         reward: str = "v0",
         steps: int = THRESHOLDS.max_ticks,
         world: Any = None,
-        straight_share: float = 0.0,
+        straight_share: float | None = None,
         observation: str = "paper",
         respawn: bool = False,
+        acts: str = "curves",
     ) -> None:
         super().__init__(steps, world, respawn)
         if observation not in CURVE_OBSERVATIONS:
             raise ValueError(f"unknown observation {observation!r} (choose from: paper, ours)")
+        if acts not in ACTS:
+            raise ValueError(f"unknown acts {acts!r} (choose from: {', '.join(ACTS)})")
+        self.acts = acts
+        if straight_share is None:
+            straight_share = 1.0 if acts == "everywhere" else 0.0
         self.straight_share = straight_share
         self.observation = observation
         self.reward_version = load_version(reward)
@@ -192,6 +209,40 @@ class CurveSteeringEnv(_StackEnv):
 
     def _episode_metrics(self, outcome: str) -> dict[str, Any]:
         return self._metrics.summary(outcome)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict]:
+        obs, info = super().reset(seed=seed, options=options)
+        for _ in range(NO_CURVE_TRIES):
+            if self._policy_steers() or self._run_pid():
+                return self._observation(), info
+            obs, info = super().reset()  # no curve in this world: the next one
+        return obs, info
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        obs, reward, terminated, truncated, info = super().step(action)
+        if terminated or truncated or self._policy_steers():
+            return obs, reward, terminated, truncated, info
+        if not self._run_pid():  # the episode ended on PID's ticks
+            info = {**info, **self._ended}
+            return self._observation(), reward, False, True, info
+        return self._observation(), reward, False, False, info
+
+    def _policy_steers(self) -> bool:
+        """Whether the policy's action has a share in the next tick's steer."""
+        peek = copy.copy(self._blend)
+        return peek.update(bool(self.episode.state.lane.is_curve)) > 0.0
+
+    def _run_pid(self) -> bool:
+        """PID's ticks up to the next one the policy steers; False if the episode ended first
+        (``self._ended``: that step's info)."""
+        while not self._policy_steers():
+            *_, terminated, truncated, info = super().step(np.zeros(1, np.float32))
+            if terminated or truncated:
+                self._ended = info
+                return False
+        return True
 
     def _observation(self) -> np.ndarray:
         return curve_observation(self.observation, self.episode.state, self._steers[-1])

@@ -72,6 +72,7 @@ class TrainJob:
     out: Path
     steps: int
     observation: str = "paper"
+    acts: str = "curves"
 
     @property
     def key(self) -> str:
@@ -90,6 +91,7 @@ def train_one(job: TrainJob) -> dict[str, Any]:
         seed=job.seed,
         steps_per_episode=job.steps,
         observation=job.observation,
+        acts=job.acts,
     )
 
 
@@ -103,12 +105,13 @@ def run_curve_rewards(
     steps: int = EPISODE_TICKS,
     progress: bool = False,
     observation: str = "paper",
+    acts: str = "curves",
 ) -> list[dict[str, Any]]:
     """Train each version (a worker each; libsumo allows one simulation per process), on the
     batch executor ``where`` (the process pool by default), with a bar of the training runs
     done; a failed run raises. ``observation``: the paper's (Table 3) or ours (an ablation)."""
     out.mkdir(parents=True, exist_ok=True)
-    jobs = [TrainJob(v, seed, episodes, out, steps, observation) for v in versions]
+    jobs = [TrainJob(v, seed, episodes, out, steps, observation, acts) for v in versions]
     with BatchProgress(len(jobs), 0, progress, unit="training runs") as bar:
         outcomes = (where or Where(workers=2)).run(jobs, Worker(train_one), bar.update)
     failed = [f"{o.job.version}: {o.error}" for o in outcomes if not o.ok]

@@ -73,12 +73,17 @@ def _commit() -> str:
 
 
 def _make_env(
-    controller: str, reward: str, seed: int, steps: int, observation: str = "paper"
+    controller: str,
+    reward: str,
+    seed: int,
+    steps: int,
+    observation: str = "paper",
+    acts: str = "curves",
 ) -> Any:
     from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv
 
     env = (
-        CurveSteeringEnv(reward=reward, steps=steps, observation=observation)
+        CurveSteeringEnv(reward=reward, steps=steps, observation=observation, acts=acts)
         if controller == "curve"
         else (SpeedControlEnv(steps=steps))
     )
@@ -169,26 +174,26 @@ ENV_SEED_STRIDE = 1_000_000  # env k of a vectorised run draws worlds seed + k *
 
 
 def _vector_env(
-    controller: str, reward: str, seed: int, steps: int, envs: int, observation: str
+    controller: str, reward: str, seed: int, steps: int, envs: int, observation: str, acts: str
 ) -> Any:
     """``envs`` environments, each in its own process (libsumo: one simulation per process)."""
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     factories = [
-        _factory(controller, reward, seed, steps, k * ENV_SEED_STRIDE, observation)
+        _factory(controller, reward, seed, steps, k * ENV_SEED_STRIDE, observation, acts)
         for k in range(envs)
     ]
     return SubprocVecEnv(factories, start_method="spawn")
 
 
 def _factory(
-    controller: str, reward: str, seed: int, steps: int, offset: int, observation: str
+    controller: str, reward: str, seed: int, steps: int, offset: int, observation: str, acts: str
 ) -> Any:
     def make() -> Any:
         import torch
 
         torch.set_num_threads(1)
-        env = _make_env(controller, reward, seed, steps, observation)
+        env = _make_env(controller, reward, seed, steps, observation, acts)
         env.seed_offset = offset
         return env
 
@@ -207,13 +212,15 @@ def train(
     envs: int = 1,
     versions: Sequence[Path] = (),
     observation: str = "paper",
+    acts: str = "curves",
 ) -> dict[str, Any]:
     """Train (or resume) a controller for ``episodes`` episodes; returns the figures.
 
     ``reward`` is a version name (shipped, or in one of the ``versions`` folders) or a YAML file;
-    ``observation`` the curve controller's (``paper``: Table 3's four features, ``ours``: eight).
+    ``observation`` the curve controller's (``paper``: Table 3's four features, ``ours``: eight);
+    ``acts`` where it steers (``curves``: PID on straights, ``everywhere``).
     """
-    check_choices(controller, observation)
+    check_choices(controller, observation, acts)
     from asildrive.rl.rewards.version import parse_version, version_file
 
     reward_file = version_file(reward, versions).resolve() if controller == "curve" else None
@@ -228,13 +235,16 @@ def train(
     csv_path = out_dir / "episodes.csv"
     done = _done_rows(csv_path)
     env = (
-        _make_env(controller, env_reward, seed + done, steps_per_episode, observation)
+        _make_env(controller, env_reward, seed + done, steps_per_episode, observation, acts)
         if envs == 1
-        else _vector_env(controller, env_reward, seed + done, steps_per_episode, envs, observation)
+        else _vector_env(
+            controller, env_reward, seed + done, steps_per_episode, envs, observation, acts
+        )
     )
     command = (
         f"asildrive train --controller {controller} --reward {reward} --episodes {episodes} "
-        f"--seed {seed}" + (f" --observation {observation}" if controller == "curve" else "")
+        f"--seed {seed}"
+        + (f" --observation {observation} --acts {acts}" if controller == "curve" else "")
     )
     resumed = (out_dir / "model.zip").exists() and done
     model = _load_model(out_dir / "model.zip", env) if resumed else None
@@ -261,13 +271,17 @@ def train(
         model.learn(total_timesteps=budget, callback=callback, reset_num_timesteps=done == 0)
     seconds = time.perf_counter() - start
     figures = _save(model, out_dir, controller, reward, version, episodes, seconds, cfg, seed)
-    return _with_observation(out_dir, figures, observation if controller == "curve" else None)
+    curve = controller == "curve"
+    return _with_curve(out_dir, figures, observation if curve else None, acts if curve else None)
 
 
-def check_choices(controller: str, observation: str) -> None:
-    """A one-line error for an unknown controller or curve observation."""
+def check_choices(controller: str, observation: str = "paper", acts: str = "curves") -> None:
+    """A one-line error for an unknown controller, curve observation or ``acts``."""
     from asildrive.control.features import CURVE_OBSERVATIONS
+    from asildrive.rl.envs import ACTS
 
+    if acts not in ACTS:
+        raise TrainError(f"unknown --acts {acts!r} (choose from: {', '.join(ACTS)})")
     if controller not in CONTROLLERS:
         raise TrainError(
             f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
@@ -278,9 +292,11 @@ def check_choices(controller: str, observation: str) -> None:
         )
 
 
-def _with_observation(out_dir: Path, figures: dict[str, Any], observation: str | None) -> dict:
-    """``train.json`` with the observation the policy takes."""
-    figures = {**figures, "observation": observation}
+def _with_curve(
+    out_dir: Path, figures: dict[str, Any], observation: str | None, acts: str | None
+) -> dict:
+    """``train.json`` with the observation the curve policy takes and where it steered."""
+    figures = {**figures, "observation": observation, "acts": acts}
     (out_dir / "train.json").write_text(json.dumps(figures, indent=2))
     return figures
 
