@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import csv
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -46,6 +48,23 @@ def test_smoke_training_saves_reloads_and_drives(tmp_path: Path, controller: str
     first = json.loads((tmp_path / "drive" / "trace.jsonl").read_text().splitlines()[0])
     assert first["command"]["source"] == strategy
     assert not any("fallback" in n for n in first["command"]["notes"])
+
+
+def test_episodes_csv_logs_the_exploration(tmp_path: Path) -> None:
+    # fewer steps than one rollout: no update yet, the std is the declared initial one
+    config = PPOConfig(net_arch=(16, 16), n_steps=256, batch_size=64, n_epochs=1, log_std_init=-2.0)
+    train("speed", "v0", episodes=2, out_dir=tmp_path, steps_per_episode=60, config=config)
+    rows = list(
+        csv.DictReader(
+            ln for ln in (tmp_path / "episodes.csv").read_text().splitlines() if ln[:1] != "#"
+        )
+    )
+    assert len(rows) >= 2
+    for row in rows:
+        assert float(row["policy_std"]) == pytest.approx(math.exp(-2.0), abs=1e-4)
+        assert 0.0 <= float(row["clipped_share"]) < 0.05  # std 0.14: hardly ever past +-1
+    saved = json.loads((tmp_path / "train.json").read_text())["ppo"]
+    assert saved["log_std_init"] == -2.0 and saved["ent_coef"] == 0.0
 
 
 def test_training_resumes_a_folder(tmp_path: Path) -> None:

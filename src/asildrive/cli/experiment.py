@@ -41,6 +41,10 @@ def experiment_curve_rewards(
     acts: Annotated[
         str, typer.Option(help="Where the curve policy steers: curves or everywhere.")
     ] = "curves",
+    log_std_init: Annotated[
+        float, typer.Option(help="The policy's initial log std (0: std 1, SB3's default).")
+    ] = 0.0,
+    ent_coef: Annotated[float, typer.Option(min=0.0, help="PPO's entropy coefficient.")] = 0.0,
 ) -> None:
     """Train the curve controller with V0-V3, then the paper's two figures and a table."""
     from asildrive.rl.experiment import plot_curve_rewards, run_curve_rewards
@@ -68,6 +72,8 @@ def experiment_curve_rewards(
             progress=True,
             observation=observation,
             acts=acts,
+            log_std_init=log_std_init,
+            ent_coef=ent_coef,
         )
         result = plot_curve_rewards(out_dir, names)
     out.print(result["table"], markup=False)

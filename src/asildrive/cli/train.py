@@ -51,10 +51,14 @@ def train(
             "ticks it has no share in do not train it) or everywhere."
         ),
     ] = "curves",
+    log_std_init: Annotated[
+        float, typer.Option(help="The policy's initial log std (0: std 1, SB3's default).")
+    ] = 0.0,
+    ent_coef: Annotated[float, typer.Option(min=0.0, help="PPO's entropy coefficient.")] = 0.0,
 ) -> None:
     """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
     from asildrive.rl.rewards.version import load_version
-    from asildrive.rl.train import check_choices
+    from asildrive.rl.train import PPOConfig, check_choices
     from asildrive.rl.train import train as run_training
 
     check_choices(controller, observation, acts)
@@ -70,5 +74,6 @@ def train(
         versions=(versions_dir,),
         observation=observation,
         acts=acts,
+        config=PPOConfig(log_std_init=log_std_init, ent_coef=ent_coef),
     )
     out.print_json(json.dumps(figures))

@@ -73,6 +73,8 @@ class TrainJob:
     steps: int
     observation: str = "paper"
     acts: str = "curves"
+    log_std_init: float = 0.0
+    ent_coef: float = 0.0
 
     @property
     def key(self) -> str:
@@ -81,7 +83,7 @@ class TrainJob:
 
 def train_one(job: TrainJob) -> dict[str, Any]:
     """One version's training in this worker (one torch thread: see ``rl.train``)."""
-    from asildrive.rl.train import train
+    from asildrive.rl.train import PPOConfig, train
 
     return train(
         "curve",
@@ -92,6 +94,7 @@ def train_one(job: TrainJob) -> dict[str, Any]:
         steps_per_episode=job.steps,
         observation=job.observation,
         acts=job.acts,
+        config=PPOConfig(log_std_init=job.log_std_init, ent_coef=job.ent_coef),
     )
 
 
@@ -106,12 +109,17 @@ def run_curve_rewards(
     progress: bool = False,
     observation: str = "paper",
     acts: str = "curves",
+    log_std_init: float = 0.0,
+    ent_coef: float = 0.0,
 ) -> list[dict[str, Any]]:
     """Train each version (a worker each; libsumo allows one simulation per process), on the
     batch executor ``where`` (the process pool by default), with a bar of the training runs
     done; a failed run raises. ``observation``: the paper's (Table 3) or ours (an ablation)."""
     out.mkdir(parents=True, exist_ok=True)
-    jobs = [TrainJob(v, seed, episodes, out, steps, observation, acts) for v in versions]
+    jobs = [
+        TrainJob(v, seed, episodes, out, steps, observation, acts, log_std_init, ent_coef)
+        for v in versions
+    ]
     with BatchProgress(len(jobs), 0, progress, unit="training runs") as bar:
         outcomes = (where or Where(workers=2)).run(jobs, Worker(train_one), bar.update)
     failed = [f"{o.job.version}: {o.error}" for o in outcomes if not o.ok]

@@ -13,12 +13,15 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import math
 import subprocess
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from asildrive.defaults import EPISODE_TICKS
 from asildrive.errors import UserError
@@ -37,6 +40,8 @@ CSV_FIELDS = (
     "curve_oscillation_rate",
     "avg_lane_error",
     "progress_m",
+    "policy_std",  # the policy's exploration std at the episode's end
+    "clipped_share",  # share of the episode's actions sampled outside [-1, 1] (clipped)
     "return",
 )
 
@@ -55,7 +60,8 @@ class PPOConfig:
     gamma: float = 0.99
     gae_lambda: float = 0.95
     clip_range: float = 0.2
-    ent_coef: float = 0.0
+    ent_coef: float = 0.0  # the entropy bonus (SB3's default)
+    log_std_init: float = 0.0  # the Gaussian policy's initial log std: std 1 (SB3's default)
 
 
 def _commit() -> str:
@@ -137,6 +143,7 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
         def __init__(self) -> None:
             super().__init__()
             self.episodes, self.returns = start, {}
+            self.actions: dict[int, list[int]] = {}  # per env: [actions, clipped ones]
             self.bar = Progress(transient=True, disable=not sys.stderr.isatty())
             self.task = self.bar.add_task("training episodes", total=max_episodes, completed=start)
 
@@ -145,16 +152,23 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
 
         def _on_step(self) -> bool:
             pairs = zip(self.locals["rewards"], self.locals["infos"], strict=True)
+            raw = np.asarray(self.locals["actions"])  # as sampled, before the clip to [-1, 1]
             for i, (reward, info) in enumerate(pairs):
                 self.returns[i] = self.returns.get(i, 0.0) + float(reward)
+                counts = self.actions.setdefault(i, [0, 0])
+                counts[0] += 1
+                counts[1] += bool(i < len(raw) and np.any(np.abs(raw[i]) > 1.0))
                 if "episode_metrics" in info:
                     m = info["episode_metrics"]
-                    row = {k: m.get(k, "") for k in CSV_FIELDS[2:-1]}
+                    row = {k: m.get(k, "") for k in CSV_FIELDS[2:-3]}
+                    n, clipped = self.actions.pop(i)
                     writer.writerow(
                         {
                             "episode": self.episodes,
                             "seed": info.get("seed", ""),
                             "return": round(self.returns.pop(i), 4),
+                            "policy_std": round(_policy_std(self.model), 4),
+                            "clipped_share": round(clipped / max(n, 1), 4),
                             **row,
                         }
                     )
@@ -168,6 +182,12 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
             handle.close()
 
     return EpisodeLogger()
+
+
+def _policy_std(model: Any) -> float:
+    """The mean exploration std of a Gaussian policy (NaN for another)."""
+    log_std = getattr(model.policy, "log_std", None)
+    return float(np.exp(log_std.detach().cpu().numpy()).mean()) if log_std is not None else math.nan
 
 
 ENV_SEED_STRIDE = 1_000_000  # env k of a vectorised run draws worlds seed + k * stride + n
@@ -261,7 +281,7 @@ def train(
             gae_lambda=cfg.gae_lambda,
             clip_range=cfg.clip_range,
             ent_coef=cfg.ent_coef,
-            policy_kwargs={"net_arch": list(cfg.net_arch)},
+            policy_kwargs={"net_arch": list(cfg.net_arch), "log_std_init": cfg.log_std_init},
             seed=seed,
             device="cpu",
         )
