@@ -34,11 +34,14 @@ CSV_FIELDS = (
     "outcome",
     "steps",
     "steering_oscillations",
+    "steering_oscillation_rate",
     "steering_smoothness",
     "curve_steering_oscillations",
     "curve_steps",
     "curve_oscillation_rate",
     "avg_lane_error",
+    "curve_lane_error",
+    "curve_steering_smoothness",
     "progress_m",
     "policy_std",  # the policy's exploration std at the episode's end
     "clipped_share",  # share of the episode's actions sampled outside [-1, 1] (clipped)
