@@ -26,7 +26,13 @@ def experiment_curve_rewards(
     ),
     episodes: Annotated[int, typer.Option(min=1, help="Episodes per version.")] = 1000,
     versions: Annotated[str, typer.Option(help="Comma-separated versions.")] = "v0,v1,v2,v3",
-    seed: Annotated[int, typer.Option(help="Seed of the first episode.")] = 0,
+    seed: Annotated[int, typer.Option(help="The first training seed.")] = 0,
+    seeds: Annotated[
+        int, typer.Option(min=1, help="Training seeds per version (PPO and worlds seeded).")
+    ] = 1,
+    held_out: Annotated[
+        int, typer.Option(min=0, help="Held-out worlds each final policy drives (0: none).")
+    ] = 100,
     jobs: JobsOpt = None,
     executor: ExecutorOpt = "local",
     address: AddressOpt = None,
@@ -67,6 +73,8 @@ def experiment_curve_rewards(
             episodes,
             versions=names,
             seed=seed,
+            seeds=seeds,
+            held_out=held_out,
             where=batch,
             steps=steps,
             progress=True,

@@ -1,8 +1,17 @@
-"""The paper's curve-reward experiment (section 5): train V0-V3, then its two figures and a table.
+"""The paper's curve-reward experiment (section 5): train V0-V3 on several seeds, then its two
+figures and the tables.
 
-``run_curve_rewards`` trains every version into ``OUT/<version>/`` (resumable, one process per
-version, ``jobs`` at a time), then ``plot_curve_rewards`` reads only the per-episode CSVs, so
-``--plot-only`` regenerates the figures and the table from committed results.
+``run_curve_rewards`` trains every version on every seed into ``OUT/<version>/seed<k>/``
+(resumable, one process per run, ``jobs`` at a time; seed k seeds PPO and draws its worlds from
+``k * WORLD_STRIDE``, so episode n of every version on seed k drives the same world), then
+drives each final policy deterministically on the held-out worlds (``rl.heldout``:
+``heldout.csv``). ``plot_curve_rewards`` reads only the CSVs, so ``--plot-only`` regenerates the
+figures and tables from committed results (a one-seed folder of the first run, with
+``OUT/<version>/episodes.csv``, reads as seed 0).
+
+Across seeds each figure is the interquartile mean (IQM, the mean of the middle half) of the
+per-seed values with a percentile-bootstrap 95 % interval over seeds (``seed_interval``; one
+task, so the stratified bootstrap is a bootstrap over seeds).
 
 Figure 1 (learning dynamics): trailing-50-episode medians of the lane error, the steering-change
 magnitude, the curve-oscillation rate and the curve exposure (steps in curves), per version.
@@ -24,6 +33,7 @@ from asildrive.defaults import EPISODE_TICKS
 from asildrive.evaluation.batch import Where
 from asildrive.evaluation.executor import Worker
 from asildrive.evaluation.progress import BatchProgress
+from asildrive.rl.heldout import HELD_OUT_SEED, WORLD_STRIDE, evaluate_curve_policy, write_rows
 from asildrive.rl.train import TrainError
 
 VERSIONS = ("v0", "v1", "v2", "v3")
@@ -64,7 +74,8 @@ LABELS = {
 
 @dataclasses.dataclass(frozen=True)
 class TrainJob:
-    """One training run of the experiment: a reward version and a seed."""
+    """One training run of the experiment: a reward version on a seed, then its held-out
+    evaluation."""
 
     version: str
     seed: int
@@ -75,27 +86,47 @@ class TrainJob:
     acts: str = "curves"
     log_std_init: float = 0.0
     ent_coef: float = 0.0
+    held_out: int = 100
 
     @property
     def key(self) -> str:
-        return self.version
+        return f"{self.version}/seed{self.seed}"
+
+    @property
+    def folder(self) -> Path:
+        return self.out / self.version / f"seed{self.seed}"
 
 
 def train_one(job: TrainJob) -> dict[str, Any]:
-    """One version's training in this worker (one torch thread: see ``rl.train``)."""
-    from asildrive.rl.train import PPOConfig, train
+    """One run in this worker (one torch thread: see ``rl.train``): train, then drive the final
+    policy on the held-out worlds."""
+    from asildrive.rl.train import PPOConfig, _commit, train
 
-    return train(
+    figures = train(
         "curve",
         job.version,
         job.episodes,
-        job.out / job.version,
-        seed=job.seed,
+        job.folder,
+        seed=job.seed * WORLD_STRIDE,
         steps_per_episode=job.steps,
         observation=job.observation,
         acts=job.acts,
         config=PPOConfig(log_std_init=job.log_std_init, ent_coef=job.ent_coef),
     )
+    if job.held_out:
+        rows = evaluate_curve_policy(
+            job.folder / "policy.npz",
+            job.held_out,
+            observation=job.observation,
+            acts=job.acts,
+            steps=job.steps,
+        )
+        header = (
+            f"# held-out worlds from seed {HELD_OUT_SEED}, {job.held_out} worlds, the policy's "
+            f"mean; {job.version} seed {job.seed}\n# commit: {_commit()}\n"
+        )
+        write_rows(job.folder / "heldout.csv", rows, header)
+    return figures
 
 
 def run_curve_rewards(
@@ -104,6 +135,8 @@ def run_curve_rewards(
     *,
     versions: tuple[str, ...] = VERSIONS,
     seed: int = 0,
+    seeds: int = 1,
+    held_out: int = 100,
     where: Where | None = None,
     steps: int = EPISODE_TICKS,
     progress: bool = False,
@@ -112,30 +145,67 @@ def run_curve_rewards(
     log_std_init: float = 0.0,
     ent_coef: float = 0.0,
 ) -> list[dict[str, Any]]:
-    """Train each version (a worker each; libsumo allows one simulation per process), on the
-    batch executor ``where`` (the process pool by default), with a bar of the training runs
-    done; a failed run raises. ``observation``: the paper's (Table 3) or ours (an ablation)."""
+    """Train each version on seeds ``seed .. seed + seeds - 1`` (a worker per run; libsumo
+    allows one simulation per process), on the batch executor ``where`` (the process pool by
+    default), with a bar of the runs done; a failed run raises. ``observation``: the paper's
+    (Table 3) or ours (an ablation)."""
     out.mkdir(parents=True, exist_ok=True)
+    options = (observation, acts, log_std_init, ent_coef, held_out)
     jobs = [
-        TrainJob(v, seed, episodes, out, steps, observation, acts, log_std_init, ent_coef)
+        TrainJob(v, k, episodes, out, steps, *options)
+        for k in range(seed, seed + seeds)
         for v in versions
     ]
     with BatchProgress(len(jobs), 0, progress, unit="training runs") as bar:
         outcomes = (where or Where(workers=2)).run(jobs, Worker(train_one), bar.update)
-    failed = [f"{o.job.version}: {o.error}" for o in outcomes if not o.ok]
+    failed = [f"{o.job.key}: {o.error}" for o in outcomes if not o.ok]
     if failed:
         raise TrainError("training failed: " + "; ".join(failed))
     plot_curve_rewards(out, versions)
     return [o.value for o in outcomes]
 
 
+def runs(out: Path, version: str) -> list[Path]:
+    """A version's run folders, by seed (the first run's one-seed layout reads as seed 0)."""
+    folder = out / version
+    seeded = sorted(
+        (p for p in folder.glob("seed*") if (p / "episodes.csv").exists()),
+        key=lambda p: int(p.name[4:]) if p.name[4:].isdigit() else 0,
+    )
+    return seeded or ([folder] if (folder / "episodes.csv").exists() else [])
+
+
+def iqm(values: np.ndarray) -> float:
+    """The interquartile mean: the mean of the middle half (all of one or two values)."""
+    x = np.sort(np.asarray(values, dtype=float))
+    cut = int(np.floor(len(x) * 0.25))
+    return float(np.mean(x[cut : len(x) - cut])) if len(x) else float("nan")
+
+
+def seed_interval(values: list[float], n: int = 10_000, rng_seed: int = 0) -> dict[str, Any]:
+    """IQM and median across seeds, and the percentile-bootstrap 95 % interval of the IQM."""
+    x = np.asarray(values, dtype=float)
+    if not len(x):
+        return {"iqm": None, "median": None, "ci95": None, "seeds": 0}
+    rng = np.random.default_rng(rng_seed)
+    boots = [iqm(x[rng.integers(0, len(x), len(x))]) for _ in range(n)]
+    lo, hi = np.percentile(boots, [2.5, 97.5])
+    return {
+        "iqm": iqm(x),
+        "median": float(np.median(x)),
+        "ci95": [float(lo), float(hi)],
+        "seeds": len(x),
+    }
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    return list(
+        csv.DictReader(line for line in path.read_text().splitlines() if not line.startswith("#"))
+    )
+
+
 def read_episodes(path: Path) -> dict[str, np.ndarray]:
-    rows = [
-        r
-        for r in csv.DictReader(
-            line for line in path.read_text().splitlines() if not line.startswith("#")
-        )
-    ]
+    rows = read_rows(path)
     return {m: np.array([float(r[m]) for r in rows]) for m in METRICS}
 
 
@@ -151,37 +221,49 @@ def weighted_oscillation(data: dict[str, np.ndarray]) -> float:
 
 
 def plot_curve_rewards(out: Path, versions: tuple[str, ...] = VERSIONS) -> dict[str, Any]:
-    """Figures and table from ``OUT/<version>/episodes.csv`` only (``--plot-only``)."""
+    """Figures and tables from ``OUT/<version>/[seed<k>/]episodes.csv`` and ``heldout.csv``
+    only (``--plot-only``)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    data = {
-        v: read_episodes(out / v / "episodes.csv")
-        for v in versions
-        if (out / v / "episodes.csv").exists()
+    data = {v: [read_episodes(r / "episodes.csv") for r in runs(out, v)] for v in versions}
+    data = {v: d for v, d in data.items() if d}
+    held = {
+        v: [read_rows(r / "heldout.csv") for r in runs(out, v) if (r / "heldout.csv").exists()]
+        for v in data
     }
     fig, axes = plt.subplots(2, 2, figsize=(11, 7))
     for ax, metric in zip(axes.flat, METRICS, strict=True):
-        for v, d in data.items():
-            ax.plot(trailing_median(d[metric]), label=v.upper())
+        for v, seeds in data.items():
+            n = min(len(d[metric]) for d in seeds)
+            curves = np.array([trailing_median(d[metric][:n]) for d in seeds])
+            line = ax.plot(np.median(curves, axis=0), label=f"{v.upper()} ({len(seeds)} seeds)")
+            if len(seeds) > 1:
+                lo, hi = np.percentile(curves, [25, 75], axis=0)
+                ax.fill_between(range(n), lo, hi, alpha=0.2, color=line[0].get_color())
         ax.set_title(f"trailing-{TRAILING} median {LABELS[metric]}")
         ax.set_xlabel("episode")
     axes.flat[0].legend()
     fig.tight_layout()
     fig.savefig(out / "learning_dynamics.png", dpi=110)
     plt.close(fig)
-    _box_figure(plt, data, out / "final_200.png")
-    table = _table(data)
+    pooled = {
+        v: {m: np.concatenate([d[m][-FINAL:] for d in seeds]) for m in METRICS}
+        for v, seeds in data.items()
+    }
+    _box_figure(plt, pooled, out / "final_200.png")
+    table = _tables(data, held)
     (out / "table.md").write_text(table)
     return {"versions": list(data), "table": table}
 
 
 def _box_figure(plt: Any, data: dict[str, dict[str, np.ndarray]], path: Path) -> None:
+    """The last 200 episodes of every seed, pooled per version."""
     fig, axes = plt.subplots(1, 4, figsize=(14, 4))
     for ax, metric in zip(axes, METRICS, strict=True):
-        finals = [d[metric][-FINAL:] for d in data.values()]
+        finals = [d[metric] for d in data.values()]
         ax.boxplot(finals, whis=(10, 90), showfliers=False)
         for k, values in enumerate(finals, start=1):
             ax.scatter(
@@ -191,9 +273,7 @@ def _box_figure(plt: Any, data: dict[str, dict[str, np.ndarray]], path: Path) ->
                 alpha=0.4,
             )
         if metric == "curve_oscillation_rate":
-            rates = [
-                weighted_oscillation({m: d[m][-FINAL:] for m in METRICS}) for d in data.values()
-            ]
+            rates = [weighted_oscillation(d) for d in data.values()]
             ax.scatter(
                 range(1, len(rates) + 1),
                 rates,
@@ -214,23 +294,85 @@ def _fmt(value: float | None) -> str:
     return "-" if value is None else f"{value:.4g}"
 
 
-def _table(data: dict[str, dict[str, np.ndarray]]) -> str:
-    lines = [
-        "| version | episodes | final-200 median lane error (ours / paper) | final-200 "
-        "median steering change | exposure-weighted oscillation | median curve steps |",
+def _cell(per_seed: list[float], paper: float | None = None) -> str:
+    """``IQM [lo, hi]`` across seeds, with the paper's figure after a slash."""
+    st = seed_interval(per_seed)
+    if st["iqm"] is None:
+        return "-"
+    lo, hi = st["ci95"]
+    text = f"{_fmt(st['iqm'])} [{_fmt(lo)}, {_fmt(hi)}]"
+    return text + (f" / {_fmt(paper)}" if paper is not None else "")
+
+
+AT_1000 = ("curve_steps", "avg_lane_error", "steering_smoothness", "curve_oscillation_rate")
+FINAL_METRICS = ("avg_lane_error", "steering_smoothness", "weighted_oscillation", "curve_steps")
+
+
+def _final(d: dict[str, np.ndarray], metric: str) -> float:
+    final = {m: d[m][-FINAL:] for m in METRICS}
+    if metric == "weighted_oscillation":
+        return weighted_oscillation(final)
+    return float(np.median(final[metric]))
+
+
+def _tables(data: dict[str, list], held: dict[str, list]) -> str:
+    """The paper's two tables (at episode 1,000, the final 200) and the held-out one."""
+    head = "| version | seeds | episodes |"
+    at = [
+        "At the last episode (the paper: 1,000), the trailing-50 median; IQM across seeds "
+        "[95 % bootstrap CI] / the paper's. The curve oscillation rate is curve sign changes "
+        "per curve step.",
+        "",
+        head + " " + " | ".join(LABELS[m] for m in AT_1000) + " |",
+        "|---|---|---|" + "---|" * len(AT_1000),
+    ]
+    final = [
+        "",
+        "The final 200 episodes: each seed's median (the oscillation: its exposure-weighted rate,"
+        " the sum of curve sign changes over the sum of curve steps); IQM across seeds [95 % "
+        "bootstrap CI] / the paper's.",
+        "",
+        head + " lane error [m] | steering change | weighted curve oscillation | curve steps |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    out = [
+        "",
+        "Held-out worlds (the policy's mean, seeds from "
+        f"{HELD_OUT_SEED}): each seed's median curve steps, off-road share, share of steps at "
+        "full lock (|steer| >= 0.95); IQM across seeds [95 % bootstrap CI].",
+        "",
+        "| version | seeds | worlds | median curve steps | off-road share | saturated share |",
         "|---|---|---|---|---|---|",
     ]
-    for v, d in data.items():
-        final = {m: d[m][-FINAL:] for m in METRICS}
-        paper = PAPER_FINAL.get(v, {})
-        lines.append(
-            f"| {v.upper()} | {len(d['curve_steps'])} "
-            f"| {_fmt(float(np.median(final['avg_lane_error'])))} / "
-            f"{_fmt(paper.get('avg_lane_error'))} "
-            f"| {_fmt(float(np.median(final['steering_smoothness'])))} / "
-            f"{_fmt(paper.get('steering_smoothness'))} "
-            f"| {_fmt(weighted_oscillation(final))} / {_fmt(paper.get('weighted_oscillation'))} "
-            f"| {_fmt(float(np.median(final['curve_steps'])))} / "
-            f"{_fmt(paper.get('curve_steps'))} |"
+    for v, seeds in data.items():
+        episodes = min(len(d["curve_steps"]) for d in seeds)
+        lead = f"| {v.upper()} | {len(seeds)} | {episodes} |"
+        paper_at, paper_final = PAPER_AT_1000.get(v, {}), PAPER_FINAL.get(v, {})
+        at.append(
+            lead
+            + " "
+            + " | ".join(
+                _cell([float(trailing_median(d[m])[-1]) for d in seeds], paper_at.get(m))
+                for m in AT_1000
+            )
+            + " |"
         )
-    return "\n".join(lines) + "\n"
+        final.append(
+            lead
+            + " "
+            + " | ".join(
+                _cell([_final(d, m) for d in seeds], paper_final.get(m)) for m in FINAL_METRICS
+            )
+            + " |"
+        )
+        rows = [r for r in held.get(v, []) if r]
+        if rows:
+            worlds = min(len(r) for r in rows)
+            steps = [float(np.median([float(x["curve_steps"]) for x in r])) for r in rows]
+            off = [float(np.mean([x["outcome"] == "off_road" for x in r])) for r in rows]
+            sat = [float(np.mean([float(x["saturated_share"]) for x in r])) for r in rows]
+            out.append(
+                f"| {v.upper()} | {len(rows)} | {worlds} | {_cell(steps)} | {_cell(off)} "
+                f"| {_cell(sat)} |"
+            )
+    return "\n".join(at + final + (out if len(out) > 5 else [])) + "\n"
