@@ -24,7 +24,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("episode",),
     ("drivers",),
     ("evaluation", "rl"),
-    ("replay", "report", "bench"),
+    ("replay", "report", "bench", "export"),
     ("refinement",),
     ("cli",),
 )

@@ -1,0 +1,1 @@
+"""A recorded run in the field's log formats (``asildrive export``)."""
