@@ -51,6 +51,15 @@ def import_map(source: Path, out: Path, backend: str = "sumo") -> Path:
     return import_opendrive(Path(source), Path(out))
 
 
+def import_osm_map(source: Path, out: Path, backend: str = "sumo") -> Path:
+    """Convert an OpenStreetMap extract into ``backend``'s own network file at ``out`` (for SUMO
+    its buildings into the polygons beside it)."""
+    check_world(backend)
+    from asildrive.world.sumo.netbuild import import_osm
+
+    return import_osm(Path(source), Path(out))
+
+
 def load_map_view(meta: Mapping[str, Any]) -> MapView:
     """The map a run's ``meta.json`` names (its ``backend``, SUMO when it names none: the
     network files; our town when it names none), read without starting a simulator."""

@@ -51,6 +51,19 @@ OPENDRIVE_OPTIONS = (
     "--opendrive.internal-shapes", "true",
     "--offset.disable-normalization", "true",
 )
+# an OpenStreetMap extract: the same guesses where the extract tags nothing, its own sidewalk
+# tags where it has them
+OSM_OPTIONS = (
+    "--osm.sidewalks", "true",
+    "--sidewalks.guess", "true",
+    "--crossings.guess", "true",
+    "--tls.guess-signals", "true",
+    "--tls.default-type", "static",
+    "--junctions.corner-detail", "5",
+    "--default.lanewidth", "3.5",
+    "--default.sidewalk-width", "2.0",
+    "--geometry.remove", "true",
+)
 # fmt: on
 
 
@@ -105,7 +118,12 @@ def _first_error(text: str) -> str:
 
 def _netconvert(args: list[str], cwd: Path | None = None) -> None:
     """Run netconvert; a failure becomes a one-line WorldError with its first 'Error:' line."""
-    binary = sumo_binary("netconvert")
+    _run_tool("netconvert", args, cwd)
+
+
+def _run_tool(tool: str, args: list[str], cwd: Path | None = None) -> None:
+    """Run a SUMO tool; a failure becomes a one-line WorldError with its first 'Error:' line."""
+    binary = sumo_binary(tool)
     try:
         proc = subprocess.run(
             [str(binary), *args],
@@ -118,10 +136,10 @@ def _netconvert(args: list[str], cwd: Path | None = None) -> None:
             check=False,
         )
     except subprocess.TimeoutExpired:
-        raise WorldError(f"netconvert took longer than {NETCONVERT_TIMEOUT_S:.0f} s") from None
+        raise WorldError(f"{tool} took longer than {NETCONVERT_TIMEOUT_S:.0f} s") from None
     if proc.returncode != 0:
         detail = _first_error(proc.stderr + "\n" + proc.stdout)
-        raise WorldError(f"netconvert failed ({proc.returncode}): {detail}")
+        raise WorldError(f"{tool} failed ({proc.returncode}): {detail}")
 
 
 def _root_tag(path: Path) -> str:
@@ -178,6 +196,36 @@ def import_opendrive(xodr: Path, out: Path) -> Path:
         raise WorldError(f"not an OpenDRIVE file ({what}): {xodr}")
     out.parent.mkdir(parents=True, exist_ok=True)
     _netconvert(["--opendrive-files", str(xodr), *OPENDRIVE_OPTIONS, "--output-file", str(out)])
+    return out
+
+
+def polygons_beside(net: Path) -> Path:
+    """The polygon file that goes with a network file (``X.net.xml`` -> ``X.poly.xml``): the
+    buildings of an imported OpenStreetMap extract."""
+    net = Path(net)
+    stem = net.name[: -len(".net.xml")] if net.name.endswith(".net.xml") else net.stem
+    return net.with_name(f"{stem}.poly.xml")
+
+
+def import_osm(osm: Path, out: Path) -> Path:
+    """Convert an OpenStreetMap extract into the SUMO network ``out`` (sidewalks, crossings and
+    signals from its tags, guessed where it has none), and its buildings into the polygons
+    beside it (:func:`polygons_beside`), which the world reads for occlusion."""
+    osm, out = Path(osm), Path(out)
+    if not osm.is_file():
+        raise WorldError(f"no such OpenStreetMap file: {osm}")
+    tag = _root_tag(osm)
+    if tag != "osm":
+        what = f"root element <{tag}>" if tag else "not readable XML"
+        raise WorldError(f"not an OpenStreetMap file ({what}): {osm}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    _netconvert(["--osm-files", str(osm), *OSM_OPTIONS, "--output-file", str(out)])
+    binary = sumo_binary("polyconvert")
+    home = Path(_tool_env(binary).get("SUMO_HOME", binary.resolve().parent.parent))
+    typemap = home / "data" / "typemap" / "osmPolyconvert.typ.xml"
+    args = ["--osm-files", str(osm), "--net-file", str(out), "--osm.keep-full-type", "false"]
+    args += ["--type-file", str(typemap)] if typemap.is_file() else []
+    _run_tool("polyconvert", [*args, "--output-file", str(polygons_beside(out))])
     return out
 
 

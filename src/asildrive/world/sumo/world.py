@@ -31,7 +31,12 @@ from asildrive.world.sumo.egoroute import EgoRoute
 from asildrive.world.sumo.hazards import Hazard, make_hazard
 from asildrive.world.sumo.jams import clear_jams
 from asildrive.world.sumo.mapbuild import map_view
-from asildrive.world.sumo.netbuild import town_additionals, town_net, town_polygons
+from asildrive.world.sumo.netbuild import (
+    polygons_beside,
+    town_additionals,
+    town_net,
+    town_polygons,
+)
 from asildrive.world.sumo.network import RoadNetwork, load_network
 from asildrive.world.sumo.observe import Observer
 from asildrive.world.sumo.routeplan import plan_route
@@ -64,7 +69,8 @@ class SumoWorld:
         self.config = c = config or WorldConfig()
         own = net is None
         self.net_file = town_net() if own else net
-        self.poly_file = town_polygons() if own else None
+        beside = None if own else polygons_beside(net)  # an OSM import's buildings
+        self.poly_file = town_polygons() if own else (beside if beside.is_file() else None)
         self.add_file = town_additionals() if own else None
         if not self.net_file.exists():
             raise WorldError(f"no such SUMO network: {self.net_file}")
