@@ -146,3 +146,12 @@ def test_pairs_by_weather_family_and_under_the_2_1_formula() -> None:
     by = doc["pairs_by_weather"]
     assert by["clear"]["a - b"]["routes"] == 1 and by["night"]["a - b"]["routes"] == 1
     assert by["rain"] == {}  # no route ran in rain
+
+
+def test_the_min_speed_ratio_caps_each_checkpoint_at_the_background() -> None:
+    # a checkpoint where the background stood (the ego 40x as fast) meets the minimum speed; it
+    # does not lift a slow one
+    row = _as("a", _old(0))
+    row["route"]["min_speed_pct"] = [4000.0, 50.0]
+    doc = _aggregate([row], ["a"])
+    assert doc["drivers"]["a"]["min_speed_ratio"]["mean"] == pytest.approx(0.75)

@@ -89,8 +89,8 @@ def _driver(
         "driving_score_lb21": _over_routes(ok, routes, lambda s: s["route"]["driving_score_21"]),
         "route_completion": _over_routes(ok, routes, lambda s: s["route"]["completion_pct"]),
         "success_rate": _over_routes(ok, routes, lambda s: float(s["route"]["success"])),
-        "min_speed_ratio": _over_routes(
-            ok, routes, lambda s: _mean(s["route"]["min_speed_pct"], 0.01)
+        "min_speed_ratio": _over_routes(  # each checkpoint capped at 100 % (faster meets it)
+            ok, routes, lambda s: _mean([min(p, 100.0) for p in s["route"]["min_speed_pct"]], 0.01)
         ),
         "comfort": _over_routes(ok, routes, lambda s: s["route"]["comfort"]),
         "mean_speed_kmh": _over_routes(ok, routes, lambda s: s["route"]["mean_speed_mps"] * 3.6),
