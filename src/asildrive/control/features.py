@@ -31,31 +31,29 @@ def clip(values: list[float]) -> np.ndarray:
     return np.clip(arr, -OBS_LIMIT, OBS_LIMIT)
 
 
+def _table3(state: PerceptionState) -> list[float]:
+    lane = state.lane
+    return [
+        lane.center_offset_m / 2.0,
+        lane.curvature_1pm * 10.0,
+        state.ego_speed_kmh / 50.0,
+        state.front_distance_m / 50.0,
+    ]
+
+
 def paper_curve_features(state: PerceptionState) -> np.ndarray:
     """The paper's Table 3 for the curve controller: [offset/2, 10 curvature, speed/50,
     front/50]."""
-    lane = state.lane
-    return clip(
-        [
-            lane.center_offset_m / 2.0,
-            lane.curvature_1pm * 10.0,
-            state.ego_speed_kmh / 50.0,
-            state.front_distance_m / 50.0,
-        ]
-    )
+    return clip(_table3(state))
 
 
 def curve_features(state: PerceptionState, previous_steer: float) -> np.ndarray:
     """Ours, the richer observation (an ablation of the paper's): [offset/2, 10 curvature,
     speed/50, front/50, heading error, wp 6 m, wp 12 m, last steer]."""
-    lane = state.lane
     return clip(
         [
-            lane.center_offset_m / 2.0,
-            lane.curvature_1pm * 10.0,
-            state.ego_speed_kmh / 50.0,
-            state.front_distance_m / 50.0,
-            lane.heading_error_rad,
+            *_table3(state),
+            state.lane.heading_error_rad,
             waypoint_angle(state, 6.0),
             waypoint_angle(state, 12.0),
             previous_steer,

@@ -37,33 +37,24 @@ TOWN_NET_NAME = "town.net.xml"
 NETCONVERT_TIMEOUT_S = 300.0
 INSTALL_HINT = "pip install eclipse-sumo libsumo"
 
-# What CARLA's OpenDRIVE towns lack for a SUMO world is guessed: sidewalks where the map has none,
-# crossings at junctions, signals grouped into traffic lights. Coordinates stay OpenDRIVE's.
+# What an imported map lacks for a SUMO world is guessed: sidewalks where the map has none,
+# crossings at junctions, signals grouped into traffic lights.
 # fmt: off
+GUESSES = (
+    "--sidewalks.guess", "true",
+    "--crossings.guess", "true",
+    "--tls.guess-signals", "true",
+    "--tls.default-type", "static",
+    "--junctions.corner-detail", "5",
+    "--default.lanewidth", "3.5",
+    "--default.sidewalk-width", "2.0",
+)
+# a CARLA OpenDRIVE town: its coordinates kept
 OPENDRIVE_OPTIONS = (
-    "--sidewalks.guess", "true",
-    "--crossings.guess", "true",
-    "--tls.guess-signals", "true",
-    "--tls.default-type", "static",
-    "--junctions.corner-detail", "5",
-    "--default.lanewidth", "3.5",
-    "--default.sidewalk-width", "2.0",
-    "--opendrive.internal-shapes", "true",
-    "--offset.disable-normalization", "true",
+    *GUESSES, "--opendrive.internal-shapes", "true", "--offset.disable-normalization", "true"
 )
-# an OpenStreetMap extract: the same guesses where the extract tags nothing, its own sidewalk
-# tags where it has them
-OSM_OPTIONS = (
-    "--osm.sidewalks", "true",
-    "--sidewalks.guess", "true",
-    "--crossings.guess", "true",
-    "--tls.guess-signals", "true",
-    "--tls.default-type", "static",
-    "--junctions.corner-detail", "5",
-    "--default.lanewidth", "3.5",
-    "--default.sidewalk-width", "2.0",
-    "--geometry.remove", "true",
-)
+# an OpenStreetMap extract: its own sidewalk tags where it has them
+OSM_OPTIONS = ("--osm.sidewalks", "true", *GUESSES, "--geometry.remove", "true")
 # fmt: on
 
 
@@ -185,15 +176,20 @@ def build_town(out_dir: Path | None = None) -> Path:
     return net
 
 
+def _check_map(path: Path, root: str, kind: str) -> None:
+    """A one-line WorldError unless ``path`` is a readable XML file whose root is ``root``."""
+    if not path.is_file():
+        raise WorldError(f"no such {kind} file: {path}")
+    tag = _root_tag(path)
+    if tag != root:
+        what = f"root element <{tag}>" if tag else "not readable XML"
+        raise WorldError(f"not an {kind} file ({what}): {path}")
+
+
 def import_opendrive(xodr: Path, out: Path) -> Path:
     """Convert an OpenDRIVE town (e.g. CARLA's Town02.xodr) into the SUMO network ``out``."""
     xodr, out = Path(xodr), Path(out)
-    if not xodr.is_file():
-        raise WorldError(f"no such OpenDRIVE file: {xodr}")
-    tag = _root_tag(xodr)
-    if tag != "OpenDRIVE":
-        what = f"root element <{tag}>" if tag else "not readable XML"
-        raise WorldError(f"not an OpenDRIVE file ({what}): {xodr}")
+    _check_map(xodr, "OpenDRIVE", "OpenDRIVE")
     out.parent.mkdir(parents=True, exist_ok=True)
     _netconvert(["--opendrive-files", str(xodr), *OPENDRIVE_OPTIONS, "--output-file", str(out)])
     return out
@@ -212,12 +208,7 @@ def import_osm(osm: Path, out: Path) -> Path:
     signals from its tags, guessed where it has none), and its buildings into the polygons
     beside it (:func:`polygons_beside`), which the world reads for occlusion."""
     osm, out = Path(osm), Path(out)
-    if not osm.is_file():
-        raise WorldError(f"no such OpenStreetMap file: {osm}")
-    tag = _root_tag(osm)
-    if tag != "osm":
-        what = f"root element <{tag}>" if tag else "not readable XML"
-        raise WorldError(f"not an OpenStreetMap file ({what}): {osm}")
+    _check_map(osm, "osm", "OpenStreetMap")
     out.parent.mkdir(parents=True, exist_ok=True)
     _netconvert(["--osm-files", str(osm), *OSM_OPTIONS, "--output-file", str(out)])
     binary = sumo_binary("polyconvert")
