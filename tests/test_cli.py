@@ -297,3 +297,10 @@ def test_train_with_an_unknown_acts_names_the_choices(tmp_path: Path) -> None:
     result = _run("train", "--controller", "curve", "--acts", "sometimes", "--out", str(tmp_path))
     assert result.exit_code == 2
     assert "unknown --acts 'sometimes' (choose from: curves, everywhere)" in result.output
+
+
+def test_record_sensors_needs_sensor_mode(tmp_path: Path) -> None:
+    result = _run(
+        "run", "--scenario", "random", "--seed", "1", "--record-sensors", "--out", str(tmp_path)
+    )
+    assert result.exit_code == 2 and "it needs --perception sensor" in result.output

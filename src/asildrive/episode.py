@@ -45,6 +45,7 @@ from asildrive.perception.factory import PerceptionOptions, make_perception
 from asildrive.world import oracles
 from asildrive.world.base import Event, EventKind, Observation, Simulator
 from asildrive.world.scenario import Scenario
+from asildrive.world.sensors.record import record_frame
 
 if TYPE_CHECKING:
     from asildrive.drivers.base import Driver
@@ -358,6 +359,9 @@ class Episode:
             if sensor is not None:
                 record["sensor"] = sensor  # sensor mode: what each perception module measured
             self.writer.write(record)
+        frame = getattr(self.perception, "last_frame", None)
+        if self.out_dir and self.perception_options.record_sensors and frame is not None:
+            record_frame(self.out_dir, frame)
         if self.monitor is not None:
             ended = self.monitor.update(obs)
         else:

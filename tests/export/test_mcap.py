@@ -95,3 +95,33 @@ def test_the_scene_the_pose_and_the_decision_of_a_tick(exported) -> None:
         r["agent"] for r in tick["decision"]["recommendations"]
     ]
     assert by_topic["/command"][k][1]["steer"] == pytest.approx(tick["command"]["steer"])
+
+
+def test_sensor_mode_frames_and_clouds_from_record_sensors(tmp_path: Path) -> None:
+    import cv2
+    import numpy as np
+
+    from asildrive.perception.factory import PerceptionOptions
+    from asildrive.world.factory import make_world
+    from asildrive.world.sensors.spec import CameraSpec
+
+    options = PerceptionOptions("sensor", record_sensors=True)
+    scenario = load_scenario("pedestrian_crosswalk", 1)
+    run_episode(make_world(), StackDriver(), options, scenario, 1, out_dir=tmp_path, steps=20)
+    assert len(list((tmp_path / "sensors" / "camera").glob("*.jpg"))) == 20
+    out = tmp_path / "sensors.mcap"
+    export_mcap(tmp_path, out)
+    schemas, by_topic = _read(out)
+    assert schemas["/camera"] == "foxglove.CompressedImage"
+    assert schemas["/lidar"] == "foxglove.PointCloud"
+    assert len(by_topic["/camera"]) == len(by_topic["/scene"]) == 20
+    spec = CameraSpec()
+    for _, image in by_topic["/camera"]:
+        assert image.format == "jpeg" and image.frame_id == "camera"
+        pixels = cv2.imdecode(np.frombuffer(image.data, np.uint8), cv2.IMREAD_COLOR)
+        assert pixels.shape == (spec.height, spec.width, 3)
+    _, cloud = by_topic["/lidar"][5]
+    assert [f.name for f in cloud.fields] == ["x", "y", "z", "intensity"]
+    points = np.frombuffer(cloud.data, np.float32).reshape(-1, 4)
+    recorded = np.load(tmp_path / "sensors" / "lidar" / "000005.npz")["points"]
+    assert cloud.point_stride == 16 and np.array_equal(points, recorded)

@@ -87,6 +87,13 @@ def run(
     yolo_weights: Annotated[
         Path | None, typer.Option(help="YOLO11 weights (.pt) for --detector yolo.")
     ] = None,
+    record_sensors: Annotated[
+        bool,
+        typer.Option(
+            "--record-sensors",
+            help="Sensor mode: keep each tick's camera JPEG and LiDAR cloud in sensors/.",
+        ),
+    ] = False,
 ) -> None:
     """Drive closed-loop episodes in the embedded SUMO world with a driver (default: the stack)."""
     from asildrive.control.rl_strategies import resolve_policies
@@ -108,7 +115,7 @@ def run(
         net=net,
         progress=not as_json,
         policies=resolve_policies(policy) if policy else None,
-        perception=PerceptionOptions(perception, detector, yolo_weights),
+        perception=PerceptionOptions(perception, detector, yolo_weights, record_sensors),
     )
     report_path = None
     if with_report:

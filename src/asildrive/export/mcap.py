@@ -11,7 +11,11 @@ apart), never the wall clock:
 - ``/decision`` (JSON): the tick's decision as the trace has it: target speed, stop,
   ``decided_by``, the governing rule, each agent's recommendation with its confidence and
   reasoning;
-- ``/command`` (JSON): the command applied.
+- ``/command`` (JSON): the command applied;
+- in sensor mode, from what ``run --record-sensors`` kept (``world.sensors.record``):
+  ``/camera`` ``foxglove.CompressedImage`` (the JPEG frame, ``camera`` frame) and ``/lidar``
+  ``foxglove.PointCloud`` (x, y, z, intensity float32 in the ``ego`` frame), at the ticks a
+  sensor delivered.
 
 The container is written with the ``mcap`` library and the Foxglove schemas come from
 ``foxglove-schemas-protobuf`` (the optional extra ``asildrive[mcap]``); nothing here writes the
@@ -29,8 +33,8 @@ from typing import Any
 from asildrive.errors import UserError
 from asildrive.replay.run import Run, load_run
 
-TOPICS = ("/scene", "/tf", "/decision", "/command")
-MAP_FRAME, EGO_FRAME = "map", "ego"
+TOPICS = ("/scene", "/tf", "/decision", "/command", "/camera", "/lidar")
+MAP_FRAME, EGO_FRAME, CAMERA_FRAME = "map", "ego", "camera"
 TICK_LIFETIME_NS = 50_000_000  # a dynamic entity lives one tick unless the next one replaces it
 # RGBA per actor kind, light state and lane kind
 KIND_COLOURS = {
@@ -58,10 +62,13 @@ def _modules() -> Any:
     try:
         from foxglove_schemas_protobuf import (
             Color_pb2,
+            CompressedImage_pb2,
             CubePrimitive_pb2,
             FrameTransform_pb2,
             LinePrimitive_pb2,
+            PackedElementField_pb2,
             Point3_pb2,
+            PointCloud_pb2,
             Pose_pb2,
             Quaternion_pb2,
             SceneEntity_pb2,
@@ -78,6 +85,9 @@ def _modules() -> Any:
         ) from None
     return {
         "Color": Color_pb2.Color,
+        "CompressedImage": CompressedImage_pb2.CompressedImage,
+        "Field": PackedElementField_pb2.PackedElementField,
+        "PointCloud": PointCloud_pb2.PointCloud,
         "Cube": CubePrimitive_pb2.CubePrimitive,
         "FrameTransform": FrameTransform_pb2.FrameTransform,
         "Line": LinePrimitive_pb2.LinePrimitive,
@@ -95,24 +105,31 @@ def _modules() -> Any:
 
 def export_mcap(run_dir: Path, out: Path) -> dict[str, Any]:
     """Write ``run_dir``'s episode to ``out``; what was written (ticks, messages, bytes)."""
+    from asildrive.world.sensors.record import recorded
+
     fox = _modules()
     run = load_run(run_dir)
+    camera, lidar = recorded(run.folder)
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     with out.open("wb") as handle:
         writer = fox["Writer"](handle)
         writer.start(profile="", library="asildrive")
-        channels = _channels(writer, fox)
+        channels = _channels(writer, fox, bool(camera), bool(lidar))
         count = 0
         for index, tick in enumerate(run.ticks):
             ns = round(float(tick["t"]) * 1e9)
             scene = _scene(fox, tick, ns, _map_entities(fox, run, ns) if index == 0 else [])
-            messages = (
+            messages = [
                 ("/scene", scene.SerializeToString()),
                 ("/tf", _transform(fox, tick, ns).SerializeToString()),
                 ("/decision", json.dumps(tick["decision"]).encode()),
                 ("/command", json.dumps(tick["command"]).encode()),
-            )
+            ]
+            if tick["tick"] in camera:
+                messages.append(("/camera", _image(fox, camera[tick["tick"]], ns)))
+            if tick["tick"] in lidar:
+                messages.append(("/lidar", _cloud(fox, lidar[tick["tick"]], ns)))
             for topic, data in messages:
                 writer.add_message(channels[topic], ns, data, ns, sequence=index)
                 count += 1
@@ -120,12 +137,38 @@ def export_mcap(run_dir: Path, out: Path) -> dict[str, Any]:
     return {"ticks": len(run.ticks), "messages": count, "bytes": out.stat().st_size}
 
 
-def _channels(writer: Any, fox: dict[str, Any]) -> dict[str, int]:
-    scene = fox["register_schema"](writer, fox["SceneUpdate"])
-    transform = fox["register_schema"](writer, fox["FrameTransform"])
+def _image(fox: dict[str, Any], path: Path, ns: int) -> bytes:
+    message = fox["CompressedImage"](frame_id=CAMERA_FRAME, data=path.read_bytes(), format="jpeg")
+    message.timestamp.FromNanoseconds(ns)
+    return message.SerializeToString()
+
+
+def _cloud(fox: dict[str, Any], path: Path, ns: int) -> bytes:
+    import numpy as np
+
+    with np.load(path) as data:
+        points = np.ascontiguousarray(data["points"], dtype=np.float32).reshape(-1, 4)
+    float32 = fox["Field"].FLOAT32
+    fields = [fox["Field"](name=n, offset=4 * k, type=float32) for k, n in enumerate("xyz")]
+    fields.append(fox["Field"](name="intensity", offset=12, type=float32))
+    message = fox["PointCloud"](
+        frame_id=EGO_FRAME,
+        pose=_pose(fox, 0.0, 0.0, 0.0, 0.0),
+        point_stride=16,
+        fields=fields,
+        data=points.tobytes(),
+    )
+    message.timestamp.FromNanoseconds(ns)
+    return message.SerializeToString()
+
+
+def _channels(writer: Any, fox: dict[str, Any], camera: bool, lidar: bool) -> dict[str, int]:
+    protobuf = [("/scene", "SceneUpdate"), ("/tf", "FrameTransform")]
+    protobuf += [("/camera", "CompressedImage")] if camera else []
+    protobuf += [("/lidar", "PointCloud")] if lidar else []
     channels = {
-        "/scene": writer.register_channel("/scene", "protobuf", scene),
-        "/tf": writer.register_channel("/tf", "protobuf", transform),
+        topic: writer.register_channel(topic, "protobuf", fox["register_schema"](writer, fox[name]))
+        for topic, name in protobuf
     }
     for topic, title in (("/decision", "asildrive.Decision"), ("/command", "asildrive.Command")):
         schema = json.dumps({"title": title, "type": "object"}).encode()

@@ -30,6 +30,8 @@ class PerceptionOptions:
     mode: str = "privileged"
     detector: str = "simulated"  # sensor mode only: simulated | yolo
     yolo_weights: Path | None = None
+    record_sensors: bool = False  # sensor mode only: each tick's camera frame and LiDAR cloud
+    # kept in the run folder (``sensors/``; ``asildrive export`` reads them)
 
 
 PATH_REACH_M = 50.0  # the planned path reported in the perception state, this far ahead

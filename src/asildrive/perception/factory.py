@@ -27,6 +27,10 @@ def check_options(options: PerceptionOptions) -> PerceptionOptions:
         raise PerceptionModeError(
             f"unknown perception {options.mode!r}; choose one of: {', '.join(PERCEPTION_MODES)}"
         )
+    if options.record_sensors and options.mode != "sensor":
+        raise PerceptionModeError(
+            "--record-sensors records the camera and the LiDAR: it needs --perception sensor"
+        )
     from asildrive.perception.sensor.detector import check_detector
 
     check_detector(options.detector, options.yolo_weights)  # e.g. the YOLO extra's install hint

@@ -87,6 +87,7 @@ class SensorPerception:
         self.objects = ObjectFusion(spec)
         self.seen_ids: tuple[str, ...] = ()
         self.last_trace: dict[str, Any] | None = None
+        self.last_frame: SensorFrame | None = None
         self.perception_ms = 0.0  # wall time of the last perceive() after the capture
         self.stage_ms: dict[str, float] = {}  # ... and of its stages
         self._light_hold: tuple[TrafficLightState, int] | None = None  # last colour, its tick
@@ -107,6 +108,7 @@ class SensorPerception:
     def perceive(self, obs: Observation) -> PerceptionState:
         """The backend's own frame when it delivers one, else the rig's rendering of ``obs``."""
         frame = obs.sensors if obs.sensors is not None else self.rig.capture(obs)
+        self.last_frame = frame  # what the sensors delivered this tick (--record-sensors)
         t0 = time.perf_counter()
         state = self.process(frame, obs)
         self.perception_ms = (time.perf_counter() - t0) * 1000.0
