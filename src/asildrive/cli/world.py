@@ -34,14 +34,8 @@ def world_import(
     if (opendrive is None) == (osm is None):
         raise UserError("give one map to import: --opendrive FILE.xodr or --osm FILE.osm")
     if osm is not None:
-        path = import_osm_map(osm, out_net)
-        out.print(f"wrote {path} and its buildings {path.with_name(_poly_name(path))}")
+        path, buildings = import_osm_map(osm, out_net)
+        out.print(f"wrote {path} and its buildings {buildings}")
         return
     path = import_map(opendrive, out_net)
     out.print(f"wrote {path}")
-
-
-def _poly_name(net: Path) -> str:
-    from asildrive.world.sumo.netbuild import polygons_beside
-
-    return polygons_beside(net).name

@@ -51,13 +51,14 @@ def import_map(source: Path, out: Path, backend: str = "sumo") -> Path:
     return import_opendrive(Path(source), Path(out))
 
 
-def import_osm_map(source: Path, out: Path, backend: str = "sumo") -> Path:
-    """Convert an OpenStreetMap extract into ``backend``'s own network file at ``out`` (for SUMO
-    its buildings into the polygons beside it)."""
+def import_osm_map(source: Path, out: Path, backend: str = "sumo") -> tuple[Path, Path]:
+    """Convert an OpenStreetMap extract into ``backend``'s own network file at ``out`` and its
+    buildings into the polygon file beside it; (network, buildings)."""
     check_world(backend)
-    from asildrive.world.sumo.netbuild import import_osm
+    from asildrive.world.sumo.netbuild import import_osm, polygons_beside
 
-    return import_osm(Path(source), Path(out))
+    net = import_osm(Path(source), Path(out))
+    return net, polygons_beside(net)
 
 
 def load_map_view(meta: Mapping[str, Any]) -> MapView:

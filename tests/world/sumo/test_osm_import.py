@@ -25,7 +25,7 @@ OSM = Path(__file__).parent / "osm"
 def nets(tmp_path_factory) -> dict[str, Path]:
     folder = tmp_path_factory.mktemp("osm")
     return {
-        name: import_osm_map(OSM / f"grid_{name}.osm", folder / f"grid_{name}.net.xml")
+        name: import_osm_map(OSM / f"grid_{name}.osm", folder / f"grid_{name}.net.xml")[0]
         for name in ("tagged", "untagged")
     }
 
