@@ -33,7 +33,6 @@ from typing import Any
 from asildrive.errors import UserError
 from asildrive.replay.run import Run, load_run
 
-TOPICS = ("/scene", "/tf", "/decision", "/command", "/camera", "/lidar")
 MAP_FRAME, EGO_FRAME, CAMERA_FRAME = "map", "ego", "camera"
 TICK_LIFETIME_NS = 50_000_000  # a dynamic entity lives one tick unless the next one replaces it
 # RGBA per actor kind, light state and lane kind

@@ -100,7 +100,7 @@ class TrainJob:
 def train_one(job: TrainJob) -> dict[str, Any]:
     """One run in this worker (one torch thread: see ``rl.train``): train, then drive the final
     policy on the held-out worlds."""
-    from asildrive.rl.train import PPOConfig, _commit, train
+    from asildrive.rl.train import PPOConfig, current_commit, train
 
     figures = train(
         "curve",
@@ -123,7 +123,7 @@ def train_one(job: TrainJob) -> dict[str, Any]:
         )
         header = (
             f"# held-out worlds from seed {HELD_OUT_SEED}, {job.held_out} worlds, the policy's "
-            f"mean; {job.version} seed {job.seed}\n# commit: {_commit()}\n"
+            f"mean; {job.version} seed {job.seed}\n# commit: {current_commit()}\n"
         )
         write_rows(job.folder / "heldout.csv", rows, header)
     return figures

@@ -47,6 +47,8 @@ CSV_FIELDS = (
     "clipped_share",  # share of the episode's actions sampled outside [-1, 1] (clipped)
     "return",
 )
+# the columns the logger fills itself; the others are the episode's metrics
+LOGGED = ("episode", "seed", "policy_std", "clipped_share", "return")
 
 
 class TrainError(UserError):
@@ -67,7 +69,7 @@ class PPOConfig:
     log_std_init: float = 0.0  # the Gaussian policy's initial log std: std 1 (SB3's default)
 
 
-def _commit() -> str:
+def current_commit() -> str:
     try:
         out = subprocess.run(
             ["git", "rev-parse", "--short", "HEAD"],
@@ -135,7 +137,7 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
     fresh = not path.exists()
     handle = path.open("a", newline="")
     if fresh:
-        handle.write(f"# command: {command}\n# commit: {_commit()}\n# seed: {seed}\n")
+        handle.write(f"# command: {command}\n# commit: {current_commit()}\n# seed: {seed}\n")
     writer = csv.DictWriter(handle, fieldnames=CSV_FIELDS)
     if fresh:
         writer.writeheader()
@@ -163,7 +165,7 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
                 counts[1] += bool(i < len(raw) and np.any(np.abs(raw[i]) > 1.0))
                 if "episode_metrics" in info:
                     m = info["episode_metrics"]
-                    row = {k: m.get(k, "") for k in CSV_FIELDS[2:-3]}
+                    row = {k: m.get(k, "") for k in CSV_FIELDS if k not in LOGGED}
                     n, clipped = self.actions.pop(i)
                     writer.writerow(
                         {
@@ -293,9 +295,11 @@ def train(
         budget = (episodes - done) * steps_per_episode + cfg.n_steps
         model.learn(total_timesteps=budget, callback=callback, reset_num_timesteps=done == 0)
     seconds = time.perf_counter() - start
-    figures = _save(model, out_dir, controller, reward, version, episodes, seconds, cfg, seed)
-    curve = controller == "curve"
-    return _with_curve(out_dir, figures, observation if curve else None, acts if curve else None)
+    curve = controller == "curve"  # the observation the policy takes and where it steered
+    protocol = {"observation": observation if curve else None, "acts": acts if curve else None}
+    return _save(
+        model, out_dir, controller, reward, version, episodes, seconds, cfg, seed, protocol
+    )
 
 
 def check_choices(controller: str, observation: str = "paper", acts: str = "curves") -> None:
@@ -303,8 +307,6 @@ def check_choices(controller: str, observation: str = "paper", acts: str = "curv
     from asildrive.control.features import CURVE_OBSERVATIONS
     from asildrive.rl.envs import ACTS
 
-    if acts not in ACTS:
-        raise TrainError(f"unknown --acts {acts!r} (choose from: {', '.join(ACTS)})")
     if controller not in CONTROLLERS:
         raise TrainError(
             f"unknown controller {controller!r} (choose from: {', '.join(CONTROLLERS)})"
@@ -313,15 +315,8 @@ def check_choices(controller: str, observation: str = "paper", acts: str = "curv
         raise TrainError(
             f"unknown observation {observation!r} (choose from: {', '.join(CURVE_OBSERVATIONS)})"
         )
-
-
-def _with_curve(
-    out_dir: Path, figures: dict[str, Any], observation: str | None, acts: str | None
-) -> dict:
-    """``train.json`` with the observation the curve policy takes and where it steered."""
-    figures = {**figures, "observation": observation, "acts": acts}
-    (out_dir / "train.json").write_text(json.dumps(figures, indent=2))
-    return figures
+    if acts not in ACTS:
+        raise TrainError(f"unknown --acts {acts!r} (choose from: {', '.join(ACTS)})")
 
 
 def _save(
@@ -334,6 +329,7 @@ def _save(
     seconds: float,
     cfg: PPOConfig,
     seed: int,
+    protocol: dict[str, Any],
 ) -> dict[str, Any]:
     from asildrive.control.policy import from_sb3
 
@@ -351,6 +347,7 @@ def _save(
         "steps_per_s": round(steps / seconds, 1) if seconds > 0 else None,
         "seed": seed,
         "ppo": dataclasses.asdict(cfg),
+        **protocol,
     }
     (out_dir / "train.json").write_text(json.dumps(figures, indent=2))
     return figures

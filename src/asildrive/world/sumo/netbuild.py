@@ -176,20 +176,21 @@ def build_town(out_dir: Path | None = None) -> Path:
     return net
 
 
-def _check_map(path: Path, root: str, kind: str) -> None:
-    """A one-line WorldError unless ``path`` is a readable XML file whose root is ``root``."""
+def _check_file(path: Path, root: str, noun: str, article: str = "an") -> None:
+    """A one-line WorldError unless ``path`` is a readable XML file whose root is ``root``
+    (``noun``: what the file should be, for the message)."""
     if not path.is_file():
-        raise WorldError(f"no such {kind} file: {path}")
+        raise WorldError(f"no such {noun}: {path}")
     tag = _root_tag(path)
     if tag != root:
         what = f"root element <{tag}>" if tag else "not readable XML"
-        raise WorldError(f"not an {kind} file ({what}): {path}")
+        raise WorldError(f"not {article} {noun} ({what}): {path}")
 
 
 def import_opendrive(xodr: Path, out: Path) -> Path:
     """Convert an OpenDRIVE town (e.g. CARLA's Town02.xodr) into the SUMO network ``out``."""
     xodr, out = Path(xodr), Path(out)
-    _check_map(xodr, "OpenDRIVE", "OpenDRIVE")
+    _check_file(xodr, "OpenDRIVE", "OpenDRIVE file")
     out.parent.mkdir(parents=True, exist_ok=True)
     _netconvert(["--opendrive-files", str(xodr), *OPENDRIVE_OPTIONS, "--output-file", str(out)])
     return out
@@ -208,7 +209,7 @@ def import_osm(osm: Path, out: Path) -> Path:
     signals from its tags, guessed where it has none), and its buildings into the polygons
     beside it (:func:`polygons_beside`), which the world reads for occlusion."""
     osm, out = Path(osm), Path(out)
-    _check_map(osm, "osm", "OpenStreetMap")
+    _check_file(osm, "osm", "OpenStreetMap file")
     out.parent.mkdir(parents=True, exist_ok=True)
     _netconvert(["--osm-files", str(osm), *OSM_OPTIONS, "--output-file", str(out)])
     binary = sumo_binary("polyconvert")
@@ -222,13 +223,7 @@ def import_osm(osm: Path, out: Path) -> Path:
 
 def check_net(path: Path) -> None:
     """Raise a one-line WorldError unless ``path`` is a readable SUMO network file."""
-    path = Path(path)
-    if not path.is_file():
-        raise WorldError(f"no such SUMO network: {path}")
-    tag = _root_tag(path)
-    if tag != "net":
-        what = f"root element <{tag}>" if tag else "not readable XML"
-        raise WorldError(f"not a SUMO network ({what}): {path}")
+    _check_file(Path(path), "net", "SUMO network", article="a")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -86,11 +86,19 @@ class Observer:
 
     # --- actors ----------------------------------------------------------------------------
 
-    def actors(self, track: EgoTrack, parked: list, extra: list) -> tuple[ActorState, ...]:
+    def sensed(self, track: EgoTrack) -> dict[str, dict[int, Any]]:
+        """The vehicles around the ego this tick, by id: its context subscription's results
+        (read once a tick: building them is a good part of it)."""
+        return {} if track.lost else self.ls.vehicle.getContextSubscriptionResults(EGO_ID)
+
+    def actors(
+        self, track: EgoTrack, parked: list, extra: list, sensed: dict[str, dict[int, Any]]
+    ) -> tuple[ActorState, ...]:
+        """``sensed`` (:meth:`sensed`), the parked cars within the sensing radius and the
+        hazards' ``extra`` actors, in id order."""
         tc = self.ls.constants
-        results = {} if track.lost else self.ls.vehicle.getContextSubscriptionResults(EGO_ID)
         actors = []
-        for aid, values in results.items():
+        for aid, values in sensed.items():
             if aid == EGO_ID:
                 continue
             actors.append(_actor(aid, values, tc))

@@ -198,21 +198,24 @@ class SumoWorld:
         track.check_in_sumo()
         self.tick += 1
         self.time_s = self.tick * TICK_S
-        sensed = {} if track.lost else ls.vehicle.getContextSubscriptionResults(EGO_ID)
+        sensed = self.observer.sensed(track)  # the results keep a removed vehicle this tick
         cleared = clear_jams(ls, sensed)
         self.traffic.replenish(
             ls, ls.simulation.getArrivedNumber() + cleared, ls.simulation.getArrivedPersonNumber()
         )
-        return self._observe(())
+        return self._observe((), sensed)
 
-    def _observe(self, events: tuple[Event, ...]) -> Observation:
+    def _observe(
+        self, events: tuple[Event, ...], sensed: dict[str, dict[int, Any]] | None = None
+    ) -> Observation:
         track, observer, net = self.track, self.observer, self.network
         route = track.route
         path = route.path
         i, offset = track.project(hint=track.s_index)
         track.s_index = i
         s = path.s_list[i]
-        actors = observer.actors(track, self.traffic.parked, self.hazard.extra_actors())
+        sensed = observer.sensed(track) if sensed is None else sensed
+        actors = observer.actors(track, self.traffic.parked, self.hazard.extra_actors(), sensed)
         w = self.weather.at(self.time_s)
         lane = observer.lane_geometry(track, i, offset, s)
         junction = observer.junction(track, s)
