@@ -26,6 +26,8 @@ from asildrive.world.base import WorldError
 from asildrive.world.scenario import ScenarioError
 from asildrive.world.sumo.netbuild import SumoMissingError
 from asildrive.world.weather import UnknownPresetError
+from asildrive.world.xosc import XoscMissingError
+from asildrive.world.xosc.read import XoscError
 
 RUNNER = CliRunner()
 USER_ERRORS = (
@@ -47,6 +49,8 @@ USER_ERRORS = (
     UnknownPresetError,
     UnknownStrategyError,
     WorldError,
+    XoscError,
+    XoscMissingError,
 )
 
 

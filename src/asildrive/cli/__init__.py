@@ -25,6 +25,7 @@ from asildrive.cli import (
     routes,
     rules,
     run,
+    scenario,
     train,
     world,
 )
@@ -45,6 +46,7 @@ for _module in (
     rules,
     bench,
     world,
+    scenario,
     experiment,
     refine,
     perception,

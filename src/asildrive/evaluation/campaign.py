@@ -144,10 +144,12 @@ def run_campaign(
     make_driver(driver, strategy=strategy, policies=policies)
     if perception is not None:
         check_options(perception)
-    from asildrive.world.factory import check_world, make_world
+    from asildrive.world.factory import check_world, make_world, scenario_network
 
+    named = load_scenario(scenario, seed).with_overrides(weather=weather)
+    if net is None and named.network is not None:
+        net = scenario_network(named.network)  # the scenario's own map (an imported .xosc)
     check_world(net=net)
-    load_scenario(scenario, seed).with_overrides(weather=weather)
     options = dict(
         driver=driver,
         strategy=strategy,

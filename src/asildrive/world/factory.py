@@ -51,6 +51,47 @@ def import_map(source: Path, out: Path, backend: str = "sumo") -> Path:
     return import_opendrive(Path(source), Path(out))
 
 
+def export_map(net: Path | None, out: Path, backend: str = "sumo") -> Path:
+    """Write ``backend``'s network file ``net`` (our town when None) as OpenDRIVE at ``out``."""
+    check_world(backend)
+    from asildrive.world.sumo.netbuild import export_opendrive, town_net
+
+    return export_opendrive(Path(net) if net is not None else town_net(), Path(out))
+
+
+def network_cache() -> Path:
+    """Where imported networks are kept (``$XDG_CACHE_HOME/asildrive/networks``)."""
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "asildrive" / "networks"
+
+
+def network_for_xodr(xodr: Path, backend: str = "sumo") -> tuple[str | None, Path | None]:
+    """The network an OpenDRIVE file is: (None, None) for our town (the file is the town's
+    own export, byte for byte), else (the file, its import: converted once into
+    :func:`network_cache`, by content)."""
+    import tempfile
+
+    data = Path(xodr).read_bytes()
+    with tempfile.TemporaryDirectory() as tmp:
+        if export_map(None, Path(tmp) / "town.xodr", backend).read_bytes() == data:
+            return None, None
+    digest = hashlib.sha256(data).hexdigest()[:12]
+    out = network_cache() / f"{Path(xodr).stem}-{digest}.net.xml"
+    if not out.is_file():
+        import_map(Path(xodr), out, backend)
+    return str(xodr), out
+
+
+def scenario_network(network: str | None, backend: str = "sumo") -> Path | None:
+    """The network file a scenario's ``network`` names, for ``make_world(net=...)``: an
+    ``.xodr`` converted once (:func:`network_for_xodr`), None for none."""
+    if network is None:
+        return None
+    if network.endswith(".xodr"):
+        return network_for_xodr(Path(network), backend)[1]
+    return Path(network)
+
+
 def import_osm_map(source: Path, out: Path, backend: str = "sumo") -> tuple[Path, Path]:
     """Convert an OpenStreetMap extract into ``backend``'s own network file at ``out`` and its
     buildings into the polygon file beside it; (network, buildings)."""

@@ -13,6 +13,8 @@ A scenario file::
     faults: [{fault: camera_dropout, start_s: 3, duration_s: 5}]
     category: adverse_weather        # ScenarioCategory
     target_distance_m: 250           # route completion reference (default: 15 km/h x duration)
+    network: town.xodr               # optional: the road network (.net.xml or .xodr, relative
+                                     # to the file; default: the world's, our town)
 
 Every problem is a :class:`ScenarioError` naming the file, line and valid choices.
 """
@@ -61,6 +63,7 @@ KEYS = (
     "faults",
     "category",
     "target_distance_m",
+    "network",
 )
 TRAFFIC_KEYS = ("vehicles", "pedestrians", "cyclists", "parked")
 EGO_KEYS = ("speed_kmh", "start_edge", "route")
@@ -114,6 +117,7 @@ class Scenario:
     source: str = ""
     route_hazards: tuple[tuple[str, str, Mapping[str, float]], ...] = ()  # (kind, road, params):
     # on a route, each armed when the ego enters its road (``hazard`` is then "none")
+    network: str | None = None  # a network file (absolute path) the scenario names
     collisions_when_standing: bool = False  # count contacts while the ego stands (routes: the
     # Leaderboard counts every collision; roaming episodes ignore walkers brushing a standing car)
 
@@ -131,6 +135,43 @@ class Scenario:
         if steps is not None:
             changes["steps"] = steps
         return dataclasses.replace(self, **changes)
+
+
+# the boxes (length, width, height) of a hazard's actors: SUMO's default car and bicycle, a
+# walker, roadworks barriers (``BlockedLane``)
+ACTOR_BOXES = {
+    "car": (5.0, 1.8, 1.5),
+    "bicycle": (1.6, 0.65, 1.7),
+    "pedestrian": (0.5, 0.5, 1.8),
+    "obstacle": (1.5, 2.4, 1.0),
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class ResolvedActor:
+    """A hazard's actor as its template placed it for a seed (poses: box centre x, y, yaw)."""
+
+    name: str
+    kind: str  # car, bicycle, pedestrian, obstacle
+    pose: tuple[float, float, float]
+    box: tuple[float, float, float]  # length, width, height [m]
+    speed_mps: float | None  # None: it stands
+    goal: tuple[float, float, float] | None = None  # a walker: the crossing's far end
+
+
+@dataclasses.dataclass(frozen=True)
+class ResolvedScenario:
+    """A scenario as one seed resolved it on a network (``scenario export`` writes this)."""
+
+    scenario: Scenario
+    start_edge: str
+    ego_pose: tuple[float, float, float]  # box centre x, y, yaw
+    ego_box: tuple[float, float, float]
+    weather: str  # the start preset ("random" drawn)
+    junction_pose: tuple[float, float, float]  # the end of the start road
+    bounds: tuple[float, ...]  # x0, y0, x1, y1 of the network
+    actors: tuple[ResolvedActor, ...] = ()
+    signals: tuple[str, ...] = ()  # the signals of the ego's approach (red_light)
 
 
 def scenario_dir() -> Path:
@@ -160,7 +201,12 @@ def load_scenario(name_or_path: str, seed: int = 0) -> Scenario:
 
 
 def parse_scenario_file(path: Path) -> Scenario:
-    text = read_text(path, ScenarioError)
+    return parse_scenario_text(read_text(path, ScenarioError), str(path))
+
+
+def parse_scenario_text(text: str, path: str) -> Scenario:
+    """A scenario from YAML ``text`` (``path``: the file it is, for messages and relative
+    network paths)."""
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
@@ -209,7 +255,22 @@ def _scenario(d: Mapping[str, Any], source: str) -> Scenario:
         if "target_distance_m" in d
         else None,
         source=source,
+        network=_network(d.get("network"), source),
     )
+
+
+def _network(raw: Any, source: str) -> str | None:
+    """The scenario's network file, relative to the scenario file; it must exist."""
+    if raw is None:
+        return None
+    if not isinstance(raw, str) or not raw.endswith((".net.xml", ".xodr")):
+        raise ScenarioError(f"network must be a .net.xml or .xodr file, got {raw!r}")
+    path = Path(raw)
+    if not path.is_absolute():
+        path = Path(source).parent / path
+    if not path.is_file():
+        raise ScenarioError(f"network: no such file: {path}")
+    return str(path.resolve())
 
 
 def _section(d: Mapping[str, Any], key: str, kind: type, default: Any) -> Any:

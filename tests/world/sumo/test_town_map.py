@@ -338,3 +338,12 @@ def test_sumo_runs_the_town() -> None:
     assert any(r.startswith(":n_c1_c") for r in result["ped"]), result["ped"]
     assert "e_c1_c2" in result["ped"]
     assert result["parked"]
+
+
+def test_every_crossing_knows_the_roads_it_crosses() -> None:
+    """sumolib's lxml reader (taken once lxml is installed: the xosc extra) drops a crossing's
+    crossed edges; our network reads with the SAX reader, which keeps them."""
+    from asildrive.world.sumo.network import RoadNetwork
+
+    net = RoadNetwork(netbuild.town_net())
+    assert net.crossings and all(c.crossed_edges for c in net.crossings)

@@ -36,11 +36,6 @@ class HazardSite(Protocol):
         ...
 
     @property
-    def rng(self) -> random.Random:
-        """The episode's seeded rng."""
-        ...
-
-    @property
     def tick(self) -> int: ...
 
     @property
@@ -82,8 +77,14 @@ class Hazard:
         self.armed_s = 0.0  # when it was set up (a route's hazard: when the ego reached its road)
         self.on_route = False
 
-    def start_edge(self) -> str | None:
-        return None
+    def start_edge(self, rng: random.Random) -> str | None:
+        """Where the ego starts for this hazard, drawn from ``rng`` (None: anywhere)."""
+        candidates = self.start_candidates()
+        return rng.choice(sorted(candidates)) if candidates else None
+
+    def start_candidates(self) -> tuple[str, ...]:
+        """The roads this hazard may start the ego on (empty: anywhere)."""
+        return ()
 
     def setup(self) -> None: ...
 
@@ -117,9 +118,6 @@ class Hazard:
         edges = [e for e in net.road_edges if net.edge_length(e) >= min_length and net.exits(e)]
         return edges or list(net.road_edges)
 
-    def pick(self, edges: list[str]) -> str:
-        return self.site.rng.choice(sorted(edges))
-
     def ahead_of_ego(self, actors: tuple[ActorState, ...], aid: str) -> float | None:
         cx, cy, yaw = self.site.ego_pose()
         for a in actors:
@@ -137,12 +135,12 @@ class _Lead(Hazard):
     vtype = CAR_TYPE
     lead_id = "hazard_lead"
 
-    def start_edge(self) -> str | None:
+    def start_candidates(self) -> tuple[str, ...]:
         """A long edge, preferably not ending at a light (a red would stop the lead)."""
         net = self.site.network
         edges = self.long_edges(self.params[self.gap_key] + 30.0)
         free = [e for e in edges if not any(x.tls_id for x in net.exits(e))]
-        return self.pick(free or edges)
+        return tuple(free or edges)
 
     def setup(self) -> None:
         site = self.site
@@ -244,10 +242,10 @@ class RedLight(Hazard):
 
     kind = "red_light"
 
-    def start_edge(self) -> str | None:
+    def start_candidates(self) -> tuple[str, ...]:
         net = self.site.network
         edges = [e for e in self.long_edges(40.0) if any(x.tls_id for x in net.exits(e))]
-        return self.pick(edges) if edges else None
+        return tuple(edges)
 
     def tick(self) -> None:
         route = self.site.route
@@ -281,14 +279,14 @@ class PedestrianCrossing(Hazard):
     kind = "pedestrian_crossing"
     pid = "hazard_pedestrian"
 
-    def start_edge(self) -> str | None:
+    def start_candidates(self) -> tuple[str, ...]:
         net = self.site.network
         edges = [
             e
             for e in self.long_edges(45.0)
             if self._crossing_over(e) is not None and not any(x.tls_id for x in net.exits(e))
         ]
-        return self.pick(edges) if edges else None
+        return tuple(edges)
 
     def _crossing_over(self, edge: str) -> Any:
         net = self.site.network
@@ -347,7 +345,7 @@ class OccludedJunction(Hazard):
 
     kind = "occluded_junction"
 
-    def start_edge(self) -> str | None:
+    def start_candidates(self) -> tuple[str, ...]:
         net = self.site.network
         edges = [
             e
@@ -356,7 +354,7 @@ class OccludedJunction(Hazard):
             and not any(x.tls_id for x in net.exits(e))
             and self._occluded_from(e)
         ]
-        return self.pick(edges) if edges else None
+        return tuple(edges)
 
     def _occluded_from(self, edge: str) -> bool:
         net = self.site.network
@@ -382,8 +380,8 @@ class BlockedLane(Hazard):
     kind = "blocked_lane"
     obstacle_id = "hazard_obstacle"
 
-    def start_edge(self) -> str | None:
-        return self.pick(self.long_edges(self.params["gap_m"] + 20.0))
+    def start_candidates(self) -> tuple[str, ...]:
+        return tuple(self.long_edges(self.params["gap_m"] + 20.0))
 
     def setup(self) -> None:
         net, edge = self.site.network, self.site.route.current
@@ -412,8 +410,8 @@ class SensorFault(_Lead):
     gap_key = "lead_gap_m"
     lead_id = "hazard_lead"
 
-    def start_edge(self) -> str | None:
-        return super().start_edge() if self.params[self.gap_key] > 0 else None
+    def start_candidates(self) -> tuple[str, ...]:
+        return super().start_candidates() if self.params[self.gap_key] > 0 else ()
 
     def setup(self) -> None:
         if self.params[self.gap_key] > 0:

@@ -196,6 +196,21 @@ def import_opendrive(xodr: Path, out: Path) -> Path:
     return out
 
 
+def export_opendrive(net: Path, out: Path) -> Path:
+    """Write the SUMO network ``net`` as OpenDRIVE (``netconvert --opendrive-output``) to
+    ``out``, in the network's own coordinates; netconvert's timestamp dropped, so that the same
+    network gives the same bytes."""
+    net, out = Path(net), Path(out)
+    _check_file(net, "net", "SUMO network", "a")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    _netconvert(["--sumo-net-file", str(net.resolve()), "--opendrive-output", str(out.resolve())])
+    text = out.read_text(encoding="utf-8")
+    text = re.sub(r"<!--.*?-->\s*", "", text, count=1, flags=re.S)  # the config echo
+    text = re.sub(r' date="[^"]*"', "", text, count=1)
+    out.write_text(text, encoding="utf-8")
+    return out
+
+
 def polygons_beside(net: Path) -> Path:
     """The polygon file that goes with a network file (``X.net.xml`` -> ``X.poly.xml``): the
     buildings of an imported OpenStreetMap extract."""

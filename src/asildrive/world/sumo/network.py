@@ -9,13 +9,16 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 import xml.etree.ElementTree as ET
 from pathlib import Path as FilePath
 
 import sumolib
+from sumolib import geomhelper
 
 from asildrive.messages import JunctionControl, Turn
-from asildrive.world.geometry import Obstacles, Path, Point
+from asildrive.world.base import WorldError
+from asildrive.world.geometry import Obstacles, Path, Point, point_along, wrap_angle
 
 _TURNS = {
     "s": Turn.STRAIGHT,
@@ -75,8 +78,10 @@ class RoadNetwork:
         add_file: FilePath | None = None,
     ) -> None:
         self.net_file = net_file
+        # lxml=False: sumolib's lxml reader (taken whenever lxml is installed) never links a
+        # crossing to the edges it crosses (1.28: no endDocument); its SAX reader does
         self.net = sumolib.net.readNet(
-            str(net_file), withInternal=True, withPedestrianConnections=True
+            str(net_file), withInternal=True, withPedestrianConnections=True, lxml=False
         )
         self.road_edges = tuple(
             e.getID()
@@ -112,6 +117,28 @@ class RoadNetwork:
     @functools.cache  # noqa: B019
     def lane_speed(self, lane_id: str) -> float:
         return float(self.net.getLane(lane_id).getSpeed())
+
+    def locate(
+        self, x: float, y: float, heading: float, radius_m: float = 5.0
+    ) -> tuple[str, float]:
+        """The road edge whose driving lane passes nearest (x, y) heading within 60 deg of
+        ``heading`` (rad), and the arc length there; a WorldError when none is within
+        ``radius_m``."""
+        best: tuple[float, str, float] | None = None
+        for edge in self.road_edges:
+            shape = self.lane_shape(self.driving_lane(edge))
+            distance = geomhelper.distancePointToPolygon((x, y), shape)
+            if distance > radius_m or (best is not None and distance >= best[0]):
+                continue
+            s = max(geomhelper.polygonOffsetWithMinimumDistanceToPoint((x, y), shape), 0.0)
+            if abs(wrap_angle(point_along(shape, s)[2] - heading)) <= math.radians(60.0):
+                best = (distance, edge, s)
+        if best is None:
+            raise WorldError(
+                f"no driving lane within {radius_m:.0f} m of ({x:.2f}, {y:.2f}) heading "
+                f"{math.degrees(heading):.0f} deg"
+            )
+        return best[1], best[2]
 
     @functools.cache  # noqa: B019
     def edge_length(self, edge_id: str) -> float:

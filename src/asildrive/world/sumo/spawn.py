@@ -51,6 +51,11 @@ def free_start(network: RoadNetwork, ls: Any, rng: random.Random) -> str:
     return rng.choice(free or candidates)
 
 
+def ego_start_s(network: RoadNetwork, edge: str) -> float:
+    """Where the ego's front bumper starts on ``edge``'s driving lane (m from its start)."""
+    return min(8.0, network.edge_length(edge) * 0.3)
+
+
 def add_ego(
     ls: Any,
     network: RoadNetwork,
@@ -62,7 +67,7 @@ def add_ego(
     edge = route.current
     ls.route.add(route_id, route.sumo_route())
     lane = network.driving_lane(edge)
-    pos = min(8.0, network.edge_length(edge) * 0.3)
+    pos = ego_start_s(network, edge)
     # inserted standing (so a close lead passes SUMO's insertion checks); our model has the
     # scenario's speed and SUMO is told it from the first tick on
     ls.vehicle.add(

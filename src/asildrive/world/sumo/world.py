@@ -25,7 +25,7 @@ from asildrive.world.base import EgoState, Event, Observation, WorldError
 from asildrive.world.ego import EgoVehicle
 from asildrive.world.geometry import Point
 from asildrive.world.route import Route, RoutePlan
-from asildrive.world.scenario import Scenario
+from asildrive.world.scenario import HAZARDS, ResolvedScenario, Scenario
 from asildrive.world.sumo import session, spawn
 from asildrive.world.sumo.egoroute import EgoRoute
 from asildrive.world.sumo.hazards import Hazard, make_hazard
@@ -39,6 +39,7 @@ from asildrive.world.sumo.netbuild import (
 )
 from asildrive.world.sumo.network import RoadNetwork, load_network
 from asildrive.world.sumo.observe import Observer
+from asildrive.world.sumo.resolve import resolve
 from asildrive.world.sumo.routeplan import plan_route
 from asildrive.world.sumo.sight import SightLines
 from asildrive.world.sumo.spawn import EGO_ID
@@ -100,6 +101,26 @@ class SumoWorld:
         """``route`` resolved on this network (the roads, line, length, junctions)."""
         return plan_route(self.network, route)
 
+    def resolve(self, scenario: Scenario, seed: int) -> ResolvedScenario:
+        """``scenario`` as ``seed`` resolves it here (the start its template draws, its
+        weather, where its actors stand): one reset, read back."""
+        self.reset(scenario, seed)
+        return resolve(self, scenario)
+
+    def locate(self, x: float, y: float, heading: float) -> tuple[str, float]:
+        """The road whose driving lane passes nearest a pose, and the arc length there."""
+        return self.network.locate(x, y, heading)
+
+    def ego_start_s(self, edge: str) -> float:
+        """Where the ego's front bumper starts on ``edge`` (m along its driving lane)."""
+        return spawn.ego_start_s(self.network, edge)
+
+    def hazard_starts(self, kind: str) -> tuple[str, ...]:
+        """Every road a hazard of ``kind`` may start the ego on (empty: it has no rule)."""
+        probe = Scenario("probe", hazard=kind, hazard_params=dict(HAZARDS.get(kind, {})))
+        hazard = make_hazard(probe, HazardSide(self))
+        return hazard.start_candidates()
+
     def hazard_record(self) -> dict[str, Any]:
         return self.hazard.record() if self.hazard is not None else {"kind": "none"}
 
@@ -130,7 +151,8 @@ class SumoWorld:
         self.rng = random.Random(seed)
         self.scenario = scenario
         self.tick, self.time_s = 0, 0.0
-        self.weather = spawn.weather_schedule(scenario, self.rng)
+        # "random" weather from its own stream: a given preset draws the same traffic
+        self.weather = spawn.weather_schedule(scenario, random.Random(f"weather-{seed}"))
 
     def reset(self, scenario: Scenario, seed: int) -> Observation:
         self.ls = ls = session.load(self.net_file, seed, self.add_file)
@@ -138,7 +160,7 @@ class SumoWorld:
         define_types(ls)
         self.hazard = make_hazard(scenario, HazardSide(self))
         net = self.network
-        start = self.hazard.start_edge() or scenario.start_edge or spawn.random_start(net, self.rng)
+        start = self._start_edge(scenario, seed)
         route = EgoRoute(net, start, fixed_route=scenario.route)
         t = scenario.traffic
         self.traffic = Traffic(net, self.rng, t.vehicles, t.cyclists, t.pedestrians, start)
@@ -153,6 +175,15 @@ class SumoWorld:
         self._respawns = 0
         self.sight.new_episode()  # parked cars differ
         return self._observe(())
+
+    def _start_edge(self, scenario: Scenario, seed: int) -> str:
+        """The scenario's start, else its hazard's, else one drawn: from a stream of its own,
+        so that the same seed gives the same traffic whether the start is given or drawn (an
+        exported scenario names the start its template drew)."""
+        if scenario.start_edge:
+            return scenario.start_edge
+        rng = random.Random(f"start-{seed}")
+        return self.hazard.start_edge(rng) or spawn.random_start(self.network, rng)
 
     def respawn(self, scenario: Scenario, seed: int) -> Observation:
         """A new episode in the running simulation: the ego is removed and added again at a
@@ -268,7 +299,7 @@ class SumoWorld:
 
 class HazardSide:
     """What a scenario hazard may use of the world (:class:`.hazards.HazardSite`): the clock,
-    the ego's pose and route, the network, the seeded rng and SUMO's handle."""
+    the ego's pose and route, the network and SUMO's handle."""
 
     def __init__(self, world: SumoWorld) -> None:
         self._world = world
@@ -277,10 +308,6 @@ class HazardSide:
     @property
     def ls(self) -> Any:
         return self._world.ls
-
-    @property
-    def rng(self) -> random.Random:
-        return self._world.rng
 
     @property
     def tick(self) -> int:
