@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "2428136186b12932adced840a96689a81047cbc9"
+BEHAVIOUR_COMMIT = "8fcb6a2b8c6e8f952afcc27fcc6319d2a81e2043"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
