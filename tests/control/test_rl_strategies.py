@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 from pathlib import Path
 
 import numpy as np
@@ -125,3 +126,14 @@ def test_resolve_policies_from_folders_and_files(tmp_path: Path) -> None:
     }
     with pytest.raises(PolicyPathError, match="not a policy checkpoint or train folder"):
         resolve_policies([tmp_path / "nowhere"])
+
+
+def test_a_tanh_policy_squashes_its_mean_and_keeps_its_squash(tmp_path: Path) -> None:
+    weights = (np.zeros((4, 3)), np.ones((1, 4)))
+    biases = (np.zeros(4), np.array([0.8]))
+    NumpyPolicy(weights, biases, "tanh").save(tmp_path / "policy.npz")
+    policy, why = load_policy(tmp_path / "policy.npz")
+    assert why == "" and policy is not None and policy.squash == "tanh"
+    assert policy.act(np.zeros(3)) == pytest.approx(math.tanh(0.8))
+    clipped = NumpyPolicy(weights, (biases[0], np.array([1.7])))
+    assert clipped.act(np.zeros(3)) == 1.0  # the default: clipped, as SB3 clips its samples

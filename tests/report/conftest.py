@@ -18,7 +18,7 @@ from asildrive.world.scenario import load_scenario
 from support import SHORT_ROUTE
 
 # (name, scenario, seed, steps): a safe-state change, and many vetoes
-RUNS = (("red", "red_light_heavy_rain", 1, 120), ("veto", "random", 4, 150))
+RUNS = (("red", "red_light_heavy_rain", 3, 120), ("veto", "random", 7, 150))
 CAMPAIGN = (("random", 1, 80), ("random", 2, 80), ("heavy_rain", 2, 80))
 BENCHMARK_ROUTES = SHORT_ROUTE  # two fast drivers finish it in seconds
 BENCHMARK_DRIVERS = ["behavior-normal", "behavior-aggressive"]

@@ -44,7 +44,7 @@ def test_writes_report_html_into_the_run_folder(run_copy) -> None:
 def test_title_and_summary_figures(red_page) -> None:
     folder, page = red_page
     s = _summary(folder)
-    title = f"red_light_heavy_rain · seed 1 · {s['weather']} · {s['outcome']}"
+    title = f"red_light_heavy_rain · seed 3 · {s['weather']} · {s['outcome']}"
     assert f"<title>{title}</title>" in page
     assert f"<td>{s['outcome']}</td>" in page
     assert f"<td>{fmt(s['driving_score'])}</td>" in page

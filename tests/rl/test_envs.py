@@ -140,3 +140,17 @@ def test_curves_only_the_policy_trains_on_the_ticks_it_steers(world) -> None:
 def test_unknown_acts_names_the_choices(world) -> None:
     with pytest.raises(ValueError, match=r"unknown acts 'sometimes' \(choose from: curves, ever"):
         CurveSteeringEnv(world=world, acts="sometimes")
+
+
+def test_a_tanh_env_squashes_the_sample_and_widens_its_space(world) -> None:
+    tanh = CurveSteeringEnv(reward="v0", steps=40, world=world, acts="everywhere", squash="tanh")
+    clip = CurveSteeringEnv(reward="v0", steps=40, world=world, acts="everywhere")
+    assert tanh.action_space.high[0] == envs.TANH_RANGE and clip.action_space.high[0] == 1.0
+    steers = []
+    for env, raw in ((tanh, 2.0), (clip, math.tanh(2.0))):
+        env.reset(seed=3)
+        decision, command = env.episode.decide()
+        steers.append(env._inject(command, decision, raw).steer)
+    assert steers[0] == pytest.approx(steers[1])  # tanh(sample) is what the clip env is given
+    with pytest.raises(ValueError, match=r"unknown squash 'sigmoid' \(choose from: clip, tanh"):
+        CurveSteeringEnv(world=world, squash="sigmoid")

@@ -8,7 +8,17 @@ from typing import Annotated
 import typer
 
 from asildrive.cli.app import err, out
-from asildrive.cli.options import AddressOpt, ExecutorOpt, JobsOpt, StepsOpt, where
+from asildrive.cli.options import (
+    PPO_DEFAULTS,
+    AddressOpt,
+    EntCoefOpt,
+    ExecutorOpt,
+    JobsOpt,
+    LogStdOpt,
+    SquashOpt,
+    StepsOpt,
+    where,
+)
 from asildrive.defaults import EPISODE_TICKS
 from asildrive.errors import UserError
 
@@ -47,17 +57,16 @@ def experiment_curve_rewards(
     acts: Annotated[
         str, typer.Option(help="Where the curve policy steers: curves or everywhere.")
     ] = "curves",
-    log_std_init: Annotated[
-        float, typer.Option(help="The policy's initial log std (0: std 1, SB3's default).")
-    ] = 0.0,
-    ent_coef: Annotated[float, typer.Option(min=0.0, help="PPO's entropy coefficient.")] = 0.0,
+    log_std_init: LogStdOpt = PPO_DEFAULTS.log_std_init,
+    ent_coef: EntCoefOpt = PPO_DEFAULTS.ent_coef,
+    squash: SquashOpt = PPO_DEFAULTS.squash,
 ) -> None:
     """Train the curve controller with V0-V3, then the paper's two figures and a table."""
     from asildrive.rl.experiment import plot_curve_rewards, run_curve_rewards
     from asildrive.rl.rewards.version import load_version
     from asildrive.rl.train import check_choices
 
-    check_choices("curve", observation, acts)
+    check_choices("curve", observation, acts, squash)
 
     names = tuple(v.strip() for v in versions.split(",") if v.strip())
     for name in names:
@@ -82,6 +91,7 @@ def experiment_curve_rewards(
             acts=acts,
             log_std_init=log_std_init,
             ent_coef=ent_coef,
+            squash=squash,
         )
         result = plot_curve_rewards(out_dir, names)
     out.print(result["table"], markup=False)

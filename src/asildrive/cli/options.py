@@ -8,6 +8,7 @@ from typing import Annotated, Any
 import typer
 
 from asildrive.defaults import EPISODE_TICKS
+from asildrive.rl.train import PPOConfig
 
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON.")]
 StepsOpt = Annotated[int, typer.Option(min=10, max=EPISODE_TICKS, help="Ticks per episode.")]
@@ -72,3 +73,14 @@ def where(executor: str, jobs: int | None, address: str | None) -> Any:
 
     check_executor(executor)
     return Where(executor, jobs or default_jobs(), address)
+
+
+# the curve policy's exploration (train, experiment curve-rewards): defaults are PPOConfig's
+PPO_DEFAULTS = PPOConfig()
+LogStdOpt = Annotated[
+    float, typer.Option(help="The policy's initial log std (0: std 1, SB3's default).")
+]
+EntCoefOpt = Annotated[float, typer.Option(min=0.0, help="PPO's entropy coefficient.")]
+SquashOpt = Annotated[
+    str, typer.Option(help="The curve policy's sample to steer: clip (to [-1, 1]) or tanh.")
+]

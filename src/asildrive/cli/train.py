@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from asildrive.cli.app import out
-from asildrive.cli.options import StepsOpt
+from asildrive.cli.options import PPO_DEFAULTS, EntCoefOpt, LogStdOpt, SquashOpt, StepsOpt
 from asildrive.defaults import EPISODE_TICKS
 
 
@@ -51,17 +51,16 @@ def train(
             "ticks it has no share in do not train it) or everywhere."
         ),
     ] = "curves",
-    log_std_init: Annotated[
-        float, typer.Option(help="The policy's initial log std (0: std 1, SB3's default).")
-    ] = 0.0,
-    ent_coef: Annotated[float, typer.Option(min=0.0, help="PPO's entropy coefficient.")] = 0.0,
+    log_std_init: LogStdOpt = PPO_DEFAULTS.log_std_init,
+    ent_coef: EntCoefOpt = PPO_DEFAULTS.ent_coef,
+    squash: SquashOpt = PPO_DEFAULTS.squash,
 ) -> None:
     """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
     from asildrive.rl.rewards.version import load_version
     from asildrive.rl.train import PPOConfig, check_choices
     from asildrive.rl.train import train as run_training
 
-    check_choices(controller, observation, acts)
+    check_choices(controller, observation, acts, squash)
     load_version(reward, (versions_dir,))  # validate before any import of torch
     figures = run_training(
         controller,
@@ -74,6 +73,6 @@ def train(
         versions=(versions_dir,),
         observation=observation,
         acts=acts,
-        config=PPOConfig(log_std_init=log_std_init, ent_coef=ent_coef),
+        config=PPOConfig(log_std_init=log_std_init, ent_coef=ent_coef, squash=squash),
     )
     out.print_json(json.dumps(figures))

@@ -27,6 +27,7 @@ road (``world.oracles.THRESHOLDS``).
 from __future__ import annotations
 
 import copy
+import math
 from collections import deque
 from typing import Any, ClassVar
 
@@ -163,6 +164,9 @@ class _StackEnv(gym.Env):
 
 
 ACTS = ("curves", "everywhere")  # where the curve policy steers during training
+# how the policy's Gaussian sample becomes a steer: clipped to [-1, 1] (SB3's way), or tanh
+SQUASHES = ("clip", "tanh")
+TANH_RANGE = 5.0  # the tanh policy's sample is bounded here only (tanh(5) = 0.9999)
 NO_CURVE_TRIES = 100  # worlds tried in a row for one whose policy gets to steer
 
 
@@ -185,8 +189,12 @@ class CurveSteeringEnv(_StackEnv):
         observation: str = "paper",
         respawn: bool = False,
         acts: str = "curves",
+        squash: str = "clip",
     ) -> None:
         super().__init__(steps, world, respawn)
+        if squash not in SQUASHES:
+            raise ValueError(f"unknown squash {squash!r} (choose from: {', '.join(SQUASHES)})")
+        self.squash = squash
         if observation not in CURVE_OBSERVATIONS:
             raise ValueError(f"unknown observation {observation!r} (choose from: paper, ours)")
         if acts not in ACTS:
@@ -199,7 +207,8 @@ class CurveSteeringEnv(_StackEnv):
         self.reward_version = load_version(reward)
         size = CURVE_OBSERVATIONS[observation]
         self.observation_space = gym.spaces.Box(-OBS_LIMIT, OBS_LIMIT, (size,), np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+        bound = TANH_RANGE if squash == "tanh" else 1.0
+        self.action_space = gym.spaces.Box(-bound, bound, (1,), np.float32)
 
     def _on_reset(self) -> None:
         self._steers: deque[float] = deque([0.0, 0.0], maxlen=2)
@@ -248,7 +257,8 @@ class CurveSteeringEnv(_StackEnv):
         return curve_observation(self.observation, self.episode.state, self._steers[-1])
 
     def _inject(self, command: ControlCommand, decision: Decision, value: float) -> ControlCommand:
-        rl = float(np.clip(np.nan_to_num(value), -1.0, 1.0))
+        raw = float(np.nan_to_num(value))
+        rl = math.tanh(raw) if self.squash == "tanh" else min(max(raw, -1.0), 1.0)
         self._blend.update(bool(self.episode.state.lane.is_curve))
         steer = self._blend.mix(command.steer, rl)  # the run-time Curve strategy's handover
         return ControlCommand(command.throttle, command.brake, steer, "rl_curve", command.notes)

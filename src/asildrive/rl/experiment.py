@@ -34,7 +34,7 @@ from asildrive.evaluation.batch import Where
 from asildrive.evaluation.executor import Worker
 from asildrive.evaluation.progress import BatchProgress
 from asildrive.rl.heldout import HELD_OUT_SEED, WORLD_STRIDE, evaluate_curve_policy, write_rows
-from asildrive.rl.train import TrainError
+from asildrive.rl.train import PPOConfig, TrainError
 
 VERSIONS = ("v0", "v1", "v2", "v3")
 TRAILING = 50
@@ -84,9 +84,10 @@ class TrainJob:
     steps: int
     observation: str = "paper"
     acts: str = "curves"
-    log_std_init: float = 0.0
-    ent_coef: float = 0.0
+    log_std_init: float = PPOConfig.log_std_init
+    ent_coef: float = PPOConfig.ent_coef
     held_out: int = 100
+    squash: str = PPOConfig.squash
 
     @property
     def key(self) -> str:
@@ -100,7 +101,7 @@ class TrainJob:
 def train_one(job: TrainJob) -> dict[str, Any]:
     """One run in this worker (one torch thread: see ``rl.train``): train, then drive the final
     policy on the held-out worlds."""
-    from asildrive.rl.train import PPOConfig, current_commit, train
+    from asildrive.rl.train import current_commit, train
 
     figures = train(
         "curve",
@@ -111,7 +112,7 @@ def train_one(job: TrainJob) -> dict[str, Any]:
         steps_per_episode=job.steps,
         observation=job.observation,
         acts=job.acts,
-        config=PPOConfig(log_std_init=job.log_std_init, ent_coef=job.ent_coef),
+        config=PPOConfig(log_std_init=job.log_std_init, ent_coef=job.ent_coef, squash=job.squash),
     )
     if job.held_out:
         rows = evaluate_curve_policy(
@@ -142,15 +143,16 @@ def run_curve_rewards(
     progress: bool = False,
     observation: str = "paper",
     acts: str = "curves",
-    log_std_init: float = 0.0,
-    ent_coef: float = 0.0,
+    log_std_init: float = PPOConfig.log_std_init,
+    ent_coef: float = PPOConfig.ent_coef,
+    squash: str = PPOConfig.squash,
 ) -> list[dict[str, Any]]:
     """Train each version on seeds ``seed .. seed + seeds - 1`` (a worker per run; libsumo
     allows one simulation per process), on the batch executor ``where`` (the process pool by
     default), with a bar of the runs done; a failed run raises. ``observation``: the paper's
     (Table 3) or ours (an ablation)."""
     out.mkdir(parents=True, exist_ok=True)
-    options = (observation, acts, log_std_init, ent_coef, held_out)
+    options = (observation, acts, log_std_init, ent_coef, held_out, squash)
     jobs = [
         TrainJob(v, k, episodes, out, steps, *options)
         for k in range(seed, seed + seeds)

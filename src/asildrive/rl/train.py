@@ -67,6 +67,7 @@ class PPOConfig:
     clip_range: float = 0.2
     ent_coef: float = 0.0  # the entropy bonus (SB3's default)
     log_std_init: float = 0.0  # the Gaussian policy's initial log std: std 1 (SB3's default)
+    squash: str = "clip"  # the curve policy's sample to steer: clipped (SB3's default) or tanh
 
 
 def current_commit() -> str:
@@ -90,11 +91,14 @@ def _make_env(
     steps: int,
     observation: str = "paper",
     acts: str = "curves",
+    squash: str = "clip",
 ) -> Any:
     from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv
 
     env = (
-        CurveSteeringEnv(reward=reward, steps=steps, observation=observation, acts=acts)
+        CurveSteeringEnv(
+            reward=reward, steps=steps, observation=observation, acts=acts, squash=squash
+        )
         if controller == "curve"
         else (SpeedControlEnv(steps=steps))
     )
@@ -130,10 +134,15 @@ def _load_model(path: Path, env: Any) -> Any:
         ) from None
 
 
-def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) -> Any:
-    """An SB3 callback writing one CSV row per finished episode, stopping at ``max_episodes``."""
+def _logger(
+    path: Path, command: str, seed: int, max_episodes: int, start: int, squash: str = "clip"
+) -> Any:
+    """An SB3 callback writing one CSV row per finished episode, stopping at ``max_episodes``;
+    ``clipped_share``: the samples the squashing saturates (outside [-1, 1] when clipped,
+    beyond a tanh of 0.95 when squashed by tanh)."""
     from stable_baselines3.common.callbacks import BaseCallback
 
+    limit = math.atanh(0.95) if squash == "tanh" else 1.0
     fresh = not path.exists()
     handle = path.open("a", newline="")
     if fresh:
@@ -162,7 +171,7 @@ def _logger(path: Path, command: str, seed: int, max_episodes: int, start: int) 
                 self.returns[i] = self.returns.get(i, 0.0) + float(reward)
                 counts = self.actions.setdefault(i, [0, 0])
                 counts[0] += 1
-                counts[1] += bool(i < len(raw) and np.any(np.abs(raw[i]) > 1.0))
+                counts[1] += bool(i < len(raw) and np.any(np.abs(raw[i]) > limit))
                 if "episode_metrics" in info:
                     m = info["episode_metrics"]
                     row = {k: m.get(k, "") for k in CSV_FIELDS if k not in LOGGED}
@@ -199,26 +208,26 @@ ENV_SEED_STRIDE = 1_000_000  # env k of a vectorised run draws worlds seed + k *
 
 
 def _vector_env(
-    controller: str, reward: str, seed: int, steps: int, envs: int, observation: str, acts: str
+    controller: str, reward: str, seed: int, steps: int, envs: int, protocol: tuple[str, ...]
 ) -> Any:
     """``envs`` environments, each in its own process (libsumo: one simulation per process)."""
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     factories = [
-        _factory(controller, reward, seed, steps, k * ENV_SEED_STRIDE, observation, acts)
+        _factory(controller, reward, seed, steps, k * ENV_SEED_STRIDE, protocol)
         for k in range(envs)
     ]
     return SubprocVecEnv(factories, start_method="spawn")
 
 
 def _factory(
-    controller: str, reward: str, seed: int, steps: int, offset: int, observation: str, acts: str
+    controller: str, reward: str, seed: int, steps: int, offset: int, protocol: tuple[str, ...]
 ) -> Any:
     def make() -> Any:
         import torch
 
         torch.set_num_threads(1)
-        env = _make_env(controller, reward, seed, steps, observation, acts)
+        env = _make_env(controller, reward, seed, steps, *protocol)
         env.seed_offset = offset
         return env
 
@@ -245,7 +254,8 @@ def train(
     ``observation`` the curve controller's (``paper``: Table 3's four features, ``ours``: eight);
     ``acts`` where it steers (``curves``: PID on straights, ``everywhere``).
     """
-    check_choices(controller, observation, acts)
+    cfg = config or PPOConfig()
+    check_choices(controller, observation, acts, cfg.squash)
     from asildrive.rl.rewards.version import parse_version, version_file
 
     reward_file = version_file(reward, versions).resolve() if controller == "curve" else None
@@ -255,25 +265,27 @@ def train(
     from stable_baselines3 import PPO
 
     torch.set_num_threads(1)
-    cfg = config or PPOConfig()
     out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = out_dir / "episodes.csv"
     done = _done_rows(csv_path)
+    protocol = (observation, acts, cfg.squash)
     env = (
-        _make_env(controller, env_reward, seed + done, steps_per_episode, observation, acts)
+        _make_env(controller, env_reward, seed + done, steps_per_episode, *protocol)
         if envs == 1
-        else _vector_env(
-            controller, env_reward, seed + done, steps_per_episode, envs, observation, acts
-        )
+        else _vector_env(controller, env_reward, seed + done, steps_per_episode, envs, protocol)
     )
     command = (
         f"asildrive train --controller {controller} --reward {reward} --episodes {episodes} "
-        f"--seed {seed}"
-        + (f" --observation {observation} --acts {acts}" if controller == "curve" else "")
+        f"--seed {seed} --log-std-init {cfg.log_std_init:g} --ent-coef {cfg.ent_coef:g}"
+        + (
+            f" --observation {observation} --acts {acts} --squash {cfg.squash}"
+            if controller == "curve"
+            else ""
+        )
     )
     resumed = (out_dir / "model.zip").exists() and done
     model = _load_model(out_dir / "model.zip", env) if resumed else None
-    callback = _logger(csv_path, command, seed, episodes, done)
+    callback = _logger(csv_path, command, seed, episodes, done, cfg.squash)
     if model is None:
         model = PPO(
             "MlpPolicy",
@@ -296,16 +308,18 @@ def train(
         model.learn(total_timesteps=budget, callback=callback, reset_num_timesteps=done == 0)
     seconds = time.perf_counter() - start
     curve = controller == "curve"  # the observation the policy takes and where it steered
-    protocol = {"observation": observation if curve else None, "acts": acts if curve else None}
+    recorded = {"observation": observation if curve else None, "acts": acts if curve else None}
     return _save(
-        model, out_dir, controller, reward, version, episodes, seconds, cfg, seed, protocol
+        model, out_dir, controller, reward, version, episodes, seconds, cfg, seed, recorded
     )
 
 
-def check_choices(controller: str, observation: str = "paper", acts: str = "curves") -> None:
-    """A one-line error for an unknown controller, curve observation or ``acts``."""
+def check_choices(
+    controller: str, observation: str = "paper", acts: str = "curves", squash: str = "clip"
+) -> None:
+    """A one-line error for an unknown controller, curve observation, ``acts`` or squash."""
     from asildrive.control.features import CURVE_OBSERVATIONS
-    from asildrive.rl.envs import ACTS
+    from asildrive.rl.envs import ACTS, SQUASHES
 
     if controller not in CONTROLLERS:
         raise TrainError(
@@ -317,6 +331,8 @@ def check_choices(controller: str, observation: str = "paper", acts: str = "curv
         )
     if acts not in ACTS:
         raise TrainError(f"unknown --acts {acts!r} (choose from: {', '.join(ACTS)})")
+    if squash not in SQUASHES:
+        raise TrainError(f"unknown --squash {squash!r} (choose from: {', '.join(SQUASHES)})")
 
 
 def _save(
@@ -334,7 +350,7 @@ def _save(
     from asildrive.control.policy import from_sb3
 
     model.save(out_dir / "model.zip")
-    from_sb3(model).save(out_dir / "policy.npz")
+    from_sb3(model, cfg.squash if controller == "curve" else "clip").save(out_dir / "policy.npz")
     steps = int(model.num_timesteps)
     figures = {
         "controller": controller,

@@ -4,7 +4,8 @@ The lit lamp is the brightest saturated blob of the head. Inside the box (shrunk
 pixels that are bright (HSV value >= ``min_value``) and saturated (>= ``min_saturation``) vote
 for red, yellow or green by hue; the lamp's position in the head (red on top, green at the
 bottom) adds a vote, which keeps a washed-out lamp in rain or fog readable. The winner needs
-``min_pixels`` votes and a share of ``min_share`` of them, otherwise the state is unknown.
+``min_pixels`` votes (one in a head of under ``small_head_px`` pixels, far off, whose lamp is
+one pixel) and a share of ``min_share`` of them, otherwise the state is unknown.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ class LightColourConfig:
     min_value: int = 150
     min_saturation: int = 90
     min_pixels: int = 2
+    small_head_px: float = 12.0  # a head of fewer pixels (over 40 m off at 320 px) has a lamp
+    # of one pixel: one vote is all it can give
     min_share: float = 0.55
     position_weight: float = 0.5  # votes added per pixel in the lamp's expected third
 
@@ -66,7 +69,8 @@ def classify_light(
         scores.append(n + c.position_weight * int((mask & (rows == _ROW[state])).sum()))
     total = sum(scores)
     best = int(np.argmax(scores))
-    if votes[best] < c.min_pixels or total <= 0 or scores[best] / total < c.min_share:
+    needed = 1 if patch.shape[0] * patch.shape[1] < c.small_head_px else c.min_pixels
+    if votes[best] < needed or total <= 0 or scores[best] / total < c.min_share:
         return LightReading(TrafficLightState.UNKNOWN, 0.0, tuple(votes))  # type: ignore[arg-type]
     confidence = min(1.0, scores[best] / total * min(1.0, votes[best] / (4.0 * c.min_pixels)))
     return LightReading(_HUES[best][0], confidence, tuple(votes))  # type: ignore[arg-type]

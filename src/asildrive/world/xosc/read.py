@@ -30,7 +30,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from asildrive.defaults import TICK_S
+from asildrive.defaults import EPISODE_TICKS, TICK_S
 from asildrive.world.scenario import ScenarioError
 from asildrive.world.xosc import require
 from asildrive.world.xosc.environment import nearest_preset
@@ -47,7 +47,6 @@ SUBSET = (
 )
 EGO_NAMES = ("hero", "ego", "ego_vehicle")
 ACTOR_KINDS = {"car": "car", "bicycle": "bicycle"}  # vehicleCategory -> our actor kind
-DEFAULT_STEPS = 600
 
 
 class XoscError(ScenarioError):
@@ -570,8 +569,8 @@ _HANDLERS: tuple[tuple[str, Callable[..., None]], ...] = (
 def _steps(r: _Reader, root: Any) -> int:
     stop = root.find("Storyboard/StopTrigger")
     if stop is None or not stop.findall("ConditionGroup/Condition"):
-        r.notes.append(f"no stop trigger: {DEFAULT_STEPS} ticks")
-        return DEFAULT_STEPS
+        r.notes.append(f"no stop trigger: {EPISODE_TICKS} ticks")
+        return EPISODE_TICKS
     kind, value, element = _condition(r, stop)
     if kind != "time":
         raise r.outside(element, "a stop other than by simulation time")
