@@ -52,6 +52,21 @@ def test_only_the_sumo_backend_imports_sumo() -> None:
     assert not bad, bad
 
 
+CARLA = SRC / "world" / "carla"
+
+
+def test_only_the_carla_backend_imports_carla() -> None:
+    bad = [
+        f"{p.relative_to(SRC)}: {name}"
+        for p in _modules()
+        if CARLA not in p.parents
+        for name in _imports(_tree(p))
+        if name.split(".")[0] == "carla" or name.startswith("asildrive.world.carla")
+        if p != FACTORY
+    ]
+    assert not bad, bad
+
+
 def test_only_the_factory_builds_a_sumo_world() -> None:
     bad = []
     for p in _outside_backend():
@@ -79,7 +94,7 @@ def test_only_the_factory_reaches_into_the_backend() -> None:
 
 def _class_cases() -> list:
     cases = []
-    for folder in ("sumo", "sensors"):
+    for folder in ("sumo", "sensors", "carla"):
         for path in sorted((SRC / "world" / folder).glob("*.py")):
             cases.append(pytest.param(path, id=f"{folder}/{path.name}"))
     return cases
@@ -99,10 +114,10 @@ def test_an_unknown_backend_is_a_one_line_world_error() -> None:
     from asildrive.world.base import WorldError
     from asildrive.world.factory import load_map_view, make_world
 
-    with pytest.raises(WorldError, match=r"unknown world backend 'carla' \(choose from: sumo\)"):
-        make_world("carla")
+    with pytest.raises(WorldError, match=r"unknown world backend 'unreal' \(choose from: sumo, c"):
+        make_world("unreal")
     with pytest.raises(WorldError, match="unknown world backend"):
-        load_map_view({"backend": "carla"})
+        load_map_view({"backend": "unreal"})
 
 
 def test_the_world_imports_no_layer_above_it() -> None:

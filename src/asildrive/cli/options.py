@@ -8,7 +8,7 @@ from typing import Annotated, Any
 import typer
 
 from asildrive.defaults import EPISODE_TICKS
-from asildrive.rl.train import PPOConfig
+from asildrive.rl.config import PPOConfig
 
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON.")]
 StepsOpt = Annotated[int, typer.Option(min=10, max=EPISODE_TICKS, help="Ticks per episode.")]

@@ -62,6 +62,13 @@ def run(
         None
     ),
     net: Annotated[Path | None, typer.Option(help="Another SUMO network (.net.xml).")] = None,
+    world: Annotated[
+        str, typer.Option(help="The simulator: sumo (embedded) or carla (a CARLA 0.9.16 server).")
+    ] = "sumo",
+    host: Annotated[str | None, typer.Option(help="--world carla: the server's host.")] = None,
+    port: Annotated[
+        int | None, typer.Option(min=1, max=65535, help="--world carla: the server's port.")
+    ] = None,
     episodes: Annotated[int, typer.Option(min=1, help="Run K seeds (a campaign).")] = 1,
     jobs: Annotated[
         int | None, typer.Option(min=1, help="Worker processes (default: all cores).")
@@ -95,7 +102,8 @@ def run(
         ),
     ] = False,
 ) -> None:
-    """Drive closed-loop episodes in the embedded SUMO world with a driver (default: the stack)."""
+    """Drive closed-loop episodes in the embedded SUMO world (or on a CARLA server, --world
+    carla) with a driver (default: the stack)."""
     from asildrive.control.rl_strategies import resolve_policies
     from asildrive.evaluation.campaign import run_campaign
     from asildrive.perception.factory import PerceptionOptions
@@ -116,6 +124,9 @@ def run(
         progress=not as_json,
         policies=resolve_policies(policy) if policy else None,
         perception=PerceptionOptions(perception, detector, yolo_weights, record_sensors),
+        backend=world,
+        host=host,
+        port=port,
     )
     report_path = None
     if with_report:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import statistics
 from collections import Counter
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -101,11 +102,13 @@ class EpisodeJob:
 _WORLD: dict[str, Any] = {}  # the one simulation of this worker process
 
 
-def start_worker(net: Path | None) -> None:
-    """Worker initializer: the process's simulation, built once and reused for every episode."""
+def start_worker(world: Path | Mapping[str, Any] | None) -> None:
+    """Worker initializer: the process's simulation, built once and reused for every episode
+    (``world``: a SUMO network file, None for our town, or :func:`make_world`'s options)."""
     from asildrive.world.factory import make_world
 
-    _WORLD["world"] = make_world(net=net)
+    options = dict(world) if isinstance(world, Mapping) else {"net": world}
+    _WORLD["world"] = make_world(**options)
 
 
 def drive(job: EpisodeJob) -> dict[str, Any]:
@@ -135,6 +138,9 @@ def run_campaign(
     jobs: int | None = None,
     executor: str = "local",
     address: str | None = None,
+    backend: str = "sumo",
+    host: str | None = None,
+    port: int | None = None,
 ) -> CampaignResult:
     """Validate every input first (no SUMO started on a mistake), then drive the episodes: one
     in this process, several on ``jobs`` worker processes (default: all cores), resuming a
@@ -147,9 +153,12 @@ def run_campaign(
     from asildrive.world.factory import check_world, make_world, scenario_network
 
     named = load_scenario(scenario, seed).with_overrides(weather=weather)
-    if net is None and named.network is not None:
+    if net is None and named.network is not None and backend == "sumo":
         net = scenario_network(named.network)  # the scenario's own map (an imported .xosc)
-    check_world(net=net)
+    world: dict[str, Any] = {"backend": backend, "net": net}
+    if backend != "sumo":
+        world = {"backend": backend, "net": net, "host": host, "port": port}
+    check_world(**world)
     options = dict(
         driver=driver,
         strategy=strategy,
@@ -159,7 +168,7 @@ def run_campaign(
         perception=perception,
     )
     if episodes == 1:
-        _WORLD["world"] = make_world(net=net)
+        _WORLD["world"] = make_world(**world)
         summary = drive(EpisodeJob(scenario, seed, out_dir, **options))
         return CampaignResult([summary], aggregate_summaries([summary]))
     batch = [
@@ -167,7 +176,8 @@ def run_campaign(
         for k in range(episodes)
     ]
     where = Where(executor, jobs or default_jobs(), address)
-    summaries = run_batch(out_dir, batch, net, where, progress)
+    worker = Worker(drive, start_worker, (world,))
+    summaries = run_batch(out_dir, batch, net, where, progress, worker)
     aggregate = aggregate_summaries(summaries)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "campaign.json").write_bytes(

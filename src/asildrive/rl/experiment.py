@@ -33,8 +33,9 @@ from asildrive.defaults import EPISODE_TICKS
 from asildrive.evaluation.batch import Where
 from asildrive.evaluation.executor import Worker
 from asildrive.evaluation.progress import BatchProgress
+from asildrive.rl.config import PPOConfig
 from asildrive.rl.heldout import HELD_OUT_SEED, WORLD_STRIDE, evaluate_curve_policy, write_rows
-from asildrive.rl.train import PPOConfig, TrainError
+from asildrive.rl.train import TrainError
 
 VERSIONS = ("v0", "v1", "v2", "v3")
 TRAILING = 50

@@ -25,6 +25,7 @@ import numpy as np
 
 from asildrive.defaults import EPISODE_TICKS
 from asildrive.errors import UserError
+from asildrive.rl.config import PPOConfig
 from asildrive.serialization import read_text
 
 CONTROLLERS = ("curve", "speed")
@@ -53,21 +54,6 @@ LOGGED = ("episode", "seed", "policy_std", "clipped_share", "return")
 
 class TrainError(UserError):
     """A training request that cannot run: one line, exit code 2."""
-
-
-@dataclasses.dataclass(frozen=True)
-class PPOConfig:
-    net_arch: tuple[int, ...] = (64, 64)
-    learning_rate: float = 3e-4
-    n_steps: int = 1024
-    batch_size: int = 64
-    n_epochs: int = 10
-    gamma: float = 0.99
-    gae_lambda: float = 0.95
-    clip_range: float = 0.2
-    ent_coef: float = 0.0  # the entropy bonus (SB3's default)
-    log_std_init: float = 0.0  # the Gaussian policy's initial log std: std 1 (SB3's default)
-    squash: str = "clip"  # the curve policy's sample to steer: clipped (SB3's default) or tanh
 
 
 def current_commit() -> str:

@@ -17,15 +17,21 @@ from asildrive.world.base import Simulator, WorldError
 from asildrive.world.mapview import MapView
 from asildrive.world.route import NETWORKS, TOWN02_ENV, RouteError
 
-BACKENDS = ("sumo",)
+BACKENDS = ("sumo", "carla")
 
 
 def make_world(backend: str = "sumo", **options: Any) -> Simulator:
     """A world of ``backend``; ``options`` are the backend's own (SUMO: ``net``, a network
-    file, our town when None; ``config``, a ``WorldConfig``).
+    file, our town when None; ``config``, a ``WorldConfig``. CARLA: ``host``, ``port``,
+    ``map_name``; it connects, and a server that does not answer is one line).
 
     An unknown backend or a bad option value is a :class:`WorldError` (one line)."""
     check_world(backend, **options)
+    if backend == "carla":
+        from asildrive.world.carla.world import CarlaWorld
+
+        carla_options = {k: v for k, v in options.items() if v is not None and k != "net"}
+        return CarlaWorld(**carla_options)  # type: ignore[return-value]
     from asildrive.world.sumo.world import SumoWorld
 
     net = options.pop("net", None)
@@ -37,6 +43,13 @@ def check_world(backend: str = "sumo", **options: Any) -> None:
     if backend not in BACKENDS:
         raise WorldError(f"unknown world backend {backend!r} (choose from: {', '.join(BACKENDS)})")
     net = options.get("net")
+    if backend == "carla":
+        from asildrive.world.carla import require
+
+        if net is not None:
+            raise WorldError("--net names a SUMO network; a CARLA world loads its map by name")
+        require()
+        return
     if net is not None:
         from asildrive.world.sumo.netbuild import check_net
 
@@ -110,6 +123,16 @@ def load_map_view(meta: Mapping[str, Any]) -> MapView:
         from asildrive.world.sumo.mapbuild import map_view_for_files
 
         return map_view_for_files(meta.get("net_file"), meta.get("poly_file"), meta.get("add_file"))
+    if backend == "carla":
+        from asildrive.world.carla import require
+
+        carla = require()
+        from asildrive.world.carla.mapview import map_view_of
+
+        xodr = Path(meta.get("xodr") or "")
+        if not xodr.is_file():
+            raise WorldError(f"the CARLA run's map file is gone: {xodr}")
+        return map_view_of(carla.Map(meta.get("map") or "map", xodr.read_text(encoding="utf-8")))  # type: ignore[attr-defined]
     raise WorldError(f"unknown world backend {backend!r} (choose from: {', '.join(BACKENDS)})")
 
 

@@ -34,7 +34,7 @@ from asildrive.defaults import CYCLIST_MAX_SPEED_MPS, EPISODE_TICKS, TICK_S
 from asildrive.messages import ScenarioCategory, SensorFault
 from asildrive.serialization import read_text
 from asildrive.world.base import WorldError
-from asildrive.world.weather import UnknownPresetError, preset, preset_names
+from asildrive.world.weather import UnknownPresetError, WeatherSchedule, preset, preset_names
 
 RANDOM_FAULT_PROBABILITY = 0.2  # share of random episodes with one injected sensor fault
 REFERENCE_SPEED_MPS = 4.17  # half the 30 km/h limit: the driving score's reference progress
@@ -401,3 +401,16 @@ def _random_faults(rng: random.Random) -> tuple[FaultWindow, ...]:
         return ()
     fault = rng.choice(list(SensorFault))
     return (FaultWindow(fault, rng.uniform(3.0, 20.0), rng.uniform(1.0, 6.0)),)
+
+
+def weather_schedule(scenario: Scenario, rng: random.Random) -> WeatherSchedule:
+    """The episode's weather: the scenario's preset (``random``: drawn from ``rng``), and its
+    storm as a ramp to the storm's preset."""
+    name = scenario.weather
+    if name == "random":
+        name = rng.choice(preset_names())
+    start = preset(name)
+    storm = scenario.storm
+    if storm is None:
+        return WeatherSchedule.constant(start)
+    return WeatherSchedule.storm(start, preset(storm.to), storm.start_s, storm.duration_s)

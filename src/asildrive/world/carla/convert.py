@@ -7,8 +7,8 @@ y north, yaw in radians counter-clockwise from east), the frame the SUMO import 
 ego-frame sensor points likewise flip y (CARLA's sensor frame: x forward, y right, z up; ours:
 y left).
 
-Commands. Our steer > 0 turns left (yaw grows); CARLA's steer > 0 turns right: the sign flips.
-Throttle and brake are the same [0, 1] pedals.
+Commands. Ours are CARLA's ``VehicleControl`` already (steer > 0 turns right, throttle and brake
+in [0, 1]); the conversion only guards them: never NaN, an unknown pedal read as a full brake.
 """
 
 from __future__ import annotations
@@ -67,7 +67,7 @@ def velocity_from_carla(vector: Any) -> tuple[float, float]:
 
 
 def control_to_carla(command: ControlCommand) -> Any:
-    """Our command as a ``carla.VehicleControl`` (steer sign flipped; never NaN: an unknown
+    """Our command as a ``carla.VehicleControl`` (the same convention; never NaN: an unknown
     pedal reads as a full brake, an unknown steer as straight)."""
     import carla
 
@@ -76,7 +76,7 @@ def control_to_carla(command: ControlCommand) -> Any:
 
     brake = pedal(command.brake, 1.0)
     throttle = pedal(command.throttle, 0.0) if math.isfinite(command.brake) else 0.0
-    steer = -command.steer if math.isfinite(command.steer) else 0.0
+    steer = command.steer if math.isfinite(command.steer) else 0.0
     return carla.VehicleControl(
         throttle=throttle, steer=min(max(steer, -1.0), 1.0), brake=brake, hand_brake=False
     )
@@ -84,7 +84,7 @@ def control_to_carla(command: ControlCommand) -> Any:
 
 def control_from_carla(control: Any) -> ControlCommand:
     """A ``carla.VehicleControl`` as our command (for a recorded CARLA run)."""
-    return ControlCommand(throttle=control.throttle, brake=control.brake, steer=-control.steer)
+    return ControlCommand(throttle=control.throttle, brake=control.brake, steer=control.steer)
 
 
 def weather_to_carla(w: Weather) -> Any:

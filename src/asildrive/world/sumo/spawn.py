@@ -1,4 +1,4 @@
-"""Spawning: where the ego starts, putting it into SUMO, the weather and the lights at the
+"""Spawning: where the ego starts, putting it into SUMO and the lights at the
 start of an episode. The ego is SUMO vehicle :data:`EGO_ID`; traffic is :mod:`.traffic`."""
 
 from __future__ import annotations
@@ -8,26 +8,11 @@ from typing import Any
 
 from asildrive.world.ego import EgoVehicle
 from asildrive.world.geometry import point_along
-from asildrive.world.scenario import Scenario
 from asildrive.world.sumo.egoroute import EgoRoute
 from asildrive.world.sumo.network import RoadNetwork
 from asildrive.world.sumo.traffic import EGO_TYPE
-from asildrive.world.weather import WeatherSchedule, preset
 
 EGO_ID = "ego"
-
-
-def weather_schedule(scenario: Scenario, rng: random.Random) -> WeatherSchedule:
-    name = scenario.weather
-    if name == "random":
-        from asildrive.world.weather import preset_names
-
-        name = rng.choice(preset_names())
-    start = preset(name)
-    storm = scenario.storm
-    if storm is None:
-        return WeatherSchedule.constant(start)
-    return WeatherSchedule.storm(start, preset(storm.to), storm.start_s, storm.duration_s)
 
 
 def random_start(network: RoadNetwork, rng: random.Random) -> str:

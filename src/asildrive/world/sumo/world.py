@@ -25,7 +25,7 @@ from asildrive.world.base import EgoState, Event, Observation, WorldError
 from asildrive.world.ego import EgoVehicle
 from asildrive.world.geometry import Point
 from asildrive.world.route import Route, RoutePlan
-from asildrive.world.scenario import HAZARDS, ResolvedScenario, Scenario
+from asildrive.world.scenario import HAZARDS, ResolvedScenario, Scenario, weather_schedule
 from asildrive.world.sumo import session, spawn
 from asildrive.world.sumo.egoroute import EgoRoute
 from asildrive.world.sumo.hazards import Hazard, make_hazard
@@ -152,7 +152,7 @@ class SumoWorld:
         self.scenario = scenario
         self.tick, self.time_s = 0, 0.0
         # "random" weather from its own stream: a given preset draws the same traffic
-        self.weather = spawn.weather_schedule(scenario, random.Random(f"weather-{seed}"))
+        self.weather = weather_schedule(scenario, random.Random(f"weather-{seed}"))
 
     def reset(self, scenario: Scenario, seed: int) -> Observation:
         self.ls = ls = session.load(self.net_file, seed, self.add_file)

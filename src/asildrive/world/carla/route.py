@@ -1,0 +1,91 @@
+"""The ego's way through a CARLA map: the lane it follows, the turn it takes at each junction.
+
+A :class:`LaneRoute` samples the map's waypoints ahead every :data:`STEP_M` along the lane,
+taking at each junction the branch whose heading change is the chosen :class:`Turn` (straight
+when none is chosen or the chosen one is not there), and gives what the observation needs: the
+path ahead, the distance to the next junction and its exits. Turns are classified by the
+heading change across the junction: within 30 deg straight, left when the heading turns
+counter-clockwise in our frame, right otherwise. Works on a ``carla.Map`` with or without a
+server.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from asildrive.messages import JunctionExit, Turn
+from asildrive.world.carla.convert import transform_from_carla
+from asildrive.world.geometry import wrap_angle
+
+STEP_M = 1.0
+STRAIGHT_DEG = 30.0
+LOOKAHEAD_M = 80.0
+
+
+def turn_of(entry: Any, exit_: Any) -> Turn:
+    """The turn from an entry waypoint to an exit waypoint (their headings, our frame)."""
+    change = wrap_angle(
+        transform_from_carla(exit_.transform)[2] - transform_from_carla(entry.transform)[2]
+    )
+    if abs(math.degrees(change)) <= STRAIGHT_DEG:
+        return Turn.STRAIGHT
+    return Turn.LEFT if change > 0 else Turn.RIGHT
+
+
+def _out_of_junction(waypoint: Any, limit_m: float = 60.0) -> Any:
+    """The first waypoint past the junction that ``waypoint`` is in."""
+    travelled = 0.0
+    while waypoint.is_junction and travelled < limit_m:
+        ahead = waypoint.next(STEP_M)
+        if not ahead:
+            break
+        waypoint, travelled = ahead[0], travelled + STEP_M
+    return waypoint
+
+
+class LaneRoute:
+    """Where the ego drives on the map: the waypoints ahead, with a turn chosen per junction."""
+
+    def __init__(self, start: Any) -> None:
+        self.start = start
+        self.choice: Turn | None = None
+
+    def choose(self, turn: Turn | None) -> None:
+        """The turn to take at the next junction (None: the route's own, straight on)."""
+        self.choice = turn
+
+    def branches(self, waypoint: Any) -> dict[Turn, Any]:
+        """The branches at the junction ``waypoint`` leads into, by turn."""
+        out: dict[Turn, Any] = {}
+        for branch in waypoint.next(STEP_M):
+            if branch.is_junction:
+                out.setdefault(turn_of(waypoint, _out_of_junction(branch)), branch)
+        return out
+
+    def ahead(self, waypoint: Any, length_m: float = LOOKAHEAD_M) -> list[Any]:
+        """The waypoints from ``waypoint`` on, ``STEP_M`` apart, over ``length_m``."""
+        path, turn = [waypoint], self.choice
+        while len(path) * STEP_M < length_m:
+            nxt = path[-1].next(STEP_M)
+            if not nxt:
+                break
+            if len(nxt) > 1 and not path[-1].is_junction:
+                branches = self.branches(path[-1])
+                pick = branches.get(turn or Turn.STRAIGHT) or branches.get(Turn.STRAIGHT)
+                nxt = [pick] if pick is not None else nxt[:1]
+                turn = None  # the choice holds for the next junction only
+            path.append(nxt[0])
+        return path
+
+    def junction_ahead(self, waypoint: Any) -> tuple[float, tuple[JunctionExit, ...]]:
+        """The distance to the next junction's entry along the path and its exits."""
+        path = self.ahead(waypoint)
+        for k, wp in enumerate(path):
+            if wp.is_junction:
+                entry = path[k - 1] if k else wp
+                exits = tuple(
+                    JunctionExit(t, LOOKAHEAD_M) for t in sorted(self.branches(entry), key=str)
+                )
+                return k * STEP_M, exits
+        return math.inf, ()

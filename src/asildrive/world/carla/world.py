@@ -1,0 +1,243 @@
+"""``CarlaWorld``: a :class:`~asildrive.world.base.Simulator` over a CARLA 0.9.16 server.
+
+One episode: :meth:`reset` loads the map (``Town02`` by default) in synchronous mode at 50 ms
+with the Traffic Manager synchronous and seeded, spawns the ego (``vehicle.lincoln.mkz_2020``,
+role ``hero``) where the scenario or the seed says, background vehicles (the map's spawn points,
+autopilot) and walkers (AI controllers, ``world.set_pedestrians_seed``) from the seed, the weather
+by preset name; every :meth:`step` applies our command as a ``carla.VehicleControl`` and ticks.
+The observation is built from the world's actors, the traffic lights and the map's waypoints
+into the same neutral types the SUMO world returns; collisions come from CARLA's collision
+sensor and from the same box oracle the SUMO world uses. What the SUMO world computes from its
+own geometry and CARLA does not expose cheaply stays conservative here: cross traffic is read as
+unobservable at a junction without a light (the stack then slows, as rule 75 asks), nothing is
+reported occluded, and relations are the lane's.
+
+Not yet run against a server (none can run on the machines this was written on): the names it
+uses are checked against the real wheel, the conversions and the map view are tested with the
+real classes; the conformance suite runs on it when ``CARLA_HOST`` is set.
+"""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+from typing import Any
+
+from asildrive.defaults import TICK_S
+from asildrive.messages import ControlCommand, RoadInfo, RoadType, RouteView, Turn
+from asildrive.world import oracles
+from asildrive.world.base import Event, EventKind, Observation, WorldError
+from asildrive.world.carla import observe
+from asildrive.world.carla.client import DEFAULT_HOST, DEFAULT_PORT, SyncSession, connect
+from asildrive.world.carla.convert import (
+    control_to_carla,
+    transform_from_carla,
+    transform_to_carla,
+    weather_to_carla,
+)
+from asildrive.world.carla.mapview import TOWN_LIMIT_MPS, map_view_of
+from asildrive.world.carla.route import LaneRoute
+from asildrive.world.scenario import Scenario, weather_schedule
+
+EGO_BLUEPRINT = "vehicle.lincoln.mkz_2020"
+
+
+class CarlaWorld:
+    """The world interface over a CARLA server (see the module docstring)."""
+
+    backend = "carla"
+
+    def __init__(
+        self,
+        host: str = DEFAULT_HOST,
+        port: int = DEFAULT_PORT,
+        map_name: str = "Town02",
+        ego_blueprint: str = EGO_BLUEPRINT,
+        timeout_s: float = 5.0,
+    ) -> None:
+        self.client = connect(host, port, timeout_s)
+        self.session = SyncSession(self.client, map_name)
+        self.map_name, self.ego_blueprint = map_name, ego_blueprint
+        world = self.session.start(0)
+        self.carla_map = world.get_map()
+        self.map_view = map_view_of(self.carla_map)
+        self._xodr = self._save_map()
+        self.ego: Any = None
+        self.scenario: Scenario | None = None
+        self._contacts: list[Event] = []
+
+    def _save_map(self) -> Path:
+        """The server's OpenDRIVE, cached: a run's ``meta.json`` names it, so replay and report
+        rebuild the map view with no server."""
+        from asildrive.world.factory import network_cache
+
+        path = network_cache() / f"carla-{self.map_name}.xodr"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(self.carla_map.to_opendrive(), encoding="utf-8")
+        return path
+
+    def map_files(self) -> dict[str, str | None]:
+        return {"backend": "carla", "map": self.map_name, "xodr": str(self._xodr)}
+
+    def plan_route(self, route: Any) -> Any:
+        from asildrive.world.route import RouteError
+
+        raise RouteError("routes on CARLA maps are not planned yet (issue 19): run a scenario")
+
+    def hazard_record(self) -> dict[str, Any]:
+        return {"kind": "none", "present": False, "first_tick": None, "detail": ""}
+
+    # --- episode ---------------------------------------------------------------------------
+
+    def reset(self, scenario: Scenario, seed: int) -> Observation:
+        if scenario.hazard != "none" or scenario.route_hazards or scenario.route:
+            raise WorldError(
+                f"scenario {scenario.name!r}: hazards and routes are not built on CARLA yet; "
+                "run --scenario random or a scenario without a hazard"
+            )
+        self.session.destroy_actors()
+        self.world = world = self.session.start(seed)
+        self.scenario, self.tick, self.time_s = scenario, 0, 0.0
+        self.rng = random.Random(seed)
+        self.weather = weather_schedule(scenario, random.Random(f"weather-{seed}"))
+        world.set_weather(weather_to_carla(self.weather.at(0.0)))
+        start = self._start(scenario, random.Random(f"start-{seed}"))
+        self.route = LaneRoute(start)
+        self.ego = self._spawn_ego(start)
+        self._spawn_traffic(scenario)
+        self._attach_sensors()
+        self._oracle = oracles.Oracle(self.map_view, scenario.collisions_when_standing)
+        self._distance, self._last_speed = 0.0, 0.0
+        world.tick()
+        return self._observe()
+
+    def respawn(self, scenario: Scenario, seed: int) -> Observation:
+        return self.reset(scenario, seed)
+
+    def _start(self, scenario: Scenario, rng: random.Random) -> Any:
+        """The start waypoint: the scenario's road (our lane key), else a long road by seed."""
+        roads = [r for r in self.map_view.roads if r.length_m >= 30.0] or list(self.map_view.roads)
+        key = scenario.start_edge or rng.choice(sorted(r.id for r in roads))
+        lane_view = self.map_view.lanes_by_id.get(key)
+        if lane_view is None:
+            raise WorldError(f"no road {key!r} on {self.map_name} (roads are road:section:lane)")
+        x, y = lane_view.shape[min(8, len(lane_view.shape) - 1)]
+        return self.carla_map.get_waypoint(transform_to_carla(x, y, 0.0).location)
+
+    def _spawn_ego(self, start: Any) -> Any:
+        library = self.world.get_blueprint_library()
+        blueprint = library.find(self.ego_blueprint)
+        if blueprint.has_attribute("role_name"):
+            blueprint.set_attribute("role_name", "hero")
+        for waypoint in [start, *start.next(5.0), *start.next(10.0)]:
+            pose = transform_from_carla(waypoint.transform)
+            ego = self.session.spawn(blueprint, transform_to_carla(*pose, z=0.5))
+            if ego is not None:
+                return ego
+        raise WorldError(f"the ego could not be spawned on {self.map_name} (the spot is taken)")
+
+    def _spawn_traffic(self, scenario: Scenario) -> None:
+        """Background vehicles on the map's spawn points (autopilot) and walkers with AI
+        controllers, by the seed (parked cars are not modelled on CARLA)."""
+        library, t, rng = self.world.get_blueprint_library(), scenario.traffic, self.rng
+        cars = sorted(library.filter("vehicle.*"), key=lambda b: b.id)
+        points = list(self.carla_map.get_spawn_points())
+        rng.shuffle(points)
+        port = self.session.traffic_manager.get_port()
+        for point in points[: t.vehicles + t.cyclists]:
+            vehicle = self.session.spawn(rng.choice(cars), point)
+            if vehicle is not None:
+                vehicle.set_autopilot(True, port)
+        walkers = sorted(library.filter("walker.pedestrian.*"), key=lambda b: b.id)
+        controller = library.find("controller.ai.walker")
+        for _ in range(t.pedestrians):
+            location = self.world.get_random_location_from_navigation()
+            if location is None or not walkers:
+                continue
+            import carla
+
+            walker = self.session.spawn(rng.choice(walkers), carla.Transform(location))
+            if walker is None:
+                continue
+            ai = self.session.spawn(controller, carla.Transform(), attach_to=walker)
+            if ai is not None:
+                ai.start()
+                ai.go_to_location(self.world.get_random_location_from_navigation())
+                ai.set_max_speed(1.0 + rng.random())
+
+    def _attach_sensors(self) -> None:
+        """CARLA's own collision sensor on the ego: each contact becomes an event."""
+        import carla
+
+        library = self.world.get_blueprint_library()
+        sensor = self.session.spawn(
+            library.find("sensor.other.collision"), carla.Transform(), attach_to=self.ego
+        )
+        self._contacts = []
+        if sensor is not None:
+            sensor.listen(self._on_collision)
+
+    def _on_collision(self, event: Any) -> None:
+        other = event.other_actor
+        kind = EventKind.COLLISION_STATIC
+        if other.type_id.startswith("walker."):
+            kind = EventKind.COLLISION_PEDESTRIAN
+        elif other.type_id.startswith("vehicle."):
+            kind = EventKind.COLLISION_VEHICLE
+        self._contacts.append(Event(kind, self.tick, f"carla {other.type_id}", str(other.id)))
+
+    # --- one tick --------------------------------------------------------------------------
+
+    def step(self, command: ControlCommand, turn: Turn | None = None) -> Observation:
+        if turn is not None:
+            self.route.choose(turn)
+        self.ego.apply_control(control_to_carla(command))
+        self.tick += 1
+        self.time_s = self.tick * TICK_S
+        if self.scenario is not None and self.scenario.storm is not None:
+            self.world.set_weather(weather_to_carla(self.weather.at(self.time_s)))
+        self.world.tick()
+        return self._observe()
+
+    def _observe(self) -> Observation:
+        carla_map, scenario = self.carla_map, self.scenario
+        ego = observe.ego_state(self.ego, carla_map, self._distance, self._last_speed)
+        self._last_speed = ego.speed_mps
+        self._distance += ego.speed_mps * TICK_S
+        waypoint = carla_map.get_waypoint(self.ego.get_transform().location)
+        path = self.route.ahead(waypoint)
+        actors = observe.actors(self.world, self.ego.id, ego, carla_map)
+        lane = observe.lane_geometry(ego, waypoint, path)
+        signalled = self.ego.get_traffic_light() is not None
+        junction, turns = observe.junction(self.route, waypoint, ego, signalled)
+        light = observe.governing_light(self.ego)
+        events = self._oracle.update(self.tick, ego, actors, lane, light, junction)
+        seen = {e.other for e in events}
+        events += [c for c in self._contacts if c.other not in seen]
+        self._contacts = []
+        points = tuple(transform_from_carla(p.transform)[:2] for p in path)
+        density = min(len(actors) / 25.0, 1.0)
+        return Observation(
+            tick=self.tick,
+            time_s=self.time_s,
+            ego=ego,
+            actors=actors,
+            lane=lane,
+            intersection=junction,
+            traffic_light=light,
+            road=RoadInfo(RoadType.URBAN, TOWN_LIMIT_MPS * 3.6, density, scenario.category),
+            weather=self.weather.at(self.time_s),
+            weather_trend=self.weather.trend(self.time_s).value,
+            cross_traffic_observable=signalled or not junction.approaching,
+            occluded_ids=frozenset(),
+            faults=tuple(f.fault for f in scenario.faults if f.active(self.time_s)),
+            lights=observe.signal_states(self.world),
+            path=points[::2],
+            events=tuple(events),
+            next_turn=turns[0].turn if turns else Turn.LANE_FOLLOW,
+            relations={a.id: observe.relation(a, waypoint) for a in actors},
+            route=RouteView(turns, points, (ego.x, ego.y, ego.yaw)),
+        )
+
+    def close(self) -> None:
+        self.session.restore()

@@ -1,0 +1,160 @@
+"""The CARLA backend against the real 0.9.16 client wheel, with no server: every name it uses
+exists, the conversions agree with CARLA's own classes, Town02's map view matches the SUMO import
+of the same file, and a missing server is one line."""
+
+from __future__ import annotations
+
+import ast
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+carla = pytest.importorskip(
+    "carla", reason="the carla extra (CARLA 0.9.16 client) is not installed"
+)
+
+from asildrive.messages import ControlCommand  # noqa: E402
+from asildrive.world.base import WorldError  # noqa: E402
+from asildrive.world.carla import convert, names  # noqa: E402
+from asildrive.world.weather import preset, preset_names  # noqa: E402
+
+BACKEND = Path(convert.__file__).parent
+TOWN02 = Path(__file__).parents[4] / "shared" / "maps" / "Town02.xodr"
+
+
+@pytest.mark.parametrize("cls", sorted(names.USED))
+def test_every_name_the_backend_uses_is_in_the_wheel(cls: str) -> None:
+    owner = getattr(carla, cls)
+    missing = [name for name in names.USED[cls] if not hasattr(owner, name)]
+    assert not missing, f"carla.{cls} has no {missing}"
+
+
+def test_the_check_would_catch_a_misspelt_name() -> None:
+    assert not hasattr(carla.Client, "get_server_versions")
+    assert not hasattr(carla.World, "apply_setting")
+
+
+def _module_names(path: Path) -> set[str]:
+    """``carla.X`` and ``carla.X.Y`` names in a source file."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name):
+            if node.value.id == "carla":
+                found.add(node.attr)
+        elif (
+            isinstance(node, ast.Attribute)
+            and isinstance(node.value, ast.Attribute)
+            and isinstance(node.value.value, ast.Name)
+            and node.value.value.id == "carla"
+        ):
+            found.add(f"{node.value.attr}.{node.attr}")
+    return found
+
+
+def test_every_module_level_name_in_the_backend_source_is_in_the_wheel() -> None:
+    used = set().union(*(_module_names(p) for p in BACKEND.glob("*.py")))
+    assert {"Transform", "VehicleControl", "WeatherParameters"} <= used
+    missing = []
+    for name in sorted(used):
+        owner: object = carla
+        for part in name.split("."):
+            owner = getattr(owner, part, None)
+        if owner is None:
+            missing.append(name)
+    assert not missing, missing
+
+
+def test_blueprint_names_are_carla_s() -> None:
+    assert all(b.split(".")[0] in {"vehicle", "sensor", "controller"} for b in names.BLUEPRINTS)
+
+
+@pytest.mark.parametrize("name", preset_names())
+def test_each_preset_is_the_client_s_preset_of_its_name(name: str) -> None:
+    assert convert.preset_matches(name)
+    params = convert.weather_to_carla(preset(name))
+    assert convert.weather_from_carla(params, name) == preset(name)
+
+
+def test_the_client_has_exactly_two_presets_more_than_ours() -> None:
+    theirs = {n for n in dir(carla.WeatherParameters) if n[0].isupper()}
+    assert theirs - set(preset_names()) == {"Default", "DustStorm"}
+
+
+def test_a_blend_goes_field_by_field() -> None:
+    from asildrive.world.weather import interpolate
+
+    storm = interpolate(preset("MidRainyNoon"), preset("HardRainNoon"), 0.5, name="Custom")
+    params = convert.weather_to_carla(storm)
+    assert params.precipitation == pytest.approx(storm.precipitation)
+
+
+def test_a_command_becomes_a_vehicle_control_never_nan() -> None:
+    control = convert.control_to_carla(ControlCommand(throttle=0.4, brake=0.0, steer=0.3))
+    assert isinstance(control, carla.VehicleControl)
+    assert (control.throttle, control.brake) == pytest.approx((0.4, 0.0))
+    assert control.steer == pytest.approx(0.3)  # both conventions: > 0 turns right
+    broken = ControlCommand.__new__(ControlCommand)
+    object.__setattr__(broken, "throttle", math.nan)
+    object.__setattr__(broken, "brake", math.nan)
+    object.__setattr__(broken, "steer", math.nan)
+    safe = convert.control_to_carla(broken)
+    assert (safe.throttle, safe.brake, safe.steer) == (0.0, 1.0, 0.0)  # unknown: brake
+
+
+def test_transforms_go_between_carla_s_left_handed_frame_and_ours() -> None:
+    t = convert.transform_to_carla(10.0, 20.0, math.radians(30.0), z=0.3)
+    assert isinstance(t, carla.Transform)
+    assert (t.location.x, t.location.y, t.rotation.yaw) == pytest.approx((10.0, -20.0, -30.0))
+    assert convert.transform_from_carla(t) == pytest.approx((10.0, 20.0, math.radians(30.0)))
+    # CARLA's yaw 90 deg points along its +y, which is our -y: south, our yaw -90 deg
+    _, y, yaw = convert.pose_from_carla(0.0, 5.0, 90.0)
+    assert (y, yaw) == pytest.approx((-5.0, -math.pi / 2))
+    assert convert.velocity_from_carla(carla.Vector3D(1.0, 2.0, 0.0)) == (1.0, -2.0)
+
+
+def test_camera_and_lidar_buffers_become_a_sensor_frame_s_arrays() -> None:
+    bgra = np.zeros((2, 3, 4), np.uint8)
+    bgra[0, 1] = (10, 20, 30, 255)  # B, G, R, A
+    rgb = convert.image_from_carla(bgra.tobytes(), 3, 2)
+    assert rgb.shape == (2, 3, 3) and tuple(rgb[0, 1]) == (30, 20, 10)
+    with pytest.raises(ValueError, match="not 3 x 3 BGRA"):
+        convert.image_from_carla(bgra.tobytes(), 3, 3)
+    raw = np.array([[1.0, 2.0, -0.5, 0.7], [3.0, -1.0, 0.0, 0.2]], np.float32)
+    cloud = convert.lidar_from_carla(raw.tobytes(), (0.0, 0.0, 2.4))
+    assert cloud.dtype == np.float32 and cloud.shape == (2, 4)
+    assert cloud[0].tolist() == pytest.approx([1.0, -2.0, 1.9, 0.7])  # y left, on the ground
+
+
+def test_no_server_is_one_line_naming_host_and_port() -> None:
+    from asildrive.world.carla.client import connect
+
+    start = time.perf_counter()
+    with pytest.raises(WorldError, match=r"no CARLA server answered at 127\.0\.0\.1:1 within 1 s"):
+        connect("127.0.0.1", 1, timeout_s=1.0)
+    assert time.perf_counter() - start < 10.0
+
+
+@pytest.mark.skipif(not TOWN02.is_file(), reason="../shared/maps/Town02.xodr is not beside")
+def test_town02_s_map_view_lies_on_the_sumo_import_of_the_same_file(tmp_path: Path) -> None:
+    from asildrive.world.carla.mapview import map_view_of
+    from asildrive.world.factory import make_world, network_file
+
+    view = map_view_of(carla.Map("Town02", TOWN02.read_text()))
+    sumo = make_world(net=network_file("town02", TOWN02, tmp_path)).map_view
+    assert len(view.roads) == len(sumo.roads) == 40
+    assert all(r.opposite for r in view.roads)
+    assert len(view.signal_heads) > 0 and all(
+        h.lane_id in view.lanes_by_id for h in view.signal_heads
+    )
+    assert sum(r.stop_line for r in view.roads) >= 20
+    points = np.array([p for lane in view.road_lanes() for p in lane.shape])
+    gaps = []
+    for road in sumo.roads:  # the frame conventions: CARLA's y flipped lands on OpenDRIVE's
+        shape = sumo.lane(road.lane_id).shape
+        mid = shape[len(shape) // 2]
+        gaps.append(float(np.min(np.hypot(*(points - mid).T))))
+    assert np.median(gaps) < 0.5 and max(gaps) < 1.0
+    assert not view.crossings  # this Town02 file has no crosswalks
