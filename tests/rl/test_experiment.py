@@ -98,3 +98,11 @@ def test_seeds_pair_worlds_and_drive_the_held_out_ones(tmp_path: Path) -> None:
     assert first["v0"] == first["v3"]
     table = (tmp_path / "table.md").read_text()
     assert "| V3 | 2 | 2 |" in table and "Held-out worlds" in table
+    # the same command again resumes: nothing is trained or driven twice
+    stamps = {p: p.stat().st_mtime_ns for p in tmp_path.rglob("heldout.csv")}
+    rows = {p: p.read_text() for p in tmp_path.rglob("episodes.csv")}
+    run_curve_rewards(
+        tmp_path, 2, versions=("v0", "v3"), seeds=2, held_out=2, steps=60, where=Where(workers=2)
+    )
+    assert {p: p.stat().st_mtime_ns for p in tmp_path.rglob("heldout.csv")} == stamps
+    assert {p: p.read_text() for p in tmp_path.rglob("episodes.csv")} == rows

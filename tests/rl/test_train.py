@@ -94,3 +94,46 @@ def test_vectorised_training_in_processes(tmp_path: Path) -> None:
         if ln[:1].isdigit()
     ]
     assert any(int(s) >= 1_000_000 for s in seeds)  # the second process draws its own worlds
+
+
+def test_a_killed_run_resumes_from_its_last_checkpoint(tmp_path: Path) -> None:
+    """Killed after episode 5 with a checkpoint at 4: the resumed run keeps 4 rows and the
+    checkpoint's model, and goes on from world seed + 4."""
+    train(
+        "speed",
+        "v0",
+        episodes=5,
+        out_dir=tmp_path,
+        steps_per_episode=40,
+        config=TINY,
+        checkpoint_every=2,
+    )
+    assert [p.name for p in (tmp_path / "checkpoints").iterdir()] == ["ep000004.zip"]
+    (tmp_path / "model.zip").unlink()  # what a kill before the end leaves: no final model
+    (tmp_path / "train.json").unlink()
+
+    def rows() -> list[str]:
+        text = (tmp_path / "episodes.csv").read_text()
+        return [ln for ln in text.splitlines() if ln[:1].isdigit()]
+
+    assert len(rows()) >= 5
+    again = train(
+        "speed",
+        "v0",
+        episodes=6,
+        out_dir=tmp_path,
+        steps_per_episode=40,
+        config=TINY,
+        checkpoint_every=2,
+    )
+    episodes = [int(r.split(",")[0]) for r in rows()]
+    assert episodes[:6] == list(range(6)) and again["episodes"] >= 6
+    seeds = [int(r.split(",")[1]) for r in rows()]
+    assert seeds[4] == seeds[0] + 4  # episode 4 again on its own world
+
+
+def test_a_finished_run_is_not_cut_back(tmp_path: Path) -> None:
+    train("speed", "v0", episodes=3, out_dir=tmp_path, steps_per_episode=40, config=TINY)
+    before = (tmp_path / "episodes.csv").read_text()
+    train("speed", "v0", episodes=3, out_dir=tmp_path, steps_per_episode=40, config=TINY)
+    assert (tmp_path / "episodes.csv").read_text() == before

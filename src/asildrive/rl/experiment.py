@@ -115,7 +115,10 @@ def train_one(job: TrainJob) -> dict[str, Any]:
         acts=job.acts,
         config=PPOConfig(log_std_init=job.log_std_init, ent_coef=job.ent_coef, squash=job.squash),
     )
-    if job.held_out:
+    done = job.folder / "heldout.csv"
+    trained = f"# trained episodes: {figures['episodes']}\n"
+    fresh = done.is_file() and trained in done.read_text() and _data_rows(done) == job.held_out
+    if job.held_out and not fresh:  # a resumed experiment drives each final policy once
         rows = evaluate_curve_policy(
             job.folder / "policy.npz",
             job.held_out,
@@ -125,10 +128,18 @@ def train_one(job: TrainJob) -> dict[str, Any]:
         )
         header = (
             f"# held-out worlds from seed {HELD_OUT_SEED}, {job.held_out} worlds, the policy's "
-            f"mean; {job.version} seed {job.seed}\n# commit: {current_commit()}\n"
+            f"mean; {job.version} seed {job.seed}\n# commit: {current_commit()}\n{trained}"
         )
         write_rows(job.folder / "heldout.csv", rows, header)
     return figures
+
+
+def _data_rows(path: Path) -> int:
+    """The data rows of a CSV with ``#`` lines and a header (0 when there is none)."""
+    if not path.is_file():
+        return 0
+    lines = [ln for ln in path.read_text().splitlines() if ln and not ln.startswith("#")]
+    return max(len(lines) - 1, 0)
 
 
 def run_curve_rewards(

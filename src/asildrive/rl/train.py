@@ -2,7 +2,8 @@
 
 Both controllers are independent actor-critic networks with the same architecture and the same
 hyper-parameters (``PPOConfig``), as the paper trains them. A ``train`` folder holds
-``model.zip`` (SB3, for resuming), ``policy.npz`` (the deterministic actor for the tick),
+``model.zip`` (SB3, for resuming; ``checkpoints/epN.zip`` during a run), ``policy.npz`` (the
+deterministic actor for the tick),
 ``episodes.csv`` (one row per training episode: the paper's prompt metrics; ``#`` header lines
 record the command, the commit and the seed) and ``train.json``. torch and SB3 are imported
 only here, lazily.
@@ -14,6 +15,7 @@ import csv
 import dataclasses
 import json
 import math
+import os
 import subprocess
 import sys
 import time
@@ -120,8 +122,53 @@ def _load_model(path: Path, env: Any) -> Any:
         ) from None
 
 
+CHECKPOINT_EVERY = 50  # episodes between checkpoints: a killed run resumes from the last one
+
+
+def _resume_point(out_dir: Path, rows: int) -> tuple[int, Path | None]:
+    """The episodes a resumed run keeps and the model that trained them: the newest of
+    ``model.zip`` (the episodes its ``train.json`` records) and ``checkpoints/epN.zip`` that
+    ``episodes.csv`` has rows for; (0, None) to start afresh."""
+    candidates = []
+    final = out_dir / "model.zip"
+    if final.is_file():
+        recorded = out_dir / "train.json"
+        try:
+            n = int(json.loads(recorded.read_text())["episodes"]) if recorded.is_file() else rows
+        except (ValueError, KeyError, TypeError, OSError):
+            n = rows
+        candidates.append((n, final))
+    for path in (out_dir / "checkpoints").glob("ep*.zip"):
+        if path.stem[2:].isdigit():
+            candidates.append((int(path.stem[2:]), path))
+    valid = [(n, p) for n, p in candidates if n <= rows]
+    return max(valid, key=lambda c: (c[0], c[1].name == "model.zip")) if valid else (0, None)
+
+
+def _keep_rows(path: Path, keep: int) -> None:
+    """``episodes.csv`` cut back to its first ``keep`` episodes (the rows after the resumed
+    model was saved were trained by a model that is gone)."""
+    if not path.exists():
+        return
+    lines = read_text(path, TrainError).splitlines(keepends=True)
+    kept, rows = [], 0
+    for line in lines:
+        if line[:1].isdigit():
+            rows += 1
+            if rows > keep:
+                continue
+        kept.append(line)
+    path.write_text("".join(kept))
+
+
 def _logger(
-    path: Path, command: str, seed: int, max_episodes: int, start: int, squash: str = "clip"
+    path: Path,
+    command: str,
+    seed: int,
+    max_episodes: int,
+    start: int,
+    squash: str = "clip",
+    checkpoint_every: int = CHECKPOINT_EVERY,
 ) -> Any:
     """An SB3 callback writing one CSV row per finished episode, stopping at ``max_episodes``;
     ``clipped_share``: the samples the squashing saturates (outside [-1, 1] when clipped,
@@ -159,29 +206,47 @@ def _logger(
                 counts[0] += 1
                 counts[1] += bool(i < len(raw) and np.any(np.abs(raw[i]) > limit))
                 if "episode_metrics" in info:
-                    m = info["episode_metrics"]
-                    row = {k: m.get(k, "") for k in CSV_FIELDS if k not in LOGGED}
-                    n, clipped = self.actions.pop(i)
-                    writer.writerow(
-                        {
-                            "episode": self.episodes,
-                            "seed": info.get("seed", ""),
-                            "return": round(self.returns.pop(i), 4),
-                            "policy_std": round(_policy_std(self.model), 4),
-                            "clipped_share": round(clipped / max(n, 1), 4),
-                            **row,
-                        }
-                    )
-                    handle.flush()
-                    self.episodes += 1
-                    self.bar.update(self.task, completed=self.episodes)
+                    self._finish(i, info)
             return self.episodes < max_episodes
+
+        def _finish(self, i: int, info: dict[str, Any]) -> None:
+            """Env ``i``'s episode ended: its row, and a checkpoint when one is due."""
+            m = info["episode_metrics"]
+            row = {k: m.get(k, "") for k in CSV_FIELDS if k not in LOGGED}
+            n, clipped = self.actions.pop(i)
+            writer.writerow(
+                {
+                    "episode": self.episodes,
+                    "seed": info.get("seed", ""),
+                    "return": round(self.returns.pop(i), 4),
+                    "policy_std": round(_policy_std(self.model), 4),
+                    "clipped_share": round(clipped / max(n, 1), 4),
+                    **row,
+                }
+            )
+            handle.flush()
+            self.episodes += 1
+            self.bar.update(self.task, completed=self.episodes)
+            if checkpoint_every and self.episodes % checkpoint_every == 0:
+                _checkpoint(self.model, path.parent / "checkpoints", self.episodes)
 
         def _on_training_end(self) -> None:
             self.bar.stop()
             handle.close()
 
     return EpisodeLogger()
+
+
+def _checkpoint(model: Any, folder: Path, episodes: int) -> None:
+    """The model after ``episodes`` as ``folder/epN.zip`` (the previous one removed): written
+    under another name, then renamed, so that a kill leaves a whole file."""
+    folder.mkdir(exist_ok=True)
+    target = folder / f"ep{episodes:06d}.zip"
+    model.save(folder / "saving.zip")
+    os.replace(folder / "saving.zip", target)
+    for old in folder.glob("ep*.zip"):
+        if old != target:
+            old.unlink()
 
 
 def _policy_std(model: Any) -> float:
@@ -233,8 +298,11 @@ def train(
     versions: Sequence[Path] = (),
     observation: str = "paper",
     acts: str = "curves",
+    checkpoint_every: int = CHECKPOINT_EVERY,
 ) -> dict[str, Any]:
-    """Train (or resume) a controller for ``episodes`` episodes; returns the figures.
+    """Train (or resume) a controller for ``episodes`` episodes; returns the figures. A run
+    saves a checkpoint every ``checkpoint_every`` episodes; a killed one resumes from the newest
+    model it has, its ``episodes.csv`` cut back to that model's episodes.
 
     ``reward`` is a version name (shipped, or in one of the ``versions`` folders) or a YAML file;
     ``observation`` the curve controller's (``paper``: Table 3's four features, ``ours``: eight);
@@ -253,7 +321,8 @@ def train(
     torch.set_num_threads(1)
     out_dir.mkdir(parents=True, exist_ok=True)
     csv_path = out_dir / "episodes.csv"
-    done = _done_rows(csv_path)
+    done, saved = _resume_point(out_dir, _done_rows(csv_path))
+    _keep_rows(csv_path, done)
     protocol = (observation, acts, cfg.squash)
     env = (
         _make_env(controller, env_reward, seed + done, steps_per_episode, *protocol)
@@ -269,9 +338,10 @@ def train(
             else ""
         )
     )
-    resumed = (out_dir / "model.zip").exists() and done
-    model = _load_model(out_dir / "model.zip", env) if resumed else None
-    callback = _logger(csv_path, command, seed, episodes, done, cfg.squash)
+    model = _load_model(saved, env) if saved is not None and done else None
+    if model is not None:  # its first reset draws world seed + done (PPO seeds the env's reset)
+        model.set_random_seed(seed + done)
+    callback = _logger(csv_path, command, seed, episodes, done, cfg.squash, checkpoint_every)
     if model is None:
         model = PPO(
             "MlpPolicy",
