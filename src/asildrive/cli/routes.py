@@ -29,7 +29,9 @@ def register(app: typer.Typer) -> None:
 
 @routes_app.command("generate")
 def routes_generate(
-    net: Annotated[str, typer.Option(help="A SUMO network (.net.xml), or town / town02.")],
+    net: Annotated[
+        str | None, typer.Option(help="A SUMO network (.net.xml), or town / town02.")
+    ] = None,
     count: Annotated[int, typer.Option(min=1, max=500, help="Routes to make.")] = 24,
     seed: Annotated[int, typer.Option(help="Seed of the generator.")] = 0,
     out_file: Annotated[Path, typer.Option("--out", help="The route file to write.")] = Path(
@@ -39,22 +41,57 @@ def routes_generate(
         None
     ),
     town02: Town02Opt = None,
+    world: Annotated[
+        str, typer.Option(help="sumo (a network) or carla (a CARLA map: --xodr or a server).")
+    ] = "sumo",
+    xodr: Annotated[
+        Path | None, typer.Option(help="--world carla: the map's OpenDRIVE (no server needed).")
+    ] = None,
+    map_name: Annotated[str, typer.Option("--map", help="--world carla: the map.")] = "Town02",
+    host: Annotated[str | None, typer.Option(help="--world carla: the server's host.")] = None,
+    port: Annotated[
+        int | None, typer.Option(min=1, max=65535, help="--world carla: the server's port.")
+    ] = None,
 ) -> None:
     """Seeded routes (300 m - 2 km, >= 3 junctions, every signal and stop junction crossed,
     the named hazards and weather families in turn), split into dev and test halves."""
-    import yaml
 
-    from asildrive.world.factory import generate_routes, make_world, network_file
-    from asildrive.world.route import routes_document
+    from asildrive.errors import UserError
+    from asildrive.world.factory import (
+        check_world,
+        generate_carla_routes,
+        generate_routes,
+        make_world,
+        network_file,
+    )
 
+    if world != "carla":
+        check_world(world)
+    if world == "carla":
+        label = prefix if prefix is not None else f"carla_{map_name.lower()}_"
+        routes = generate_carla_routes(
+            count, seed, map_name, xodr=xodr, host=host, port=port, prefix=label
+        )
+        _write(routes, f"carla:{map_name}", out_file)
+        return
+    if net is None:
+        raise UserError("give the network: --net FILE.net.xml, town or town02 (or --world carla)")
     with tempfile.TemporaryDirectory() as tmp:
         path = network_file(net, town02, Path(tmp))
-        world = make_world(net=path)
         name = net if path is None or net == "town02" else _relative(Path(net), out_file)
         label = prefix if prefix is not None else (Path(net).name.split(".")[0] + "_")
-        routes = generate_routes(world, count, seed, name, label)
+        routes = generate_routes(make_world(net=path), count, seed, name, label)
+    _write(routes, name, out_file)
+
+
+def _write(routes: list, network: str, out_file: Path) -> None:
+    """The route set file, with the command that made it."""
+    import yaml
+
+    from asildrive.world.route import routes_document
+
     command = "asildrive " + shlex.join(sys.argv[1:])
-    doc = routes_document(routes, name, command)
+    doc = routes_document(routes, network, command)
     out_file.parent.mkdir(parents=True, exist_ok=True)
     out_file.write_text(yaml.safe_dump(doc, sort_keys=False, width=100))
     out.print(f"wrote {len(routes)} routes to {out_file}")

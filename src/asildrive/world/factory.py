@@ -136,6 +136,39 @@ def load_map_view(meta: Mapping[str, Any]) -> MapView:
     raise WorldError(f"unknown world backend {backend!r} (choose from: {', '.join(BACKENDS)})")
 
 
+def generate_carla_routes(
+    count: int,
+    seed: int,
+    map_name: str = "Town02",
+    *,
+    xodr: Path | None = None,
+    host: str | None = None,
+    port: int | None = None,
+    prefix: str = "r",
+) -> list[Any]:
+    """``count`` seeded routes on a CARLA map: built from ``xodr`` with no server (the
+    client's ``carla.Map(name, text)``), else the map of the server at ``host``:``port``."""
+    from asildrive.world.carla import require
+
+    carla: Any = require()
+    from asildrive.world.carla.routegen import generate_routes as carla_routes
+
+    if xodr is not None:
+        check_xodr = Path(xodr)
+        if not check_xodr.is_file():
+            raise WorldError(f"no such OpenDRIVE file: {check_xodr}")
+        carla_map = carla.Map(map_name, check_xodr.read_text(encoding="utf-8"))
+    else:
+        from asildrive.world.carla.client import DEFAULT_HOST, DEFAULT_PORT, connect
+
+        client = connect(host or DEFAULT_HOST, port or DEFAULT_PORT)
+        world = client.get_world()
+        if world.get_map().name.split("/")[-1] != map_name:
+            world = client.load_world(map_name)
+        carla_map = world.get_map()
+    return carla_routes(carla_map, count, seed, f"carla:{map_name}", prefix)
+
+
 def generate_routes(
     world: Simulator, count: int, seed: int, network_name: str, prefix: str = "r"
 ) -> list[Any]:

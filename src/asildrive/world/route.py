@@ -40,6 +40,7 @@ SPLITS = ("dev", "test")
 TURNS = {"left": Turn.LEFT, "right": Turn.RIGHT, "straight": Turn.STRAIGHT}
 ROUTE_KEYS = ("name", "split", "start", "turns", "weather", "hazards", "traffic")
 NETWORKS = ("town", "town02")  # by name; any other network is a path to a .net.xml
+CARLA_PREFIX = "carla:"  # a CARLA map by name (carla:Town02): routes generate --world carla
 TOWN02_ENV = "ASILDRIVE_TOWN02"
 
 
@@ -161,7 +162,8 @@ def parse_route_file(path: Path) -> RouteSet:
     raw = doc.get("routes")
     if not isinstance(raw, list) or not raw:
         raise RouteError(f"{path}: routes must be a non-empty list")
-    if network not in NETWORKS and not Path(network).is_absolute():
+    named = network in NETWORKS or network.startswith(CARLA_PREFIX)
+    if not named and not Path(network).is_absolute():
         network = str((path.parent / network).resolve())  # relative to the route file
     routes = []
     for i, item in enumerate(raw):

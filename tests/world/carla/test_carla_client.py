@@ -158,3 +158,42 @@ def test_town02_s_map_view_lies_on_the_sumo_import_of_the_same_file(tmp_path: Pa
         gaps.append(float(np.min(np.hypot(*(points - mid).T))))
     assert np.median(gaps) < 0.5 and max(gaps) < 1.0
     assert not view.crossings  # this Town02 file has no crosswalks
+
+
+@pytest.mark.skipif(not TOWN02.is_file(), reason="../shared/maps/Town02.xodr is not beside")
+def test_the_junction_graph_is_the_sumo_import_s(tmp_path: Path) -> None:
+    from collections import Counter
+
+    from asildrive.world.carla.mapview import map_view_of
+    from asildrive.world.carla.routegen import junction_graph
+    from asildrive.world.factory import make_world, network_file
+
+    carla_map = carla.Map("Town02", TOWN02.read_text())
+    graph = junction_graph(carla_map, map_view_of(carla_map))
+    net = make_world(net=network_file("town02", TOWN02, tmp_path)).network
+    assert Counter(len(v) for v in graph.values()) == Counter(
+        len(net.exits(e)) for e in net.road_edges
+    )
+    assert Counter(e.turn for v in graph.values() for e in v) == Counter(
+        x.turn for e in net.road_edges for x in net.exits(e)
+    )
+
+
+@pytest.mark.skipif(not TOWN02.is_file(), reason="../shared/maps/Town02.xodr is not beside")
+def test_routes_generate_world_carla_makes_a_route_set_from_the_map(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from asildrive.cli import app
+    from asildrive.world.route import load_route_set
+
+    out = tmp_path / "carla.yaml"
+    args = ["routes", "generate", "--world", "carla", "--xodr", str(TOWN02), "--count", "6"]
+    result = CliRunner().invoke(app, [*args, "--seed", "4", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    routes = load_route_set(str(out))
+    assert routes.network == "carla:Town02" and len(routes.routes) == 6
+    assert {r.split for r in routes.routes} == {"dev", "test"}
+    assert all(len(r.turns) >= 3 and r.start.count(":") == 2 for r in routes.routes)
+    again = tmp_path / "again.yaml"
+    CliRunner().invoke(app, [*args, "--seed", "4", "--out", str(again)])
+    assert [r.turns for r in load_route_set(str(again)).routes] == [r.turns for r in routes.routes]
