@@ -157,7 +157,8 @@ def run_campaign(
         net = scenario_network(named.network)  # the scenario's own map (an imported .xosc)
     world: dict[str, Any] = {"backend": backend, "net": net}
     if backend != "sumo":
-        world = {"backend": backend, "net": net, "host": host, "port": port}
+        sensors = perception is not None and perception.mode == "sensor"  # CARLA's own
+        world = {"backend": backend, "net": net, "host": host, "port": port, "sensors": sensors}
     check_world(**world)
     options = dict(
         driver=driver,

@@ -197,3 +197,29 @@ def test_routes_generate_world_carla_makes_a_route_set_from_the_map(tmp_path: Pa
     again = tmp_path / "again.yaml"
     CliRunner().invoke(app, [*args, "--seed", "4", "--out", str(again)])
     assert [r.turns for r in load_route_set(str(again)).routes] == [r.turns for r in routes.routes]
+
+
+def test_the_tick_s_camera_and_lidar_buffers_become_its_sensor_frame() -> None:
+    """Buffers shaped as carla.Image (BGRA) and carla.LidarMeasurement (float32 x 4), kept by
+    the sensors' callbacks, read for the frame the tick returned; a stale one is a drop."""
+    from types import SimpleNamespace
+
+    from asildrive.world.carla.sensors import CarlaSensors
+    from asildrive.world.sensors.spec import CameraSpec
+
+    sensors = CarlaSensors(CameraSpec(width=4, height=2))
+    bgra = np.full((2, 4, 4), 200, np.uint8).tobytes()
+    sensors._keep("camera", SimpleNamespace(raw_data=bgra, width=4, height=2, frame=7))
+    cloud = np.array([[1, 2, 0, 0.5]], np.float32).tobytes()
+    sensors._keep("lidar", SimpleNamespace(raw_data=cloud, frame=7))
+    frame = sensors.frame(3, 7)
+    assert frame.tick == 3 and frame.camera.shape == (2, 4, 3) and frame.lidar.shape == (1, 4)
+    assert frame.lidar[0, 1] == -2.0  # y to our left
+    import asildrive.world.carla.sensors as module
+
+    module.WAIT_S, wait = 0.01, module.WAIT_S
+    try:
+        stale = sensors.frame(4, 8)
+    finally:
+        module.WAIT_S = wait
+    assert stale.camera is None and stale.lidar is None

@@ -90,6 +90,7 @@ USED: dict[str, tuple[str, ...]] = {
         "wetness",
     ),
     "Image": ("raw_data", "width", "height", "frame"),
+    "SensorData": ("frame",),
     "LidarMeasurement": ("raw_data", "frame"),
     "CollisionEvent": ("other_actor", "frame"),
     "LaneInvasionEvent": ("crossed_lane_markings", "frame"),

@@ -37,6 +37,7 @@ from asildrive.world.carla.convert import (
 )
 from asildrive.world.carla.mapview import TOWN_LIMIT_MPS, map_view_of
 from asildrive.world.carla.route import LaneRoute
+from asildrive.world.carla.sensors import CarlaSensors
 from asildrive.world.scenario import Scenario, weather_schedule
 
 EGO_BLUEPRINT = "vehicle.lincoln.mkz_2020"
@@ -54,8 +55,10 @@ class CarlaWorld:
         map_name: str = "Town02",
         ego_blueprint: str = EGO_BLUEPRINT,
         timeout_s: float = 5.0,
+        sensors: bool = False,
     ) -> None:
         self.client = connect(host, port, timeout_s)
+        self.sensors = CarlaSensors() if sensors else None  # sensor mode: CARLA's own
         self.session = SyncSession(self.client, map_name)
         self.map_name, self.ego_blueprint = map_name, ego_blueprint
         world = self.session.start(0)
@@ -108,8 +111,7 @@ class CarlaWorld:
         self._attach_sensors()
         self._oracle = oracles.Oracle(self.map_view, scenario.collisions_when_standing)
         self._distance, self._last_speed = 0.0, 0.0
-        world.tick()
-        return self._observe()
+        return self._observe(world.tick())
 
     def respawn(self, scenario: Scenario, seed: int) -> Observation:
         return self.reset(scenario, seed)
@@ -176,6 +178,8 @@ class CarlaWorld:
         self._contacts = []
         if sensor is not None:
             sensor.listen(self._on_collision)
+        if self.sensors is not None:
+            self.sensors.attach(self.session, self.world, self.ego)
 
     def _on_collision(self, event: Any) -> None:
         other = event.other_actor
@@ -196,10 +200,9 @@ class CarlaWorld:
         self.time_s = self.tick * TICK_S
         if self.scenario is not None and self.scenario.storm is not None:
             self.world.set_weather(weather_to_carla(self.weather.at(self.time_s)))
-        self.world.tick()
-        return self._observe()
+        return self._observe(self.world.tick())
 
-    def _observe(self) -> Observation:
+    def _observe(self, frame_id: int) -> Observation:
         carla_map, scenario = self.carla_map, self.scenario
         ego = observe.ego_state(self.ego, carla_map, self._distance, self._last_speed)
         self._last_speed = ego.speed_mps
@@ -237,6 +240,7 @@ class CarlaWorld:
             next_turn=turns[0].turn if turns else Turn.LANE_FOLLOW,
             relations={a.id: observe.relation(a, waypoint) for a in actors},
             route=RouteView(turns, points, (ego.x, ego.y, ego.yaw)),
+            sensors=None if self.sensors is None else self.sensors.frame(self.tick, frame_id),
         )
 
     def close(self) -> None:
