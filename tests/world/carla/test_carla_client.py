@@ -223,3 +223,31 @@ def test_the_tick_s_camera_and_lidar_buffers_become_its_sensor_frame() -> None:
     finally:
         module.WAIT_S = wait
     assert stale.camera is None and stale.lidar is None
+
+
+@pytest.mark.skipif(not TOWN02.is_file(), reason="../shared/maps/Town02.xodr is not beside")
+def test_a_planned_carla_route_is_the_roads_the_lane_route_follows() -> None:
+    from asildrive.world.carla.mapview import lane_key, map_view_of
+    from asildrive.world.carla.route import LaneRoute
+    from asildrive.world.carla.routegen import generate_routes, junction_graph
+    from asildrive.world.carla.routeplan import plan_route
+    from asildrive.world.route import Route, RouteError
+
+    carla_map = carla.Map("Town02", TOWN02.read_text())
+    view = map_view_of(carla_map)
+    graph = junction_graph(carla_map, view)
+    for route in generate_routes(carla_map, 5, 2, "carla:Town02"):
+        plan = plan_route(view, graph, route)
+        assert 300.0 <= plan.length_m <= 2000.0 + 100.0
+        assert len(plan.junctions) >= len(route.turns)
+        x, y = view.lane(route.start).shape[3]
+        start = carla_map.get_waypoint(convert.transform_to_carla(x, y, 0.0).location)
+        driven: list[str] = []
+        for wp in LaneRoute(start, plan.roads).ahead(start, plan.length_m + 20.0):
+            key = lane_key(wp)
+            if key in {r.id for r in view.roads} and (not driven or driven[-1] != key):
+                driven.append(key)
+        assert driven[: len(plan.roads)] == list(plan.roads), route.name
+    bad = Route("bad", "carla:Town02", "dev", "999:0:1", (), "ClearNoon", source="f.yaml:3")
+    with pytest.raises(RouteError, match="no road '999:0:1' here"):
+        plan_route(view, graph, bad)

@@ -47,9 +47,10 @@ def _out_of_junction(waypoint: Any, limit_m: float = 60.0) -> Any:
 class LaneRoute:
     """Where the ego drives on the map: the waypoints ahead, with a turn chosen per junction."""
 
-    def __init__(self, start: Any) -> None:
+    def __init__(self, start: Any, roads: tuple[str, ...] = ()) -> None:
         self.start = start
         self.choice: Turn | None = None
+        self.roads = roads  # a fixed route's roads (its start first): their branches are taken
 
     def choose(self, turn: Turn | None) -> None:
         """The turn to take at the next junction (None: the route's own, straight on)."""
@@ -71,12 +72,25 @@ class LaneRoute:
             if not nxt:
                 break
             if len(nxt) > 1 and not path[-1].is_junction:
-                branches = self.branches(path[-1])
-                pick = branches.get(turn or Turn.STRAIGHT) or branches.get(Turn.STRAIGHT)
-                nxt = [pick] if pick is not None else nxt[:1]
+                nxt = [self._branch(path[-1], nxt, turn)]
                 turn = None  # the choice holds for the next junction only
             path.append(nxt[0])
         return path
+
+    def _branch(self, entry: Any, options: list[Any], turn: Turn | None) -> Any:
+        """The branch taken: the one to the fixed route's next road ahead, else the chosen
+        turn's, else straight on, else the first."""
+        from asildrive.world.carla.mapview import lane_key
+
+        here = lane_key(entry)
+        if here in self.roads[:-1]:  # a fixed route: the branch to the road after this one
+            target = self.roads[self.roads.index(here) + 1]
+            for branch in options:
+                if lane_key(_out_of_junction(branch)) == target:
+                    return branch
+        branches = self.branches(entry)
+        pick = branches.get(turn or Turn.STRAIGHT) or branches.get(Turn.STRAIGHT)
+        return pick if pick is not None else options[0]
 
     def junction_ahead(self, waypoint: Any) -> tuple[float, tuple[JunctionExit, ...]]:
         """The distance to the next junction's entry along the path and its exits."""

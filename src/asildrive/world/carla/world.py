@@ -35,7 +35,7 @@ from asildrive.world.carla.convert import (
     transform_to_carla,
     weather_to_carla,
 )
-from asildrive.world.carla.mapview import TOWN_LIMIT_MPS, map_view_of
+from asildrive.world.carla.mapview import TOWN_LIMIT_MPS, lane_key, map_view_of
 from asildrive.world.carla.route import LaneRoute
 from asildrive.world.carla.sensors import CarlaSensors
 from asildrive.world.scenario import Scenario, weather_schedule
@@ -83,9 +83,13 @@ class CarlaWorld:
         return {"backend": "carla", "map": self.map_name, "xodr": str(self._xodr)}
 
     def plan_route(self, route: Any) -> Any:
-        from asildrive.world.route import RouteError
+        """``route`` resolved on this map (the roads, line, length, junctions)."""
+        from asildrive.world.carla.routegen import junction_graph
+        from asildrive.world.carla.routeplan import plan_route
 
-        raise RouteError("routes on CARLA maps are not planned yet (issue 19): run a scenario")
+        if getattr(self, "_graph", None) is None:
+            self._graph = junction_graph(self.carla_map, self.map_view)
+        return plan_route(self.map_view, self._graph, route)
 
     def hazard_record(self) -> dict[str, Any]:
         return {"kind": "none", "present": False, "first_tick": None, "detail": ""}
@@ -93,9 +97,9 @@ class CarlaWorld:
     # --- episode ---------------------------------------------------------------------------
 
     def reset(self, scenario: Scenario, seed: int) -> Observation:
-        if scenario.hazard != "none" or scenario.route_hazards or scenario.route:
+        if scenario.hazard != "none" or scenario.route_hazards:
             raise WorldError(
-                f"scenario {scenario.name!r}: hazards and routes are not built on CARLA yet; "
+                f"scenario {scenario.name!r}: hazards are not built on CARLA yet; "
                 "run --scenario random or a scenario without a hazard"
             )
         self.session.destroy_actors()
@@ -105,7 +109,8 @@ class CarlaWorld:
         self.weather = weather_schedule(scenario, random.Random(f"weather-{seed}"))
         world.set_weather(weather_to_carla(self.weather.at(0.0)))
         start = self._start(scenario, random.Random(f"start-{seed}"))
-        self.route = LaneRoute(start)
+        fixed = (lane_key(start), *scenario.route) if scenario.route else ()
+        self.route = LaneRoute(start, fixed)
         self.ego = self._spawn_ego(start)
         self._spawn_traffic(scenario)
         self._attach_sensors()
