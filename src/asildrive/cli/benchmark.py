@@ -40,6 +40,12 @@ def benchmark(
         Path | None, typer.Option(help="PPO policies (curve/ and speed/) of the RL drivers.")
     ] = None,
     trace: Annotated[bool, typer.Option("--trace", help="Keep every episode's trace.")] = False,
+    host: Annotated[
+        str | None, typer.Option(help="The CARLA server of carla:<Map> route sets.")
+    ] = None,
+    port: Annotated[
+        int | None, typer.Option(min=1, max=65535, help="The CARLA server's port.")
+    ] = None,
 ) -> None:
     """Every driver on the same routes, seeds and worlds; benchmark.json and episodes.parquet."""
     from asildrive.evaluation.batch import check_executor
@@ -52,7 +58,15 @@ def benchmark(
     batch = where(executor, jobs, address)
     provenance = _provenance()  # the commit the run starts on
     doc = run_benchmark(
-        out_dir, chosen, names, seeds, where=batch, town02=town02, policies=policies, trace=trace
+        out_dir,
+        chosen,
+        names,
+        seeds,
+        where=batch,
+        town02=town02,
+        policies=policies,
+        trace=trace,
+        carla={"host": host, "port": port},
     )
     doc = {"provenance": provenance, **doc}
     (out_dir / "benchmark.json").write_text(json.dumps(doc, indent=2) + "\n")

@@ -24,7 +24,7 @@ from asildrive.evaluation.campaign import SUMMARY_SHAPE, run_batch
 from asildrive.evaluation.executor import Worker
 from asildrive.serialization import BOOL, LIST, NUMBER, OBJECT, STR
 from asildrive.world.factory import network_file
-from asildrive.world.route import Route, route_scenario
+from asildrive.world.route import CARLA_PREFIX, Route, route_scenario
 
 MIN_TIMEOUT_S = 300.0  # Leaderboard 2.0's route timeout: 300 s + advance / (10 % of the limit)
 # what a finished route episode's summary.json must hold to be aggregated (resume checks it);
@@ -56,7 +56,8 @@ class RouteJob:
     seed: int
     driver: str
     folder: Path
-    net: Path | None  # the route's network file (None: our town)
+    net: Path | dict[str, Any] | None  # the route's network file (None: our town), or a CARLA
+    # server's map (make_world's options)
     policies: Any = None
     trace: bool = False
     strategy: str = "base"
@@ -99,13 +100,25 @@ class RouteJob:
 _WORLDS: dict[str, Any] = {}  # this worker's worlds, one per network (libsumo reloads per reset)
 
 
-def _world(net: Path | None) -> Any:
+def _world(net: Path | dict[str, Any] | None) -> Any:
+    """This worker's world for a network: a SUMO network file (None: our town), or a CARLA
+    server's map (``make_world`` options, from a ``carla:<Map>`` route set)."""
     key = str(net)
     if key not in _WORLDS:
         from asildrive.world.factory import make_world
 
-        _WORLDS[key] = make_world(net=net)
+        _WORLDS[key] = make_world(**net) if isinstance(net, dict) else make_world(net=net)
     return _WORLDS[key]
+
+
+def _network(
+    network: str, town02: Path | None, cache: Path, carla: dict[str, Any]
+) -> Path | dict[str, Any] | None:
+    """What a route set's network is to a worker: a CARLA map by name (``carla:Town02``: the
+    server ``carla`` names), else the SUMO network file."""
+    if network.startswith(CARLA_PREFIX):
+        return {"backend": "carla", "map_name": network[len(CARLA_PREFIX) :], **carla}
+    return network_file(network, town02, cache)
 
 
 def drive_route(job: RouteJob) -> dict[str, Any]:
@@ -143,13 +156,16 @@ def run_benchmark(
     policies: Path | None = None,
     trace: bool = False,
     progress: bool = True,
+    carla: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Check everything (drivers, networks, every route on its network), then drive the
-    batch; ``benchmark.json`` in ``out``."""
+    batch; ``benchmark.json`` in ``out``. ``carla``: the server (``host``, ``port``) that the
+    ``carla:<Map>`` route sets run on."""
     for name in drivers:
         make_driver(name, policies=policies)
     out.mkdir(parents=True, exist_ok=True)
-    nets = {r.network: network_file(r.network, town02, out / "networks") for r in routes}
+    server = {k: v for k, v in (carla or {}).items() if v is not None}
+    nets = {r.network: _network(r.network, town02, out / "networks", server) for r in routes}
     lengths = {}
     for r in routes:
         lengths[r.name] = _world(nets[r.network]).plan_route(r).length_m

@@ -109,7 +109,8 @@ class CarlaWorld:
         self.weather = weather_schedule(scenario, random.Random(f"weather-{seed}"))
         world.set_weather(weather_to_carla(self.weather.at(0.0)))
         start = self._start(scenario, random.Random(f"start-{seed}"))
-        fixed = (lane_key(start), *scenario.route) if scenario.route else ()
+        first = lane_key(start)  # a route scenario's roads begin with its start
+        fixed = (first, *(r for r in scenario.route if r != first)) if scenario.route else ()
         self.route = LaneRoute(start, fixed)
         self.ego = self._spawn_ego(start)
         self._spawn_traffic(scenario)
