@@ -54,6 +54,13 @@ def train(
     log_std_init: LogStdOpt = PPO_DEFAULTS.log_std_init,
     ent_coef: EntCoefOpt = PPO_DEFAULTS.ent_coef,
     squash: SquashOpt = PPO_DEFAULTS.squash,
+    world: Annotated[
+        str, typer.Option(help="The simulator: sumo (embedded) or carla (a CARLA server).")
+    ] = "sumo",
+    host: Annotated[str | None, typer.Option(help="--world carla: the server's host.")] = None,
+    port: Annotated[
+        int | None, typer.Option(min=1, max=65535, help="--world carla: the server's port.")
+    ] = None,
 ) -> None:
     """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
     from asildrive.rl.rewards.version import load_version
@@ -62,6 +69,10 @@ def train(
 
     check_choices(controller, observation, acts, squash)
     load_version(reward, (versions_dir,))  # validate before any import of torch
+    from asildrive.world.factory import check_world
+
+    check_world(world)
+    options = {"backend": world, "host": host, "port": port} if world != "sumo" else None
     figures = run_training(
         controller,
         reward,
@@ -74,5 +85,6 @@ def train(
         observation=observation,
         acts=acts,
         config=PPOConfig(log_std_init=log_std_init, ent_coef=ent_coef, squash=squash),
+        world=options,
     )
     out.print_json(json.dumps(figures))

@@ -80,15 +80,23 @@ def _make_env(
     observation: str = "paper",
     acts: str = "curves",
     squash: str = "clip",
+    world: dict[str, Any] | None = None,
 ) -> Any:
     from asildrive.rl.envs import CurveSteeringEnv, SpeedControlEnv
+    from asildrive.world.factory import make_world
 
+    sim = make_world(**world) if world else None  # None: the env's own embedded world
     env = (
         CurveSteeringEnv(
-            reward=reward, steps=steps, observation=observation, acts=acts, squash=squash
+            reward=reward,
+            steps=steps,
+            observation=observation,
+            acts=acts,
+            squash=squash,
+            world=sim,
         )
         if controller == "curve"
-        else (SpeedControlEnv(steps=steps))
+        else (SpeedControlEnv(steps=steps, world=sim))
     )
     env._seed = seed - 1  # the first reset draws world ``seed``
     return env
@@ -299,6 +307,7 @@ def train(
     observation: str = "paper",
     acts: str = "curves",
     checkpoint_every: int = CHECKPOINT_EVERY,
+    world: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Train (or resume) a controller for ``episodes`` episodes; returns the figures. A run
     saves a checkpoint every ``checkpoint_every`` episodes; a killed one resumes from the newest
@@ -324,8 +333,10 @@ def train(
     done, saved = _resume_point(out_dir, _done_rows(csv_path))
     _keep_rows(csv_path, done)
     protocol = (observation, acts, cfg.squash)
+    if world and envs > 1:
+        raise TrainError("--envs: one environment on a CARLA server (it ticks one client)")
     env = (
-        _make_env(controller, env_reward, seed + done, steps_per_episode, *protocol)
+        _make_env(controller, env_reward, seed + done, steps_per_episode, *protocol, world)
         if envs == 1
         else _vector_env(controller, env_reward, seed + done, steps_per_episode, envs, protocol)
     )
