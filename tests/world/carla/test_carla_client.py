@@ -68,7 +68,8 @@ def test_every_module_level_name_in_the_backend_source_is_in_the_wheel() -> None
 
 
 def test_blueprint_names_are_carla_s() -> None:
-    assert all(b.split(".")[0] in {"vehicle", "sensor", "controller"} for b in names.BLUEPRINTS)
+    kinds = {"vehicle", "sensor", "controller", "walker", "static"}
+    assert all(b.split(".")[0] in kinds for b in names.BLUEPRINTS)
 
 
 @pytest.mark.parametrize("name", preset_names())
@@ -251,3 +252,19 @@ def test_a_planned_carla_route_is_the_roads_the_lane_route_follows() -> None:
     bad = Route("bad", "carla:Town02", "dev", "999:0:1", (), "ClearNoon", source="f.yaml:3")
     with pytest.raises(RouteError, match="no road '999:0:1' here"):
         plan_route(view, graph, bad)
+
+
+@pytest.mark.skipif(not TOWN02.is_file(), reason="../shared/maps/Town02.xodr is not beside")
+def test_the_junction_entry_ahead_is_the_last_lane_waypoint_before_it() -> None:
+    from asildrive.world.carla.route import LaneRoute
+
+    carla_map = carla.Map("Town02", TOWN02.read_text())
+    start = next(w for w in carla_map.generate_waypoints(2.0) if not w.is_junction)
+    route = LaneRoute(start)
+    entry = route.entry_ahead(start)
+    distance, exits = route.junction_ahead(start)
+    if entry is None:
+        assert distance == math.inf and not exits
+        return
+    assert not entry.is_junction and any(n.is_junction for n in entry.next(1.0))
+    assert exits and 0 < distance < 80.0

@@ -27,7 +27,14 @@ USED: dict[str, tuple[str, ...]] = {
         "get_random_location_from_navigation",
     ),
     "WorldSettings": ("synchronous_mode", "fixed_delta_seconds"),
-    "TrafficManager": ("set_synchronous_mode", "set_random_device_seed", "get_port"),
+    "TrafficManager": (
+        "set_synchronous_mode",
+        "set_random_device_seed",
+        "get_port",
+        "set_desired_speed",
+        "set_path",
+        "auto_lane_change",
+    ),
     "BlueprintLibrary": ("find", "filter"),
     "ActorBlueprint": ("set_attribute", "has_attribute", "id"),
     "ActorList": ("filter",),
@@ -41,10 +48,18 @@ USED: dict[str, tuple[str, ...]] = {
         "bounding_box",
     ),
     "Vehicle": ("apply_control", "set_autopilot", "get_control", "get_traffic_light"),
-    "Walker": ("get_transform",),
+    "Walker": ("get_transform", "apply_control"),
+    "WalkerControl": ("direction", "speed"),
     "WalkerAIController": ("start", "stop", "go_to_location", "set_max_speed"),
     "Sensor": ("listen", "stop"),
-    "TrafficLight": ("get_state", "get_opendrive_id", "get_transform", "get_stop_waypoints"),
+    "TrafficLight": (
+        "get_state",
+        "get_opendrive_id",
+        "get_transform",
+        "get_stop_waypoints",
+        "set_state",
+        "set_red_time",
+    ),
     "Map": (
         "name",
         "generate_waypoints",
@@ -99,6 +114,10 @@ USED: dict[str, tuple[str, ...]] = {
 }
 BLUEPRINTS = (
     "vehicle.lincoln.mkz_2020",  # the ego, as the Leaderboard's hero
+    "vehicle.tesla.model3",  # a hazard's lead
+    "vehicle.diamondback.century",  # a hazard's cyclist
+    "walker.pedestrian.0001",  # a hazard's walker
+    "static.prop.streetbarrier",  # roadworks
     "sensor.camera.rgb",
     "sensor.lidar.ray_cast",
     "sensor.other.collision",

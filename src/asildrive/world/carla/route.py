@@ -92,6 +92,11 @@ class LaneRoute:
         pick = branches.get(turn or Turn.STRAIGHT) or branches.get(Turn.STRAIGHT)
         return pick if pick is not None else options[0]
 
+    def entry_ahead(self, waypoint: Any) -> Any:
+        """The last waypoint before the next junction on the path (None: none ahead)."""
+        path = self.ahead(waypoint)
+        return next((path[k - 1] for k, wp in enumerate(path) if wp.is_junction and k), None)
+
     def junction_ahead(self, waypoint: Any) -> tuple[float, tuple[JunctionExit, ...]]:
         """The distance to the next junction's entry along the path and its exits."""
         path = self.ahead(waypoint)

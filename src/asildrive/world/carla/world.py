@@ -19,6 +19,7 @@ real classes; the conformance suite runs on it when ``CARLA_HOST`` is set.
 
 from __future__ import annotations
 
+import dataclasses
 import random
 from pathlib import Path
 from typing import Any
@@ -35,6 +36,7 @@ from asildrive.world.carla.convert import (
     transform_to_carla,
     weather_to_carla,
 )
+from asildrive.world.carla.hazards import CarlaHazard
 from asildrive.world.carla.mapview import TOWN_LIMIT_MPS, lane_key, map_view_of
 from asildrive.world.carla.route import LaneRoute
 from asildrive.world.carla.sensors import CarlaSensors
@@ -92,16 +94,19 @@ class CarlaWorld:
         return plan_route(self.map_view, self._graph, route)
 
     def hazard_record(self) -> dict[str, Any]:
-        return {"kind": "none", "present": False, "first_tick": None, "detail": ""}
+        records = [h.record() for h in getattr(self, "hazards", [])]
+        if not records:
+            return {"kind": "none", "present": False, "first_tick": None, "detail": ""}
+        first = min(
+            (r for r in records if r["present"]),
+            key=lambda r: r["first_tick"] or 0,
+            default=records[0],
+        )
+        return {**first, "hazards": records} if len(records) > 1 else first
 
     # --- episode ---------------------------------------------------------------------------
 
     def reset(self, scenario: Scenario, seed: int) -> Observation:
-        if scenario.hazard != "none" or scenario.route_hazards:
-            raise WorldError(
-                f"scenario {scenario.name!r}: hazards are not built on CARLA yet; "
-                "run --scenario random or a scenario without a hazard"
-            )
         self.session.destroy_actors()
         self.world = world = self.session.start(seed)
         self.scenario, self.tick, self.time_s = scenario, 0, 0.0
@@ -113,6 +118,11 @@ class CarlaWorld:
         fixed = (first, *(r for r in scenario.route if r != first)) if scenario.route else ()
         self.route = LaneRoute(start, fixed)
         self.ego = self._spawn_ego(start)
+        self.hazards = [CarlaHazard(scenario, self)] if scenario.hazard != "none" else []
+        for hazard in self.hazards:
+            hazard.setup(start)
+        self._waiting = list(scenario.route_hazards)  # a route's: armed on reaching their road
+        self._junction_m = 100.0
         self._spawn_traffic(scenario)
         self._attach_sensors()
         self._oracle = oracles.Oracle(self.map_view, scenario.collisions_when_standing)
@@ -202,11 +212,26 @@ class CarlaWorld:
         if turn is not None:
             self.route.choose(turn)
         self.ego.apply_control(control_to_carla(command))
+        self._arm_route_hazards()
+        for hazard in self.hazards:
+            hazard.tick(self.time_s, self._junction_m)
         self.tick += 1
         self.time_s = self.tick * TICK_S
         if self.scenario is not None and self.scenario.storm is not None:
             self.world.set_weather(weather_to_carla(self.weather.at(self.time_s)))
         return self._observe(self.world.tick())
+
+    def _arm_route_hazards(self) -> None:
+        """A route's hazards, each set up when the ego enters its road."""
+        here = lane_key(self.carla_map.get_waypoint(self.ego.get_transform().location))
+        for entry in [w for w in self._waiting if w[1] == here]:
+            kind, _, params = entry
+            self._waiting.remove(entry)
+            hazard = CarlaHazard(
+                dataclasses.replace(self.scenario, hazard=kind, hazard_params=params), self
+            )
+            hazard.setup(self.carla_map.get_waypoint(self.ego.get_transform().location))
+            self.hazards.append(hazard)
 
     def _observe(self, frame_id: int) -> Observation:
         carla_map, scenario = self.carla_map, self.scenario
@@ -219,6 +244,7 @@ class CarlaWorld:
         lane = observe.lane_geometry(ego, waypoint, path)
         signalled = self.ego.get_traffic_light() is not None
         junction, turns = observe.junction(self.route, waypoint, ego, signalled)
+        self._junction_m = junction.distance_m
         light = observe.governing_light(self.ego)
         events = self._oracle.update(self.tick, ego, actors, lane, light, junction)
         seen = {e.other for e in events}
