@@ -87,10 +87,10 @@ class SyncSession:
     def destroy_actors(self) -> None:
         """Every actor spawned through this session, sensors first (they stop listening)."""
         carla = require()
-        sensors = [a for a in self._actors if a.type_id.startswith("sensor.")]
-        for sensor in sensors:
-            with contextlib.suppress(RuntimeError):
-                sensor.stop()
+        for actor in self._actors:  # sensors stop listening, walkers' controllers stop
+            if actor.type_id.startswith(("sensor.", "controller.")):
+                with contextlib.suppress(RuntimeError):
+                    actor.stop()
         commands = [carla.command.DestroyActor(a.id) for a in reversed(self._actors)]  # type: ignore[attr-defined]
         with contextlib.suppress(RuntimeError):
             self.client.apply_batch_sync(commands, True)

@@ -147,9 +147,14 @@ class CarlaWorld:
         blueprint = library.find(self.ego_blueprint)
         if blueprint.has_attribute("role_name"):
             blueprint.set_attribute("role_name", "hero")
+        import carla
+
         for waypoint in [start, *start.next(5.0), *start.next(10.0)]:
-            pose = transform_from_carla(waypoint.transform)
-            ego = self.session.spawn(blueprint, transform_to_carla(*pose, z=0.5))
+            t = waypoint.transform  # 0.5 m above the road, where it is
+            spot = carla.Transform(
+                carla.Location(x=t.location.x, y=t.location.y, z=t.location.z + 0.5), t.rotation
+            )
+            ego = self.session.spawn(blueprint, spot)
             if ego is not None:
                 return ego
         raise WorldError(f"the ego could not be spawned on {self.map_name} (the spot is taken)")
@@ -166,22 +171,32 @@ class CarlaWorld:
             vehicle = self.session.spawn(rng.choice(cars), point)
             if vehicle is not None:
                 vehicle.set_autopilot(True, port)
+        self._spawn_walkers(t.pedestrians)
+
+    def _spawn_walkers(self, count: int) -> None:
+        """Walkers on the navigation mesh, each with an AI controller that is started after a
+        tick (as CARLA's own traffic script does in synchronous mode)."""
+        import carla
+
+        library, rng = self.world.get_blueprint_library(), self.rng
         walkers = sorted(library.filter("walker.pedestrian.*"), key=lambda b: b.id)
         controller = library.find("controller.ai.walker")
-        for _ in range(t.pedestrians):
+        brains = []
+        for _ in range(count if walkers else 0):
             location = self.world.get_random_location_from_navigation()
-            if location is None or not walkers:
-                continue
-            import carla
-
-            walker = self.session.spawn(rng.choice(walkers), carla.Transform(location))
-            if walker is None:
-                continue
-            ai = self.session.spawn(controller, carla.Transform(), attach_to=walker)
-            if ai is not None:
-                ai.start()
-                ai.go_to_location(self.world.get_random_location_from_navigation())
-                ai.set_max_speed(1.0 + rng.random())
+            walker = (
+                None
+                if location is None
+                else self.session.spawn(rng.choice(walkers), carla.Transform(location))
+            )
+            if walker is not None:
+                brain = self.session.spawn(controller, carla.Transform(), attach_to=walker)
+                brains.extend([brain] if brain is not None else [])
+        self.world.tick()
+        for brain in brains:
+            brain.start()
+            brain.go_to_location(self.world.get_random_location_from_navigation())
+            brain.set_max_speed(1.0 + rng.random())
 
     def _attach_sensors(self) -> None:
         """CARLA's own collision sensor on the ego: each contact becomes an event."""
