@@ -268,3 +268,29 @@ def test_the_junction_entry_ahead_is_the_last_lane_waypoint_before_it() -> None:
         return
     assert not entry.is_junction and any(n.is_junction for n in entry.next(1.0))
     assert exits and 0 < distance < 80.0
+
+
+@pytest.mark.skipif(not TOWN02.is_file(), reason="../shared/maps/Town02.xodr is not beside")
+def test_the_light_ahead_is_looked_up_from_the_map_not_the_trigger_box() -> None:
+    """On a signalled road the ego asks the server for the light its lane's head names, well
+    before the stop line (CARLA's own get_traffic_light knows it only in the trigger box)."""
+    from asildrive.world.carla.mapview import lane_key, map_view_of
+    from asildrive.world.carla.observe import LIGHT_RANGE_M, light_ahead
+    from asildrive.world.carla.route import LaneRoute
+
+    carla_map = carla.Map("Town02", TOWN02.read_text())
+    view = map_view_of(carla_map)
+    heads = {h.lane_id: h.key for h in view.signal_heads}
+    road = next(r for r in view.roads if r.id in heads and r.length_m > 40)
+    x, y = view.lane(road.id).shape[5]
+    start = carla_map.get_waypoint(convert.transform_to_carla(x, y, 0.0).location)
+    assert lane_key(start) == road.id
+    asked = []
+
+    class Ids:  # records which id is asked for; a server would return the light actor
+        def get_traffic_light_from_opendrive_id(self, signal: str) -> None:
+            asked.append(signal)
+
+    path = LaneRoute(start).ahead(start, LIGHT_RANGE_M)
+    light, info = light_ahead(Ids(), heads, path, 2.35)
+    assert asked == [heads[road.id]] and light is None and info.state.value == "none"

@@ -21,6 +21,7 @@ from asildrive.world.carla import require
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 2000
 CONNECT_TIMEOUT_S = 10.0  # the ceiling: a missing server is known within 10 s
+WORK_TIMEOUT_S = 60.0  # once it answered: loading a town takes longer than the connect
 TM_PORT = 8000
 START_HINT = "start one: ./CarlaUE4.sh -RenderOffScreen (CARLA 0.9.16), or give --host / --port"
 
@@ -39,6 +40,7 @@ def connect(host: str = DEFAULT_HOST, port: int = DEFAULT_PORT, timeout_s: float
         raise WorldError(
             f"no CARLA server answered at {host}:{port} within {timeout_s:.0f} s; {START_HINT}"
         ) from None
+    client.set_timeout(WORK_TIMEOUT_S)
     return client
 
 
@@ -61,6 +63,7 @@ class SyncSession:
         if world.get_map().name.split("/")[-1] != self.map_name:
             world = self.client.load_world(self.map_name)
         self.world = world
+        world.reset_all_traffic_lights()  # the same seed, the same light phases
         if self._old_settings is None:
             self._old_settings = world.get_settings()
         settings = world.get_settings()

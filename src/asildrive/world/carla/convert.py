@@ -24,6 +24,9 @@ from asildrive.world.weather import Weather, preset, preset_names
 # our 21 presets, each mapped by name to the 0.9.16 client's preset of the same name (the client
 # has 23: Default and DustStorm have no counterpart in ours)
 PRESET_NAMES = {name: name for name in preset_names()}
+# the fields ours does not model, as every day preset of the 0.9.16 client has them (a blend
+# built from our nine fields alone would get CARLA's constructor defaults, 0)
+BLEND_OPTICS = {"fog_falloff": 0.1, "scattering_intensity": 1.0, "mie_scattering_scale": 0.03}
 WEATHER_FIELDS = (
     "cloudiness",
     "precipitation",
@@ -94,7 +97,8 @@ def weather_to_carla(w: Weather) -> Any:
 
     if w.name in PRESET_NAMES:
         return getattr(carla.WeatherParameters, PRESET_NAMES[w.name])
-    return carla.WeatherParameters(**{f: float(getattr(w, f)) for f in WEATHER_FIELDS})
+    fields = {f: float(getattr(w, f)) for f in WEATHER_FIELDS}  # a blend: the presets' optics
+    return carla.WeatherParameters(**fields, **BLEND_OPTICS)
 
 
 def weather_from_carla(params: Any, name: str = "Custom") -> Weather:

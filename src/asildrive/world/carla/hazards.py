@@ -66,8 +66,8 @@ class CarlaHazard:
             self._barrier(start, self.params["gap_m"])
 
     def _ahead(self, start: Any, distance_m: float) -> Any:
-        ahead = start.next(max(distance_m, 0.5))
-        return ahead[0] if ahead else start
+        """The waypoint ``distance_m`` ahead along the ego's route (its branches)."""
+        return self.world.route.ahead(start, max(distance_m, 1.0) + 1.0)[-1]
 
     def _lead(self, start: Any, gap_m: float) -> None:
         w = self.world
@@ -104,9 +104,10 @@ class CarlaHazard:
     def tick(self, time_s: float, distance_to_junction_m: float) -> None:
         if self.kind == "lead_brake":
             self._brake(time_s)
-        elif self.kind == "red_light" and not self._triggered:
-            if distance_to_junction_m <= self.params["trigger_m"]:
+        elif self.kind == "red_light":
+            if not self._triggered and distance_to_junction_m <= self.params["trigger_m"]:
                 self._red()
+            self._unfreeze(time_s)
         elif self.kind == "pedestrian_crossing":
             self._walk(distance_to_junction_m)
         elif self.kind == "blocked_lane" and self.actor is not None and time_s >= self._clears:
@@ -123,7 +124,7 @@ class CarlaHazard:
         speed = math.hypot(v.x, v.y)
         if self._brake_until is None and time_s >= self.params["at_s"] and speed >= MOVING_MPS:
             self._brake_until = time_s + speed / self.params["decel_mps2"] + 2.0
-            lead.set_autopilot(False)
+            lead.set_autopilot(False, self.world.session.traffic_manager.get_port())
             self.mark(f"lead braking from {speed:.1f} m/s")
         if self._brake_until is not None and time_s < self._brake_until:
             brake = min(self.params["decel_mps2"] / 8.0, 1.0)  # CARLA's full brake: about 8 m/s2
@@ -133,15 +134,23 @@ class CarlaHazard:
             lead.set_autopilot(True, self.world.session.traffic_manager.get_port())
 
     def _red(self) -> None:
+        """The light of the ego's approach red, frozen (its group's cycle would turn it back)."""
         import carla
 
-        light = self.world.ego.get_traffic_light()
+        light = self.world.light_ahead()
         if light is None:
             return
         light.set_state(carla.TrafficLightState.Red)
-        light.set_red_time(RED_S)
+        light.freeze(True)
+        self._red_light, self._red_until = light, self.world.time_s + RED_S
         self._triggered = True
         self.mark("the light of the ego's approach turned red")
+
+    def _unfreeze(self, time_s: float) -> None:
+        light = getattr(self, "_red_light", None)
+        if light is not None and time_s >= self._red_until:
+            light.freeze(False)
+            self._red_light = None
 
     def _walk(self, distance_m: float) -> None:
         import carla
@@ -156,7 +165,9 @@ class CarlaHazard:
             side = entry.lane_width / 2.0 + 1.5  # the kerb on the ego's right
             kerb = (x + side * math.sin(yaw), y - side * math.cos(yaw), yaw + math.pi / 2)
             blueprint = w.world.get_blueprint_library().find(WALKER_BLUEPRINT)
-            self.actor = w.session.spawn(blueprint, transform_to_carla(*kerb, z=1.0))
+            base = transform_to_carla(*kerb)
+            base.location.z = entry.transform.location.z + 1.0
+            self.actor = w.session.spawn(blueprint, base)
             self.mark(f"a walker steps out {distance_m:.0f} m before the junction")
         if self.actor is not None:
             heading = transform_from_carla(self.actor.get_transform())[2]
@@ -176,3 +187,14 @@ class CarlaHazard:
             "first_tick": self.first_tick,
             "detail": self.detail or ("placed" if self.actor is not None else ""),
         }
+
+
+def _above(transform: Any, lift_m: float, turn_deg: float = 0.0) -> Any:
+    """A spawn transform ``lift_m`` above a waypoint's, turned by ``turn_deg`` (CARLA's)."""
+    import carla
+
+    loc, rot = transform.location, transform.rotation
+    return carla.Transform(
+        carla.Location(x=loc.x, y=loc.y, z=loc.z + lift_m),
+        carla.Rotation(pitch=rot.pitch, yaw=rot.yaw + turn_deg, roll=rot.roll),
+    )

@@ -25,6 +25,8 @@ USED: dict[str, tuple[str, ...]] = {
         "get_blueprint_library",
         "get_actors",
         "get_random_location_from_navigation",
+        "get_traffic_light_from_opendrive_id",
+        "reset_all_traffic_lights",
     ),
     "WorldSettings": ("synchronous_mode", "fixed_delta_seconds"),
     "TrafficManager": (
@@ -36,7 +38,8 @@ USED: dict[str, tuple[str, ...]] = {
         "auto_lane_change",
     ),
     "BlueprintLibrary": ("find", "filter"),
-    "ActorBlueprint": ("set_attribute", "has_attribute", "id"),
+    "ActorBlueprint": ("set_attribute", "has_attribute", "get_attribute", "id"),
+    "ActorAttribute": ("as_int",),
     "ActorList": ("filter",),
     "Actor": (
         "id",
@@ -58,7 +61,7 @@ USED: dict[str, tuple[str, ...]] = {
         "get_transform",
         "get_stop_waypoints",
         "set_state",
-        "set_red_time",
+        "freeze",
     ),
     "Map": (
         "name",

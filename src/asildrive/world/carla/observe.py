@@ -32,6 +32,7 @@ SENSING_RADIUS_M = 80.0
 CURVE_THRESHOLD_1PM = 0.01
 CURVATURE_LOOKAHEAD_STEPS = 6  # waypoints (1 m apart) the lane curvature is averaged over
 APPROACH_M = 50.0
+LIGHT_RANGE_M = 150.0  # the governing light is reported from this far (the SUMO world's)
 LIGHT_STATES = {
     "Red": TrafficLightState.RED,
     "Yellow": TrafficLightState.YELLOW,
@@ -76,7 +77,8 @@ def actors(world: Any, ego_id: int, ego: EgoState, carla_map: Any) -> tuple[Acto
         kind = ObjectClass.PEDESTRIAN if type_id.startswith("walker.") else ObjectClass.VEHICLE
         if kind is ObjectClass.VEHICLE and actor.attributes.get("number_of_wheels") == "2":
             kind = ObjectClass.CYCLIST
-        lane = carla_map.get_waypoint(actor.get_transform().location)
+        # no projection: a walker on the pavement is on no lane (get_waypoint projects by default)
+        lane = carla_map.get_waypoint(actor.get_transform().location, project_to_road=False)
         speed = math.hypot(vx, vy)
         key = lane_key(lane) if lane is not None else ""
         out.append(
@@ -115,7 +117,7 @@ def junction(
     at = bool(waypoint.is_junction)
     control = JunctionControl.TRAFFIC_LIGHT if signalled else JunctionControl.PRIORITY
     approaching = not at and distance <= APPROACH_M and len(exits) > 1
-    turn = route.choice or Turn.STRAIGHT
+    turn = route.turn_ahead(waypoint) or Turn.STRAIGHT  # the branch the path takes there
     turns = (RouteTurn(turn, distance),) if math.isfinite(distance) else ()
     info = IntersectionInfo(
         at_intersection=at,
@@ -127,16 +129,27 @@ def junction(
     return info, turns
 
 
-def governing_light(ego: Any) -> TrafficLightInfo:
-    """The light CARLA says governs the ego, and the distance to its stop line."""
-    light = ego.get_traffic_light()
-    if light is None:
-        return TrafficLightInfo()
-    state = LIGHT_STATES.get(str(light.get_state()), TrafficLightState.UNKNOWN)
-    location = ego.get_transform().location
-    stops = light.get_stop_waypoints()
-    distance = min((s.transform.location.distance(location) for s in stops), default=100.0)
-    return TrafficLightInfo(state, min(distance, 100.0))
+def light_ahead(
+    world: Any, heads: dict[str, str], path: list[Any], front_m: float
+) -> tuple[Any, TrafficLightInfo]:
+    """The traffic light at the end of the ego's lane, from the map (``heads``: a signalled
+    lane's OpenDRIVE signal id), and the distance from the front bumper to its stop line (the
+    junction's entry along the path); (None, no light) inside a junction or on a lane without
+    one. CARLA's ``Vehicle.get_traffic_light`` knows a light only in its trigger box at the
+    stop line, and never a green one: no look-ahead."""
+    if not path or path[0].is_junction:
+        return None, TrafficLightInfo()
+    for k, wp in enumerate(path[1:], start=1):
+        if not wp.is_junction:
+            continue
+        signal = heads.get(lane_key(path[k - 1]))
+        light = world.get_traffic_light_from_opendrive_id(signal) if signal else None
+        if light is None:
+            return None, TrafficLightInfo()
+        state = LIGHT_STATES.get(str(light.get_state()), TrafficLightState.UNKNOWN)
+        distance = max(k * LaneRoute.step_m - front_m, 0.0)
+        return light, TrafficLightInfo(state, min(distance, 100.0))
+    return None, TrafficLightInfo()
 
 
 def signal_states(world: Any) -> tuple[SignalState, ...]:

@@ -47,6 +47,8 @@ def _out_of_junction(waypoint: Any, limit_m: float = 60.0) -> Any:
 class LaneRoute:
     """Where the ego drives on the map: the waypoints ahead, with a turn chosen per junction."""
 
+    step_m = STEP_M
+
     def __init__(self, start: Any, roads: tuple[str, ...] = ()) -> None:
         self.start = start
         self.choice: Turn | None = None
@@ -91,6 +93,14 @@ class LaneRoute:
         branches = self.branches(entry)
         pick = branches.get(turn or Turn.STRAIGHT) or branches.get(Turn.STRAIGHT)
         return pick if pick is not None else options[0]
+
+    def turn_ahead(self, waypoint: Any) -> Turn | None:
+        """The turn the path takes at the next junction (None: no junction ahead)."""
+        path = self.ahead(waypoint)
+        for k, wp in enumerate(path):
+            if wp.is_junction and k:
+                return turn_of(path[k - 1], _out_of_junction(wp))
+        return None
 
     def entry_ahead(self, waypoint: Any) -> Any:
         """The last waypoint before the next junction on the path (None: none ahead)."""

@@ -40,6 +40,7 @@ from asildrive.world.carla.hazards import CarlaHazard
 from asildrive.world.carla.mapview import TOWN_LIMIT_MPS, lane_key, map_view_of
 from asildrive.world.carla.route import LaneRoute
 from asildrive.world.carla.sensors import CarlaSensors
+from asildrive.world.carla.traffic import spawn_traffic
 from asildrive.world.scenario import Scenario, weather_schedule
 
 EGO_BLUEPRINT = "vehicle.lincoln.mkz_2020"
@@ -66,10 +67,12 @@ class CarlaWorld:
         world = self.session.start(0)
         self.carla_map = world.get_map()
         self.map_view = map_view_of(self.carla_map)
+        self._heads = {h.lane_id: h.key for h in self.map_view.signal_heads}
         self._xodr = self._save_map()
         self.ego: Any = None
         self.scenario: Scenario | None = None
-        self._contacts: list[Event] = []
+        self._contacts: list[tuple[int, Event]] = []  # (frame, contact) from the sensor's thread
+        self._frame = 0
 
     def _save_map(self) -> Path:
         """The server's OpenDRIVE, cached: a run's ``meta.json`` names it, so replay and report
@@ -123,10 +126,11 @@ class CarlaWorld:
             hazard.setup(start)
         self._waiting = list(scenario.route_hazards)  # a route's: armed on reaching their road
         self._junction_m = 100.0
-        self._spawn_traffic(scenario)
+        spawn_traffic(self.session, self.world, self.carla_map, scenario.traffic, self.rng)
         self._attach_sensors()
         self._oracle = oracles.Oracle(self.map_view, scenario.collisions_when_standing)
         self._distance, self._last_speed = 0.0, 0.0
+        self._path, self._light = [], None
         return self._observe(world.tick())
 
     def respawn(self, scenario: Scenario, seed: int) -> Observation:
@@ -159,45 +163,6 @@ class CarlaWorld:
                 return ego
         raise WorldError(f"the ego could not be spawned on {self.map_name} (the spot is taken)")
 
-    def _spawn_traffic(self, scenario: Scenario) -> None:
-        """Background vehicles on the map's spawn points (autopilot) and walkers with AI
-        controllers, by the seed (parked cars are not modelled on CARLA)."""
-        library, t, rng = self.world.get_blueprint_library(), scenario.traffic, self.rng
-        cars = sorted(library.filter("vehicle.*"), key=lambda b: b.id)
-        points = list(self.carla_map.get_spawn_points())
-        rng.shuffle(points)
-        port = self.session.traffic_manager.get_port()
-        for point in points[: t.vehicles + t.cyclists]:
-            vehicle = self.session.spawn(rng.choice(cars), point)
-            if vehicle is not None:
-                vehicle.set_autopilot(True, port)
-        self._spawn_walkers(t.pedestrians)
-
-    def _spawn_walkers(self, count: int) -> None:
-        """Walkers on the navigation mesh, each with an AI controller that is started after a
-        tick (as CARLA's own traffic script does in synchronous mode)."""
-        import carla
-
-        library, rng = self.world.get_blueprint_library(), self.rng
-        walkers = sorted(library.filter("walker.pedestrian.*"), key=lambda b: b.id)
-        controller = library.find("controller.ai.walker")
-        brains = []
-        for _ in range(count if walkers else 0):
-            location = self.world.get_random_location_from_navigation()
-            walker = (
-                None
-                if location is None
-                else self.session.spawn(rng.choice(walkers), carla.Transform(location))
-            )
-            if walker is not None:
-                brain = self.session.spawn(controller, carla.Transform(), attach_to=walker)
-                brains.extend([brain] if brain is not None else [])
-        self.world.tick()
-        for brain in brains:
-            brain.start()
-            brain.go_to_location(self.world.get_random_location_from_navigation())
-            brain.set_max_speed(1.0 + rng.random())
-
     def _attach_sensors(self) -> None:
         """CARLA's own collision sensor on the ego: each contact becomes an event."""
         import carla
@@ -219,7 +184,10 @@ class CarlaWorld:
             kind = EventKind.COLLISION_PEDESTRIAN
         elif other.type_id.startswith("vehicle."):
             kind = EventKind.COLLISION_VEHICLE
-        self._contacts.append(Event(kind, self.tick, f"carla {other.type_id}", str(other.id)))
+        # the sensor's thread may report after the tick returned: its frame says which tick
+        event_tick = self.tick - max(self._frame - event.frame, 0)
+        contact = Event(kind, event_tick, f"carla {other.type_id}", str(other.id))
+        self._contacts.append((event.frame, contact))
 
     # --- one tick --------------------------------------------------------------------------
 
@@ -236,6 +204,25 @@ class CarlaWorld:
             self.world.set_weather(weather_to_carla(self.weather.at(self.time_s)))
         return self._observe(self.world.tick())
 
+    def _on_path(self, waypoint: Any, ego: Any) -> Any:
+        """Inside a junction the connections overlap, and the map's projection may pick
+        another one than the ego drives: there the waypoint of last tick's path nearest the ego
+        (within 3 m) is taken."""
+        previous = getattr(self, "_path", None)
+        if not waypoint.is_junction or not previous:
+            return waypoint
+
+        def gap(wp: Any) -> float:
+            x, y, _ = transform_from_carla(wp.transform)
+            return (x - ego.x) ** 2 + (y - ego.y) ** 2
+
+        nearest = min(previous[:20], key=gap)
+        return nearest if gap(nearest) <= 9.0 else waypoint
+
+    def light_ahead(self) -> Any:
+        """The traffic-light actor at the end of the ego's lane (the last tick's), or None."""
+        return getattr(self, "_light", None)
+
     def _arm_route_hazards(self) -> None:
         """A route's hazards, each set up when the ego enters its road."""
         here = lane_key(self.carla_map.get_waypoint(self.ego.get_transform().location))
@@ -250,21 +237,23 @@ class CarlaWorld:
 
     def _observe(self, frame_id: int) -> Observation:
         carla_map, scenario = self.carla_map, self.scenario
+        self._frame = frame_id
         ego = observe.ego_state(self.ego, carla_map, self._distance, self._last_speed)
         self._last_speed = ego.speed_mps
         self._distance += ego.speed_mps * TICK_S
-        waypoint = carla_map.get_waypoint(self.ego.get_transform().location)
-        path = self.route.ahead(waypoint)
+        waypoint = self._on_path(carla_map.get_waypoint(self.ego.get_transform().location), ego)
+        path = self._path = self.route.ahead(waypoint)
         actors = observe.actors(self.world, self.ego.id, ego, carla_map)
         lane = observe.lane_geometry(ego, waypoint, path)
-        signalled = self.ego.get_traffic_light() is not None
+        far = self.route.ahead(waypoint, observe.LIGHT_RANGE_M)  # the light is known that far
+        self._light, light = observe.light_ahead(self.world, self._heads, far, ego.length_m / 2)
+        signalled = self._light is not None
         junction, turns = observe.junction(self.route, waypoint, ego, signalled)
         self._junction_m = junction.distance_m
-        light = observe.governing_light(self.ego)
         events = self._oracle.update(self.tick, ego, actors, lane, light, junction)
         seen = {e.other for e in events}
-        events += [c for c in self._contacts if c.other not in seen]
-        self._contacts = []
+        events += [c for f, c in self._contacts if c.other not in seen and f <= frame_id]
+        self._contacts = [(f, c) for f, c in self._contacts if f > frame_id]
         points = tuple(transform_from_carla(p.transform)[:2] for p in path)
         density = min(len(actors) / 25.0, 1.0)
         return Observation(
