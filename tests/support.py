@@ -93,6 +93,16 @@ def read_trace(folder: Path) -> list[dict]:
     return [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
 
 
+def untimed(trace: list[dict]) -> list[dict]:
+    """A trace without its timing fields (two runs of one scenario and seed compare equal)."""
+    from asildrive.messages import TIMING_FIELDS
+
+    for tick in trace:
+        for key in TIMING_FIELDS:
+            tick["decision"].pop(key, None)
+    return trace
+
+
 def episode(
     world,
     name: str,

@@ -9,9 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from asildrive.messages import TIMING_FIELDS
 from asildrive.world.scenario import scenario_names
-from support import assert_stops_for_walker_on_crosswalk, episode
+from support import assert_stops_for_walker_on_crosswalk, episode, untimed
 
 
 @pytest.mark.parametrize("name", [n for n in scenario_names() if n != "random"])
@@ -72,19 +71,12 @@ def test_sensor_dropout_degrades_the_safe_state(world, tmp_path: Path) -> None:
     )
 
 
-def _untimed(trace: list[dict]) -> list[dict]:
-    for t in trace:
-        for key in TIMING_FIELDS:
-            t["decision"].pop(key, None)
-    return trace
-
-
 def test_same_scenario_and_seed_give_the_same_trace(world, tmp_path: Path) -> None:
     _, first = episode(world, "random", tmp_path / "a", seed=5, steps=300)
     _, second = episode(world, "random", tmp_path / "b", seed=5, steps=300)
-    assert _untimed(first) == _untimed(second)
+    assert untimed(first) == untimed(second)
     _, other = episode(world, "random", tmp_path / "c", seed=6, steps=300)
-    assert _untimed(other) != _untimed(first)
+    assert untimed(other) != untimed(first)
 
 
 def test_the_trace_on_disk_is_at_most_a_second_behind(tmp_path: Path) -> None:

@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from asildrive.cli.app import out
-from asildrive.cli.options import AddressOpt, ExecutorOpt, JobsOpt, where
+from asildrive.cli.options import AddressOpt, ExecutorOpt, HostOpt, JobsOpt, PortOpt, where
 from asildrive.cli.routes import Town02Opt
 
 
@@ -40,12 +40,8 @@ def benchmark(
         Path | None, typer.Option(help="PPO policies (curve/ and speed/) of the RL drivers.")
     ] = None,
     trace: Annotated[bool, typer.Option("--trace", help="Keep every episode's trace.")] = False,
-    host: Annotated[
-        str | None, typer.Option(help="The CARLA server of carla:<Map> route sets.")
-    ] = None,
-    port: Annotated[
-        int | None, typer.Option(min=1, max=65535, help="The CARLA server's port.")
-    ] = None,
+    host: HostOpt = None,
+    port: PortOpt = None,
 ) -> None:
     """Every driver on the same routes, seeds and worlds; benchmark.json and episodes.parquet."""
     from asildrive.evaluation.batch import check_executor

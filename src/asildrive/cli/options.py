@@ -84,3 +84,11 @@ EntCoefOpt = Annotated[float, typer.Option(min=0.0, help="PPO's entropy coeffici
 SquashOpt = Annotated[
     str, typer.Option(help="The curve policy's sample to steer: clip (to [-1, 1]) or tanh.")
 ]
+# the simulator and its server (run, train, routes generate, benchmark)
+WorldOpt = Annotated[
+    str, typer.Option(help="The simulator: sumo (embedded) or carla (a CARLA 0.9.16 server).")
+]
+HostOpt = Annotated[
+    str | None, typer.Option(help="A CARLA server's host (--world carla, carla:<Map> routes).")
+]
+PortOpt = Annotated[int | None, typer.Option(min=1, max=65535, help="The CARLA server's port.")]

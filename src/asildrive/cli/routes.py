@@ -12,6 +12,7 @@ from typing import Annotated
 import typer
 
 from asildrive.cli.app import out
+from asildrive.cli.options import HostOpt, PortOpt, WorldOpt
 
 routes_app = typer.Typer(no_args_is_help=True, help="Route sets for the benchmark.")
 
@@ -41,17 +42,13 @@ def routes_generate(
         None
     ),
     town02: Town02Opt = None,
-    world: Annotated[
-        str, typer.Option(help="sumo (a network) or carla (a CARLA map: --xodr or a server).")
-    ] = "sumo",
+    world: WorldOpt = "sumo",
     xodr: Annotated[
         Path | None, typer.Option(help="--world carla: the map's OpenDRIVE (no server needed).")
     ] = None,
     map_name: Annotated[str, typer.Option("--map", help="--world carla: the map.")] = "Town02",
-    host: Annotated[str | None, typer.Option(help="--world carla: the server's host.")] = None,
-    port: Annotated[
-        int | None, typer.Option(min=1, max=65535, help="--world carla: the server's port.")
-    ] = None,
+    host: HostOpt = None,
+    port: PortOpt = None,
 ) -> None:
     """Seeded routes (300 m - 2 km, >= 3 junctions, every signal and stop junction crossed,
     the named hazards and weather families in turn), split into dev and test halves."""

@@ -10,6 +10,7 @@ import typer
 from rich.table import Column, Table
 
 from asildrive.cli.app import out
+from asildrive.cli.options import HostOpt, PortOpt, WorldOpt
 
 
 def register(app: typer.Typer) -> None:
@@ -62,13 +63,9 @@ def run(
         None
     ),
     net: Annotated[Path | None, typer.Option(help="Another SUMO network (.net.xml).")] = None,
-    world: Annotated[
-        str, typer.Option(help="The simulator: sumo (embedded) or carla (a CARLA 0.9.16 server).")
-    ] = "sumo",
-    host: Annotated[str | None, typer.Option(help="--world carla: the server's host.")] = None,
-    port: Annotated[
-        int | None, typer.Option(min=1, max=65535, help="--world carla: the server's port.")
-    ] = None,
+    world: WorldOpt = "sumo",
+    host: HostOpt = None,
+    port: PortOpt = None,
     episodes: Annotated[int, typer.Option(min=1, help="Run K seeds (a campaign).")] = 1,
     jobs: Annotated[
         int | None, typer.Option(min=1, help="Worker processes (default: all cores).")

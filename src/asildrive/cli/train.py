@@ -9,7 +9,16 @@ from typing import Annotated
 import typer
 
 from asildrive.cli.app import out
-from asildrive.cli.options import PPO_DEFAULTS, EntCoefOpt, LogStdOpt, SquashOpt, StepsOpt
+from asildrive.cli.options import (
+    PPO_DEFAULTS,
+    EntCoefOpt,
+    HostOpt,
+    LogStdOpt,
+    PortOpt,
+    SquashOpt,
+    StepsOpt,
+    WorldOpt,
+)
 from asildrive.defaults import EPISODE_TICKS
 
 
@@ -54,13 +63,9 @@ def train(
     log_std_init: LogStdOpt = PPO_DEFAULTS.log_std_init,
     ent_coef: EntCoefOpt = PPO_DEFAULTS.ent_coef,
     squash: SquashOpt = PPO_DEFAULTS.squash,
-    world: Annotated[
-        str, typer.Option(help="The simulator: sumo (embedded) or carla (a CARLA server).")
-    ] = "sumo",
-    host: Annotated[str | None, typer.Option(help="--world carla: the server's host.")] = None,
-    port: Annotated[
-        int | None, typer.Option(min=1, max=65535, help="--world carla: the server's port.")
-    ] = None,
+    world: WorldOpt = "sumo",
+    host: HostOpt = None,
+    port: PortOpt = None,
 ) -> None:
     """Train a PPO controller (stable-baselines3) in randomised worlds; resumes a folder."""
     from asildrive.rl.rewards.version import load_version

@@ -297,3 +297,21 @@ def routes_document(routes: list[Route], network_name: str, command: str) -> dic
 def _own(h: RouteHazard) -> dict[str, float]:
     """The hazard's parameters that differ from the kind's defaults."""
     return {k: v for k, v in h.params.items() if HAZARDS[h.kind].get(k) != v}
+
+
+def cover(
+    candidates: Sequence[tuple[Any, frozenset[str] | set[str]]], count: int, rng: Any
+) -> list[Any]:
+    """``count`` of the candidates (a route and the controlled junctions it passes), greedily:
+    the one passing the most junctions not yet passed, until all are, then the rest in an
+    order ``rng`` shuffles (both route generators use it)."""
+    pool, seen, chosen = list(candidates), set(), []
+    while pool and len(chosen) < count:
+        best = max(range(len(pool)), key=lambda i: (len(pool[i][1] - seen), -i))
+        if not pool[best][1] - seen:
+            break
+        route, controls = pool.pop(best)
+        chosen.append(route)
+        seen |= controls
+    rng.shuffle(pool)
+    return chosen + [route for route, _ in pool[: count - len(chosen)]]

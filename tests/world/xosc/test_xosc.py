@@ -13,12 +13,11 @@ from typer.testing import CliRunner
 from asildrive.cli import app
 from asildrive.drivers import StackDriver
 from asildrive.episode import run_episode
-from asildrive.messages import TIMING_FIELDS
 from asildrive.world.factory import export_map
 from asildrive.world.scenario import load_scenario, scenario_names
 from asildrive.world.xosc.read import XoscError, import_scenario, read_xosc
 from asildrive.world.xosc.write import export_scenario
-from support import read_trace
+from support import read_trace, untimed
 
 HERE = Path(__file__).parent
 HAND_WRITTEN = HERE / "hand_written_lead_brake.xosc"
@@ -38,18 +37,10 @@ def _strip(source: Path, target: Path) -> None:
     tree.write(str(target), xml_declaration=True, encoding="utf-8")
 
 
-def _untimed(folder: Path) -> list[dict]:
-    trace = read_trace(folder)
-    for tick in trace:
-        for key in TIMING_FIELDS:
-            tick["decision"].pop(key, None)
-    return trace
-
-
 def _drive(world, scenario: str, seed: int, folder: Path) -> tuple[dict, list[dict]]:
     sc = load_scenario(scenario, seed)
     result = run_episode(world, StackDriver(), None, sc, seed, out_dir=folder, steps=STEPS)
-    return result.summary, _untimed(folder)
+    return result.summary, untimed(read_trace(folder))
 
 
 @pytest.mark.slow

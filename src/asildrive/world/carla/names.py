@@ -5,6 +5,8 @@ reads from the backend's source itself."""
 
 from __future__ import annotations
 
+from asildrive.world.carla.convert import WEATHER_FIELDS
+
 USED: dict[str, tuple[str, ...]] = {
     "Client": (
         "set_timeout",
@@ -96,17 +98,7 @@ USED: dict[str, tuple[str, ...]] = {
     "Rotation": ("yaw", "pitch", "roll"),
     "Vector3D": ("x", "y", "z"),
     "VehicleControl": ("throttle", "steer", "brake", "hand_brake"),
-    "WeatherParameters": (
-        "cloudiness",
-        "precipitation",
-        "precipitation_deposits",
-        "wind_intensity",
-        "sun_azimuth_angle",
-        "sun_altitude_angle",
-        "fog_density",
-        "fog_distance",
-        "wetness",
-    ),
+    "WeatherParameters": WEATHER_FIELDS,
     "Image": ("raw_data", "width", "height", "frame"),
     "SensorData": ("frame",),
     "LidarMeasurement": ("raw_data", "frame"),

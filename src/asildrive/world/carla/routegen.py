@@ -20,7 +20,7 @@ from asildrive.messages import Turn
 from asildrive.world.carla.mapview import SPACING_M, lane_key, map_view_of
 from asildrive.world.carla.route import turn_of
 from asildrive.world.mapview import MapView
-from asildrive.world.route import Route, RouteError
+from asildrive.world.route import Route, RouteError, cover
 from asildrive.world.weather import WEATHER_FAMILIES, preset_names, weather_family
 
 MIN_LENGTH_M, MAX_LENGTH_M, TARGET_MAX_M = 300.0, 2000.0, 1200.0
@@ -87,7 +87,7 @@ def generate_routes(
     lengths = {r.id: r.length_m for r in view.roads}
     signalled = {r.id for r in view.roads if r.stop_line}
     rng = random.Random(f"routes-{seed}")
-    found: dict[tuple[str, tuple[Turn, ...]], frozenset[int]] = {}
+    found: dict[tuple[str, tuple[Turn, ...]], frozenset[str]] = {}
     starts = sorted(r for r in graph if graph[r])
     for _ in range(count * CANDIDATES_PER_ROUTE):
         walk = _walk(graph, lengths, signalled, rng.choice(starts), rng)
@@ -98,7 +98,7 @@ def generate_routes(
             f"only {len(found)} distinct routes of {MIN_LENGTH_M:.0f} m - {MAX_LENGTH_M:.0f} m "
             f"with >= {MIN_JUNCTIONS} junctions fit this map ({count} asked)"
         )
-    chosen = _cover(list(found.items()), count, rng)
+    chosen = cover(list(found.items()), count, rng)
     families = {f: [n for n in preset_names() if weather_family(n) == f] for f in WEATHER_FAMILIES}
     return [
         Route(
@@ -119,7 +119,7 @@ def _walk(
     signalled: set[str],
     start: str,
     rng: random.Random,
-) -> tuple[tuple[str, tuple[Turn, ...]], frozenset[int]] | None:
+) -> tuple[tuple[str, tuple[Turn, ...]], frozenset[str]] | None:
     """A random walk to a length drawn in [300 m, 1.2 km]; the route and the signalled
     junctions it passes, or None where it does not fit."""
     target = rng.uniform(MIN_LENGTH_M, TARGET_MAX_M)
@@ -132,27 +132,8 @@ def _walk(
         if len({(e.turn, e.to_road) for e in graph[roads[-1]]}) > 1:
             turns.append(pick.turn)
         if roads[-1] in signalled:
-            lights.add(pick.junction)
+            lights.add(str(pick.junction))
         roads.append(pick.to_road)
         length += pick.length_m + lengths[pick.to_road]
     fits = len(turns) >= MIN_JUNCTIONS and MIN_LENGTH_M <= length <= MAX_LENGTH_M
     return ((start, tuple(turns)), frozenset(lights)) if fits else None
-
-
-def _cover(
-    candidates: list[tuple[tuple[str, tuple[Turn, ...]], frozenset[int]]],
-    count: int,
-    rng: random.Random,
-) -> list[tuple[str, tuple[Turn, ...]]]:
-    """Greedy: the candidate passing the most signalled junctions not yet passed, until all
-    are, then the rest at random."""
-    pool, seen, chosen = list(candidates), set(), []
-    while pool and len(chosen) < count:
-        best = max(range(len(pool)), key=lambda i: (len(pool[i][1] - seen), -i))
-        if not pool[best][1] - seen:
-            break
-        route, lights = pool.pop(best)
-        chosen.append(route)
-        seen |= lights
-    rng.shuffle(pool)
-    return chosen + [route for route, _ in pool[: count - len(chosen)]]

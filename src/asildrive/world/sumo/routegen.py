@@ -17,7 +17,7 @@ from collections.abc import Callable
 from typing import Any
 
 from asildrive.messages import JunctionControl, Turn
-from asildrive.world.route import Route, RouteError, RouteHazard
+from asildrive.world.route import Route, RouteError, RouteHazard, cover
 from asildrive.world.scenario import HAZARDS
 from asildrive.world.sumo.network import RoadNetwork
 from asildrive.world.sumo.routeplan import plan_route
@@ -44,7 +44,7 @@ def generate_routes(
             f"{MAX_LENGTH_M:.0f} m with >= {MIN_JUNCTIONS} junctions fit this network "
             f"({count} asked)"
         )
-    chosen = _cover(network, candidates, count, rng)
+    chosen = cover([(c, _controls(network, *c)) for c in candidates], count, rng)
     weathers = _weathers(rng, count)
     routes = []
     for i, (start, turns) in enumerate(chosen):
@@ -103,26 +103,6 @@ def _controls(network: RoadNetwork, start: str, turns: tuple[Turn, ...]) -> set[
     plan = plan_route(network, Route("c", "", "dev", start, turns, "ClearNoon"))
     controlled = (JunctionControl.TRAFFIC_LIGHT.value, JunctionControl.STOP.value)
     return {j for j, control, _ in plan.junctions if control in controlled}
-
-
-def _cover(
-    network: RoadNetwork, candidates: list, count: int, rng: random.Random
-) -> list[tuple[str, tuple[Turn, ...]]]:
-    """Greedy: the candidate crossing the most controlled junctions not yet crossed, until all
-    are, then the rest drawn at random."""
-    pool = [(c, _controls(network, *c)) for c in candidates]
-    seen: set[str] = set()
-    chosen = []
-    while pool and len(chosen) < count:
-        best = max(range(len(pool)), key=lambda i: (len(pool[i][1] - seen), -i))
-        if not pool[best][1] - seen:
-            break
-        candidate, controls = pool.pop(best)
-        chosen.append(candidate)
-        seen |= controls
-    rng.shuffle(pool)
-    chosen += [c for c, _ in pool[: count - len(chosen)]]
-    return chosen
 
 
 def _weathers(rng: random.Random, count: int) -> list[str]:
