@@ -106,3 +106,13 @@ def test_seeds_pair_worlds_and_drive_the_held_out_ones(tmp_path: Path) -> None:
     )
     assert {p: p.stat().st_mtime_ns for p in tmp_path.rglob("heldout.csv")} == stamps
     assert {p: p.read_text() for p in tmp_path.rglob("episodes.csv")} == rows
+
+
+def test_an_ordering_is_judged_on_paired_seeds() -> None:
+    from asildrive.rl.experiment import paired_difference
+
+    lower = paired_difference([0.05, 0.06, 0.04, 0.05, 0.06], [0.08, 0.09, 0.07, 0.08, 0.10])
+    assert lower["ci95"][1] < 0  # every seed lower: the interval is below 0
+    mixed = paired_difference([0.05, 0.09, 0.04, 0.10, 0.06], [0.08, 0.06, 0.07, 0.07, 0.08])
+    assert mixed["ci95"][0] < 0 < mixed["ci95"][1]
+    assert paired_difference([1.0], [2.0])["ci95"] is None  # one seed: no interval

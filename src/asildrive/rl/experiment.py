@@ -389,4 +389,57 @@ def _tables(data: dict[str, list], held: dict[str, list]) -> str:
                 f"| {v.upper()} | {len(rows)} | {worlds} | {_cell(steps)} | {_cell(off)} "
                 f"| {_cell(sat)} |"
             )
-    return "\n".join(at + final + (out if len(out) > 5 else [])) + "\n"
+    return "\n".join(at + final + (out if len(out) > 5 else []) + _orderings(data)) + "\n"
+
+
+# the paper's orderings, each (version, other, metric, sign): sign -1 "lower than", +1 "higher"
+ORDERINGS = (
+    ("v3", "v2", "avg_lane_error", -1),
+    ("v3", "v0", "curve_steps", 1),
+    ("v3", "v1", "curve_steps", 1),
+    ("v3", "v2", "curve_steps", 1),
+)
+
+
+def paired_difference(a: list[float], b: list[float], n: int = 10_000) -> dict[str, Any]:
+    """Mean of the per-seed differences ``a - b`` (seed k against seed k: the same worlds) and
+    its percentile-bootstrap 95 % interval over seeds (None with fewer than two seeds)."""
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    if len(d) < 2:
+        return {"mean": float(d.mean()) if len(d) else None, "ci95": None, "seeds": len(d)}
+    rng = np.random.default_rng(0)
+    boots = [float(d[rng.integers(0, len(d), len(d))].mean()) for _ in range(n)]
+    lo, hi = np.percentile(boots, [2.5, 97.5])
+    return {"mean": float(d.mean()), "ci95": [float(lo), float(hi)], "seeds": len(d)}
+
+
+def _orderings(data: dict[str, list]) -> list[str]:
+    """Whether the paper's orderings hold on our seeds (final 200 episodes, paired by seed)."""
+    lines = [
+        "",
+        "The paper's orderings on the final 200 episodes, seed k against seed k (the same "
+        "worlds): the mean difference [95 % bootstrap CI over seeds]; it holds when the whole "
+        "interval is on the paper's side, fails when it is on the other, else tied.",
+        "",
+        "| ordering | seeds | difference | reading |",
+        "|---|---|---|---|",
+    ]
+    for a, b, metric, sign in ORDERINGS:
+        if a not in data or b not in data:
+            continue
+        k = min(len(data[a]), len(data[b]))
+        diff = paired_difference(
+            [_final(d, metric) for d in data[a][:k]], [_final(d, metric) for d in data[b][:k]]
+        )
+        word = "lower" if sign < 0 else "higher"
+        claim = f"{a.upper()}'s {LABELS[metric]} {word} than {b.upper()}'s"
+        if diff["ci95"] is None:
+            reading, text = "one seed: not judged", _fmt(diff["mean"])
+        else:
+            lo, hi = diff["ci95"]
+            side = (hi < 0) if sign < 0 else (lo > 0)
+            other = (lo > 0) if sign < 0 else (hi < 0)
+            reading = "holds" if side else "fails" if other else "tied"
+            text = f"{_fmt(diff['mean'])} [{_fmt(lo)}, {_fmt(hi)}]"
+        lines.append(f"| {claim} | {k} | {text} | {reading} |")
+    return lines if len(lines) > 6 else []
