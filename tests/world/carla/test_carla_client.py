@@ -294,3 +294,15 @@ def test_the_light_ahead_is_looked_up_from_the_map_not_the_trigger_box() -> None
     path = LaneRoute(start).ahead(start, LIGHT_RANGE_M)
     light, info = light_ahead(Ids(), heads, path, 2.35)
     assert asked == [heads[road.id]] and light is None and info.state.value == "none"
+
+
+@pytest.mark.skipif(not TOWN02.is_file(), reason="../shared/maps/Town02.xodr is not beside")
+def test_a_carla_run_s_meta_gives_its_map_back_without_a_server(tmp_path: Path) -> None:
+    """What replay and report read: meta.json names the server's OpenDRIVE (CarlaWorld caches
+    it); the map view comes back from it with no server."""
+    from asildrive.world.factory import load_map_view
+
+    meta = {"backend": "carla", "map": "Town02", "xodr": str(TOWN02)}
+    assert len(load_map_view(meta).roads) == 40
+    with pytest.raises(WorldError, match="the CARLA run's map file is gone"):
+        load_map_view({**meta, "xodr": str(tmp_path / "gone.xodr")})
