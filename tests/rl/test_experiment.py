@@ -116,3 +116,13 @@ def test_an_ordering_is_judged_on_paired_seeds() -> None:
     mixed = paired_difference([0.05, 0.09, 0.04, 0.10, 0.06], [0.08, 0.06, 0.07, 0.07, 0.08])
     assert mixed["ci95"][0] < 0 < mixed["ci95"][1]
     assert paired_difference([1.0], [2.0])["ci95"] is None  # one seed: no interval
+
+
+def test_the_experiment_s_exploration_default_is_the_chosen_one() -> None:
+    import inspect
+
+    from asildrive.cli.experiment import experiment_curve_rewards
+    from asildrive.rl.experiment import EXPLORATION_LOG_STD, TrainJob
+
+    default = inspect.signature(experiment_curve_rewards).parameters["log_std_init"].default
+    assert default == EXPLORATION_LOG_STD == TrainJob("v0", 0, 1, Path("x"), 10).log_std_init

@@ -14,7 +14,6 @@ from asildrive.cli.options import (
     EntCoefOpt,
     ExecutorOpt,
     JobsOpt,
-    LogStdOpt,
     SquashOpt,
     StepsOpt,
     where,
@@ -57,7 +56,10 @@ def experiment_curve_rewards(
     acts: Annotated[
         str, typer.Option(help="Where the curve policy steers: curves or everywhere.")
     ] = "curves",
-    log_std_init: LogStdOpt = PPO_DEFAULTS.log_std_init,
+    log_std_init: Annotated[
+        float,
+        typer.Option(help="The policy's initial log std (-1: std 0.37, chosen from the pilots)."),
+    ] = -1.0,
     ent_coef: EntCoefOpt = PPO_DEFAULTS.ent_coef,
     squash: SquashOpt = PPO_DEFAULTS.squash,
 ) -> None:

@@ -73,6 +73,12 @@ LABELS = {
 }
 
 
+# the curve experiment's exploration, chosen from one-seed pilots (README, "Towards the 5-seed
+# run"): std 0.37 learned V0 fastest (no off-road from episode 100; std 1 needed 300, std 0.14
+# 500), kept V1 from saturating (clipped share <= 1.2 %, 98 % at std 1) and let V2 and V3 learn
+EXPLORATION_LOG_STD = -1.0
+
+
 @dataclasses.dataclass(frozen=True)
 class TrainJob:
     """One training run of the experiment: a reward version on a seed, then its held-out
@@ -85,7 +91,7 @@ class TrainJob:
     steps: int
     observation: str = "paper"
     acts: str = "curves"
-    log_std_init: float = PPOConfig.log_std_init
+    log_std_init: float = EXPLORATION_LOG_STD
     ent_coef: float = PPOConfig.ent_coef
     held_out: int = 100
     squash: str = PPOConfig.squash
@@ -155,7 +161,7 @@ def run_curve_rewards(
     progress: bool = False,
     observation: str = "paper",
     acts: str = "curves",
-    log_std_init: float = PPOConfig.log_std_init,
+    log_std_init: float = EXPLORATION_LOG_STD,
     ent_coef: float = PPOConfig.ent_coef,
     squash: str = PPOConfig.squash,
 ) -> list[dict[str, Any]]:
