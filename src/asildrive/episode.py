@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import shutil
 import statistics
 from collections import Counter
 from pathlib import Path
@@ -99,6 +100,11 @@ RUN_SCHEMA = "asildrive.run/1"
 def write_meta(out_dir: Path, world: Any, scenario: Scenario, seed: int, driver: Driver) -> None:
     """``meta.json``: what a replay needs besides the trace (the map files), and the driver."""
     files = world.map_files()
+    if files.get("xodr"):  # a CARLA run keeps the server's map: replay and report need no server
+        copy = out_dir / "map.xodr"
+        if Path(files["xodr"]).resolve() != copy.resolve():
+            shutil.copyfile(files["xodr"], copy)
+        files = {**files, "xodr": str(copy.resolve())}
     meta = {
         "schema": RUN_SCHEMA,
         "scenario": scenario.name,

@@ -104,6 +104,7 @@ USED: dict[str, tuple[str, ...]] = {
     "LidarMeasurement": ("raw_data", "frame"),
     "CollisionEvent": ("other_actor", "frame"),
     "LaneInvasionEvent": ("crossed_lane_markings", "frame"),
+    "LaneMarking": ("type",),
     "TrafficLightState": ("Red", "Yellow", "Green", "Off", "Unknown"),
     "LaneType": ("Driving", "Sidewalk"),
 }

@@ -174,8 +174,19 @@ class CarlaWorld:
         self._contacts = []
         if sensor is not None:
             sensor.listen(self._on_collision)
+        invasion = self.session.spawn(
+            library.find("sensor.other.lane_invasion"), carla.Transform(), attach_to=self.ego
+        )
+        if invasion is not None:
+            invasion.listen(self._on_invasion)
         if self.sensors is not None:
             self.sensors.attach(self.session, self.world, self.ego)
+
+    def _on_invasion(self, event: Any) -> None:
+        """CARLA's lane-invasion sensor: a crossed marking becomes a lane-invasion event."""
+        marks = ", ".join(str(m.type) for m in event.crossed_lane_markings)
+        tick = self.tick - max(self._frame - event.frame, 0)
+        self._contacts.append((event.frame, Event(EventKind.LANE_INVASION, tick, f"carla {marks}")))
 
     def _on_collision(self, event: Any) -> None:
         other = event.other_actor
@@ -251,8 +262,11 @@ class CarlaWorld:
         junction, turns = observe.junction(self.route, waypoint, ego, signalled)
         self._junction_m = junction.distance_m
         events = self._oracle.update(self.tick, ego, actors, lane, light, junction)
-        seen = {e.other for e in events}
-        events += [c for f, c in self._contacts if c.other not in seen and f <= frame_id]
+        seen = {e.other for e in events if e.other}  # the box oracle's, by the other actor
+        seen |= {e.kind for e in events if e.kind is EventKind.LANE_INVASION}
+        events += [
+            c for f, c in self._contacts if f <= frame_id and (c.other or c.kind) not in seen
+        ]
         self._contacts = [(f, c) for f, c in self._contacts if f > frame_id]
         points = tuple(transform_from_carla(p.transform)[:2] for p in path)
         density = min(len(actors) / 25.0, 1.0)
