@@ -5,6 +5,7 @@ of the same file, and a missing server is one line."""
 from __future__ import annotations
 
 import ast
+import json
 import math
 import time
 from pathlib import Path
@@ -306,3 +307,24 @@ def test_a_carla_run_s_meta_gives_its_map_back_without_a_server(tmp_path: Path) 
     assert len(load_map_view(meta).roads) == 40
     with pytest.raises(WorldError, match="the CARLA run's map file is gone"):
         load_map_view({**meta, "xodr": str(tmp_path / "gone.xodr")})
+
+
+def test_a_carla_run_folder_keeps_the_server_s_map(tmp_path: Path) -> None:
+    """write_meta copies the OpenDRIVE a CARLA world names into the run folder."""
+    from types import SimpleNamespace
+
+    from asildrive.episode import write_meta
+    from asildrive.world.scenario import random_scenario
+
+    source = tmp_path / "cache.xodr"
+    source.write_text("<OpenDRIVE/>")
+    world = SimpleNamespace(
+        map_files=lambda: {"backend": "carla", "map": "Town02", "xodr": str(source)}
+    )
+    driver = SimpleNamespace(config={"strategy": "base"}, name="stack")
+    run = tmp_path / "run"
+    run.mkdir()
+    write_meta(run, world, random_scenario(1), 1, driver)
+    meta = json.loads((run / "meta.json").read_text())
+    assert meta["xodr"] == str((run / "map.xodr").resolve())
+    assert (run / "map.xodr").read_text() == "<OpenDRIVE/>"
