@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from asildrive.world.base import Simulator, WorldError
+from asildrive.world.cache import network_cache
 from asildrive.world.mapview import MapView
 from asildrive.world.route import NETWORKS, TOWN02_ENV, RouteError
 
@@ -70,12 +71,6 @@ def export_map(net: Path | None, out: Path, backend: str = "sumo") -> Path:
     from asildrive.world.sumo.netbuild import export_opendrive, town_net
 
     return export_opendrive(Path(net) if net is not None else town_net(), Path(out))
-
-
-def network_cache() -> Path:
-    """Where imported networks are kept (``$XDG_CACHE_HOME/asildrive/networks``)."""
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "asildrive" / "networks"
 
 
 def network_for_xodr(xodr: Path, backend: str = "sumo") -> tuple[str | None, Path | None]:

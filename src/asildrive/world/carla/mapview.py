@@ -18,6 +18,7 @@ import math
 from collections import defaultdict
 from typing import Any
 
+from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.world.carla.convert import pose_from_carla
 from asildrive.world.geometry import Point
 from asildrive.world.mapview import (
@@ -31,7 +32,7 @@ from asildrive.world.mapview import (
 )
 
 SPACING_M = 1.0
-TOWN_LIMIT_MPS = 30.0 / 3.6
+TOWN_LIMIT_MPS = UNKNOWN_SPEED_LIMIT_KMH / 3.6  # CARLA's towns are signed 30 km/h
 TRAFFIC_LIGHT = "1000001"  # the OpenDRIVE signal type of a traffic light
 STOP_SIGN = "206"
 

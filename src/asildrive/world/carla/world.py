@@ -77,7 +77,7 @@ class CarlaWorld:
     def _save_map(self) -> Path:
         """The server's OpenDRIVE, cached: a run's ``meta.json`` names it, so replay and report
         rebuild the map view with no server."""
-        from asildrive.world.factory import network_cache
+        from asildrive.world.cache import network_cache
 
         path = network_cache() / f"carla-{self.map_name}.xodr"
         path.parent.mkdir(parents=True, exist_ok=True)
