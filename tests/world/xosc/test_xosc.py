@@ -148,3 +148,18 @@ def test_the_cli_exits_2_on_a_malformed_file(tmp_path: Path) -> None:
     assert result.exit_code == 2
     err = result.stderr.strip()
     assert len(err.splitlines()) == 1 and str(path) in err and "Traceback" not in result.output
+
+
+@pytest.mark.slow
+def test_a_random_scenario_round_trips_with_its_category_given(world, tmp_path: Path) -> None:
+    """A random world (drawn storm times and fault windows: exact in the file) comes back as
+    the same episode; its category is nominal by definition, which the content cannot say."""
+    seed = 23  # a storm rolls in
+    assert load_scenario("random", seed).storm is not None
+    export_scenario("random", seed, tmp_path / "random.xosc")
+    _strip(tmp_path / "random.xosc", tmp_path / "stripped.xosc")
+    data, _ = import_scenario(tmp_path / "stripped.xosc", category="nominal")
+    (tmp_path / "random.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    _, trace = _drive(world, "random", seed, tmp_path / "original")
+    _, back = _drive(world, str(tmp_path / "random.yaml"), seed, tmp_path / "imported")
+    assert back == trace

@@ -592,7 +592,7 @@ def _weather(
         r.notes.append("environment changes: one blend kept, from the first change to the last")
     (t0, _), (t1, end) = frames[0], frames[-1]
     duration = max(t1 - t0, TICK_S * 2)  # a single change: a blend of two ticks
-    return start, {"to": end, "start_s": round(t0, 6), "duration_s": round(duration, 6)}
+    return start, {"to": end, "start_s": t0, "duration_s": duration}
 
 
 def _hazard(
@@ -648,7 +648,7 @@ def _ahead(
     if kind == "obstacle":
         hazard: dict[str, Any] = {"kind": "blocked_lane", "gap_m": round(clear_m, 2)}
         if name in events["deletes"]:
-            hazard["duration_s"] = round(events["deletes"][name], 6)
+            hazard["duration_s"] = events["deletes"][name]
         return hazard
     gap = round(clear_m - entity["length"] / 2, 2)
     if kind == "bicycle":
@@ -656,7 +656,7 @@ def _ahead(
     r.notes.append("the lead keeps the ego's pace (at least 5 m/s), as the template's lead does")
     if name in events["brakes"]:
         at_s, rate = events["brakes"][name]
-        return {"kind": "lead_brake", "gap_m": gap, "at_s": round(at_s, 6), "decel_mps2": rate}
+        return {"kind": "lead_brake", "gap_m": gap, "at_s": at_s, "decel_mps2": rate}
     if events["faults"]:
         return {"kind": "sensor_fault", "lead_gap_m": gap}
     return {"kind": "close_lead", "gap_m": gap}

@@ -189,7 +189,7 @@ def _events(resolved: ResolvedScenario) -> list[Any]:
         groups.append(_group("obstacle", None, event))
     for k, fault in enumerate(scenario.faults):
         event = xosc.Event(f"fault_{k}", xosc.Priority.parallel)
-        command = f"{fault.fault.value} duration_s={fault.duration_s:g}"
+        command = f"{fault.fault.value} duration_s={fault.duration_s!r}"  # exact
         custom = xosc.CustomCommandAction("SensorFault", command)
         event.add_action(fault.fault.value, xosc.UserDefinedAction(custom))
         event.add_trigger(_at_time(fault.start_s))
@@ -228,7 +228,7 @@ def _speed(mps: float) -> Any:
 def _at_time(t: float, name: str = "at_time", point: str = "start") -> Any:
     from scenariogeneration import xosc
 
-    condition = xosc.SimulationTimeCondition(round(t, 6), xosc.Rule.greaterOrEqual)
+    condition = xosc.SimulationTimeCondition(t, xosc.Rule.greaterOrEqual)  # exact: a seed's times
     return xosc.ValueTrigger(name, 0.0, xosc.ConditionEdge.none, condition, point)
 
 
