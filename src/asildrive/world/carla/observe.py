@@ -62,10 +62,11 @@ def ego_state(ego: Any, carla_map: Any, distance_m: float, previous_mps: float) 
     )
 
 
-def actors(world: Any, ego_id: int, ego: EgoState, carla_map: Any) -> tuple[ActorState, ...]:
-    """Vehicles, cyclists and walkers within the sensing radius, by id."""
+def actors(everyone: Any, ego_id: int, ego: EgoState, carla_map: Any) -> tuple[ActorState, ...]:
+    """Vehicles, cyclists and walkers of the server's actor list within the sensing radius,
+    by id."""
     out = []
-    for actor in world.get_actors():
+    for actor in everyone:
         type_id = actor.type_id
         if actor.id == ego_id or not type_id.startswith(("vehicle.", "walker.")):
             continue
@@ -108,16 +109,17 @@ def lane_geometry(ego: EgoState, waypoint: Any, path: list[Any]) -> LaneGeometry
 
 
 def junction(
-    route: LaneRoute, waypoint: Any, ego: EgoState, signalled: bool
+    route: LaneRoute, path: list[Any], ego: EgoState, signalled: bool
 ) -> tuple[IntersectionInfo, tuple[RouteTurn, ...]]:
-    """The junction ahead (distance from the front bumper, its exits, its control) and the
-    route's turn there."""
-    distance, exits = route.junction_ahead(waypoint)
+    """The junction ahead on ``path`` (the route's waypoints from the ego's: distance from the
+    front bumper, its exits, its control) and the route's turn there."""
+    waypoint = path[0]
+    distance, exits = route.junction_ahead(waypoint, path)
     distance = max(distance - ego.length_m / 2.0, 0.0)
     at = bool(waypoint.is_junction)
     control = JunctionControl.TRAFFIC_LIGHT if signalled else JunctionControl.PRIORITY
     approaching = not at and distance <= APPROACH_M and len(exits) > 1
-    turn = route.turn_ahead(waypoint) or Turn.STRAIGHT  # the branch the path takes there
+    turn = route.turn_ahead(waypoint, path) or Turn.STRAIGHT  # the branch the path takes there
     turns = (RouteTurn(turn, distance),) if math.isfinite(distance) else ()
     info = IntersectionInfo(
         at_intersection=at,
@@ -152,10 +154,11 @@ def light_ahead(
     return None, TrafficLightInfo()
 
 
-def signal_states(world: Any) -> tuple[SignalState, ...]:
-    """Every traffic light's state at each of its stop lines (keys: OpenDRIVE ids)."""
+def signal_states(everyone: Any) -> tuple[SignalState, ...]:
+    """Every traffic light of the server's actor list, its state at each of its stop lines
+    (keys: OpenDRIVE ids)."""
     out = []
-    for light in world.get_actors().filter("traffic.traffic_light"):
+    for light in everyone.filter("traffic.traffic_light"):
         state = LIGHT_STATES.get(str(light.get_state()), TrafficLightState.UNKNOWN)
         for stop in light.get_stop_waypoints():
             x, y, _ = transform_from_carla(stop.transform)

@@ -94,9 +94,10 @@ class LaneRoute:
         pick = branches.get(turn or Turn.STRAIGHT) or branches.get(Turn.STRAIGHT)
         return pick if pick is not None else options[0]
 
-    def turn_ahead(self, waypoint: Any) -> Turn | None:
-        """The turn the path takes at the next junction (None: no junction ahead)."""
-        path = self.ahead(waypoint)
+    def turn_ahead(self, waypoint: Any, path: list[Any] | None = None) -> Turn | None:
+        """The turn the path (``ahead(waypoint)`` unless given) takes at the next junction
+        (None: no junction ahead)."""
+        path = path if path is not None else self.ahead(waypoint)
         for k, wp in enumerate(path):
             if wp.is_junction and k:
                 return turn_of(path[k - 1], _out_of_junction(wp))
@@ -107,9 +108,12 @@ class LaneRoute:
         path = self.ahead(waypoint)
         return next((path[k - 1] for k, wp in enumerate(path) if wp.is_junction and k), None)
 
-    def junction_ahead(self, waypoint: Any) -> tuple[float, tuple[JunctionExit, ...]]:
-        """The distance to the next junction's entry along the path and its exits."""
-        path = self.ahead(waypoint)
+    def junction_ahead(
+        self, waypoint: Any, path: list[Any] | None = None
+    ) -> tuple[float, tuple[JunctionExit, ...]]:
+        """The distance to the next junction's entry along the path (``ahead(waypoint)``
+        unless given) and its exits."""
+        path = path if path is not None else self.ahead(waypoint)
         for k, wp in enumerate(path):
             if wp.is_junction:
                 entry = path[k - 1] if k else wp

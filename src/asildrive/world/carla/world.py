@@ -38,7 +38,7 @@ from asildrive.world.carla.convert import (
 )
 from asildrive.world.carla.hazards import CarlaHazard
 from asildrive.world.carla.mapview import TOWN_LIMIT_MPS, lane_key, map_view_of
-from asildrive.world.carla.route import LaneRoute
+from asildrive.world.carla.route import LOOKAHEAD_M, LaneRoute
 from asildrive.world.carla.sensors import CarlaSensors
 from asildrive.world.carla.traffic import spawn_traffic
 from asildrive.world.scenario import Scenario, weather_schedule
@@ -71,12 +71,12 @@ class CarlaWorld:
         self._xodr = self._save_map()
         self.ego: Any = None
         self.scenario: Scenario | None = None
+        self.hazards: list[CarlaHazard] = []
         self._contacts: list[tuple[int, Event]] = []  # (frame, contact) from the sensor's thread
         self._frame = 0
 
     def _save_map(self) -> Path:
-        """The server's OpenDRIVE, cached: a run's ``meta.json`` names it, so replay and report
-        rebuild the map view with no server."""
+        """The server's OpenDRIVE, cached (a run copies it: replay needs no server)."""
         from asildrive.world.cache import network_cache
 
         path = network_cache() / f"carla-{self.map_name}.xodr"
@@ -97,7 +97,7 @@ class CarlaWorld:
         return plan_route(self.map_view, self._graph, route)
 
     def hazard_record(self) -> dict[str, Any]:
-        records = [h.record() for h in getattr(self, "hazards", [])]
+        records = [h.record() for h in self.hazards]
         if not records:
             return {"kind": "none", "present": False, "first_tick": None, "detail": ""}
         first = min(
@@ -253,13 +253,14 @@ class CarlaWorld:
         self._last_speed = ego.speed_mps
         self._distance += ego.speed_mps * TICK_S
         waypoint = self._on_path(carla_map.get_waypoint(self.ego.get_transform().location), ego)
-        path = self._path = self.route.ahead(waypoint)
-        actors = observe.actors(self.world, self.ego.id, ego, carla_map)
-        lane = observe.lane_geometry(ego, waypoint, path)
         far = self.route.ahead(waypoint, observe.LIGHT_RANGE_M)  # the light is known that far
+        path = self._path = far[: int(LOOKAHEAD_M / self.route.step_m)]
+        everyone = self.world.get_actors()  # one round trip a tick: actors and lights
+        actors = observe.actors(everyone, self.ego.id, ego, carla_map)
+        lane = observe.lane_geometry(ego, waypoint, path)
         self._light, light = observe.light_ahead(self.world, self._heads, far, ego.length_m / 2)
         signalled = self._light is not None
-        junction, turns = observe.junction(self.route, waypoint, ego, signalled)
+        junction, turns = observe.junction(self.route, path, ego, signalled)
         self._junction_m = junction.distance_m
         events = self._oracle.update(self.tick, ego, actors, lane, light, junction)
         seen = {e.other for e in events if e.other}  # the box oracle's, by the other actor
@@ -284,7 +285,7 @@ class CarlaWorld:
             cross_traffic_observable=signalled or not junction.approaching,
             occluded_ids=frozenset(),
             faults=tuple(f.fault for f in scenario.faults if f.active(self.time_s)),
-            lights=observe.signal_states(self.world),
+            lights=observe.signal_states(everyone),
             path=points[::2],
             events=tuple(events),
             next_turn=turns[0].turn if turns else Turn.LANE_FOLLOW,

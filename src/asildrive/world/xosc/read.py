@@ -393,7 +393,6 @@ def _events(r: _Reader, root: Any, entities: dict[str, Any]) -> dict[str, Any]:
         "red": None,  # trigger distance
         "deletes": {},  # actor -> t
         "faults": [],
-        "event_actors": set(),
     }
     for story in root.findall("Storyboard/Story"):
         for act in story.findall("Act"):
@@ -438,9 +437,8 @@ def _condition(r: _Reader, trigger: Any) -> tuple[str, float, Any]:
         if distance.get("rule") not in ("lessThan", "lessOrEqual"):
             raise r.outside(distance, f"rule {distance.get('rule')!r}")
         return "distance", r.number(distance, "value"), distance
-    inner = next((c for c in condition.iter() if _local(c.tag).endswith("Condition")), condition)
     deepest = [c for c in condition.iter() if _local(c.tag).endswith("Condition")]
-    raise r.outside(deepest[-1] if deepest else inner)
+    raise r.outside(deepest[-1] if deepest else condition)
 
 
 def _event(
@@ -505,7 +503,6 @@ def _on_speed(r: _Reader, action: Any, actors: list[str], entities: Any, trigger
             raise r.outside(speed, "a car's stop at a rate is the speed change it reads")
         t = _needs(r, trigger, "time", "a brake")
         out["brakes"][name] = (t, abs(r.number(dynamics, "value")))
-        out["event_actors"].add(name)
 
 
 def _on_position(r: _Reader, action: Any, actors: list[str], entities: Any, trigger: Any, out):
