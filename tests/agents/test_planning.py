@@ -14,10 +14,12 @@ from asildrive.agents.planning import (
     PlanningConfig,
     best_turn,
     choose_turn,
+    curve_ahead_speed_kmh,
     curve_speed_kmh,
     exit_score,
     lane_index,
     next_phase,
+    path_curvatures,
     planning_confidence,
 )
 from asildrive.messages import (
@@ -319,3 +321,37 @@ def test_the_free_space_ahead_binds_like_a_stopped_lead() -> None:
     assert rec.metrics["binding"] == "free_space" and rec.speed_cap_kmh == pytest.approx(18.0)
     unknown = dataclasses.replace(state, front_distance_m=math.nan)
     assert PlanningAgent(seed=0).recommend(unknown).speed_cap_kmh == 0.0  # no free space known
+
+
+def _bend_path(radius_m: float, straight_m: float) -> tuple[tuple[float, float], ...]:
+    """Points every 2 m: ``straight_m`` straight ahead, then a right bend of ``radius_m``."""
+    pts = [(2.0 * i, 0.0) for i in range(1, int(straight_m / 2.0) + 1)]
+    for j in range(1, 15):
+        a = 2.0 * j / radius_m
+        pts.append((straight_m + radius_m * math.sin(a), -radius_m * (1.0 - math.cos(a))))
+    return tuple(pts)
+
+
+def test_path_curvatures_of_a_bend() -> None:
+    bends = path_curvatures(_bend_path(8.0, 10.0), 4.0)
+    assert [k for s, k in bends if s < 7.0] == [0.0, 0.0, 0.0]
+    assert all(k == pytest.approx(-1.0 / 8.0) for s, k in bends if s > 14.0)
+    assert path_curvatures(((2.0, math.nan), (4.0, 0.0), (6.0, 0.0)), 4.0) == []
+    assert curve_ahead_speed_kmh([(2.0 * i, 0.0) for i in range(1, 20)], 2.0, 1.5, 4.0) == math.inf
+
+
+def test_a_bend_ahead_is_approached_at_its_curve_speed_and_binds_over_fusion() -> None:
+    """Town02 route 15 seed 2: the lane's own curvature (6 m ahead) was the only curve speed,
+    and a fusion input; the ego entered an 8 m bend at 27 km/h (6 m/s2 across) and left its
+    lane by 1.1 m. The bend ahead caps the speed: sqrt(v_curve^2 + 2 a s), a hard cap."""
+    state = dataclasses.replace(
+        CRUISE, road=RoadInfo(speed_limit_kmh=50.0), path=_bend_path(8.0, 20.0)
+    )
+    rec = PlanningAgent(seed=0).recommend(state)
+    v_curve = math.sqrt(2.0 * 8.0)  # m/s at 2 m/s2 across
+    first_full = 20.0 + 4.0  # the first point whose chords lie in the bend
+    expected = math.sqrt(v_curve**2 + 2.0 * 1.5 * first_full) * 3.6
+    assert rec.metrics["binding"] == "curve_ahead"
+    assert rec.target_speed_kmh < expected + 1e-6
+    assert rec.target_speed_kmh > math.sqrt(v_curve**2 + 2.0 * 1.5 * 20.0) * 3.6 - 5.0
+    assert rec.speed_cap_kmh == pytest.approx(rec.target_speed_kmh)

@@ -4,13 +4,17 @@ Road model (memory): the lane index ``round(center_offset / lane_width)`` (0 the
 left), the junction phase ``CRUISE -> APPROACHING -> IN_JUNCTION -> CRUISE`` and the number of
 junctions passed.
 
-Target speed = min of: the speed limit; the curve speed ``sqrt(a_lat_max / |curvature|)``; the
-junction speed in a junction (lower when turning), reached at its entry by a comfortable
+Target speed = min of: the speed limit; the curve speed ``sqrt(a_lat_max / |curvature|)`` of
+the lane here and of every bend of the planned path ahead, reached there by a comfortable
+deceleration (``sqrt(v_curve^2 + 2 a s)``, a bend ``s`` metres ahead); the junction speed in a
+junction (lower when turning), reached at its entry by a comfortable
 deceleration on the approach (``sqrt(v_j^2 + 2 a d)``); the constant time-gap
 following speed :func:`~asildrive.knowledge.following.time_gap_speed_kmh` for the nearest vehicle
 ahead in the ego lane; the same law on the free space ahead (the front distance along the
 planned path: a car standing across the path inside a junction is approached as a stopped lead,
-not at speed until the TTC check brakes). The two gap speeds bind over fusion.
+not at speed until the TTC check brakes). The two gap speeds and the curve speed bind over
+fusion: a bend taken faster than the tyres' lateral acceleration allows leaves the lane
+whatever the other agents prefer.
 
 Turns (rule-based, the default): the first time a junction with exits is seen, each exit scores
 ``w_distance * min(free_length / length_norm, 1) + exploration * U[0, 1)
@@ -26,6 +30,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import itertools
 import math
 import random
 from collections import deque
@@ -65,7 +70,9 @@ class PlanningConfig:
     approach_speed_kmh: float = 20.0  # km/h approaching / crossing a junction straight on
     turn_speed_kmh: float = 12.0  # km/h approaching / in a junction with a left or right turn
     approach_decel_mps2: float = 1.5  # m/s^2, the junction speed is reached at the junction by
-    # braking this gently (a comfortable deceleration), not held on the whole approach
+    # braking this gently (a comfortable deceleration), not held on the whole approach; a
+    # bend's curve speed at the bend likewise
+    curve_chord_m: float = 4.0  # m, a path bend's curvature is measured over chords this long
     standstill_m: float = 4.0  # m, time-gap policy gap at standstill
     time_gap_s: float = 2.0  # s, time-gap policy
     follow_classes: tuple[ObjectClass, ...] = (ObjectClass.VEHICLE, ObjectClass.CYCLIST)
@@ -102,6 +109,51 @@ def curve_speed_kmh(curvature_1pm: float, a_lat_max_mps2: float) -> float:
     if k == 0.0:
         return math.inf
     return mps_to_kmh(math.sqrt(a_lat_max_mps2 / k))
+
+
+def path_curvatures(
+    path: Sequence[tuple[float, float]], chord_m: float
+) -> list[tuple[float, float]]:
+    """(distance ahead, curvature) along a path: the curvature of the circle through the points
+    ``chord_m`` before and after each point (Menger: ``4 area / (a b c)``), measured from the
+    bumper. Too short a path, or one with a non-finite point: no bends (an empty list)."""
+    pts = [(0.0, 0.0), *path]
+    if len(pts) < 3 or not all(math.isfinite(x) and math.isfinite(y) for x, y in pts):
+        return []
+    along = [0.0]
+    for (x0, y0), (x1, y1) in itertools.pairwise(pts):
+        along.append(along[-1] + math.hypot(x1 - x0, y1 - y0))
+    out, lo, hi = [], 0, 0
+    for i, s in enumerate(along):
+        while along[lo] < s - chord_m and lo < i:
+            lo += 1
+        hi = max(hi, i)
+        while hi < len(pts) - 1 and along[hi] < s + chord_m:
+            hi += 1
+        if lo == i or hi == i or s - along[lo] < chord_m / 2 or along[hi] - s < chord_m / 2:
+            continue
+        out.append((s, _menger(pts[lo], pts[i], pts[hi])))
+    return out
+
+
+def _menger(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> float:
+    """Signed curvature of the circle through three points (> 0: a left bend)."""
+    cross = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+    sides = math.dist(a, b) * math.dist(b, c) * math.dist(a, c)
+    return 2.0 * cross / sides if sides > 1e-9 else 0.0
+
+
+def curve_ahead_speed_kmh(
+    path: Sequence[tuple[float, float]], a_lat_max_mps2: float, decel_mps2: float, chord_m: float
+) -> float:
+    """The fastest speed now from which every bend of the path ahead is reached at its curve
+    speed by braking at ``decel_mps2``: ``min_s sqrt(v_curve(s)^2 + 2 a s)`` (inf: no bend)."""
+    best = math.inf
+    for s, k in path_curvatures(path, chord_m):
+        if k != 0.0:
+            at = curve_speed_kmh(k, a_lat_max_mps2)
+            best = min(best, approach_speed_kmh(at, s, decel_mps2))
+    return best
 
 
 def approach_speed_kmh(at_kmh: float, distance_m: float, decel_mps2: float) -> float:
@@ -197,6 +249,11 @@ def speed_caps(
         "limit": speed_limit_kmh(state.road.speed_limit_kmh, config),
         "curve": curve_speed_kmh(curvature, config.a_lat_max_mps2),
     }
+    ahead = curve_ahead_speed_kmh(
+        state.path, config.a_lat_max_mps2, config.approach_decel_mps2, config.curve_chord_m
+    )
+    if math.isfinite(ahead):
+        caps["curve_ahead"] = ahead
     if phase is not JunctionPhase.CRUISE:
         turning = turn in (Turn.LEFT, Turn.RIGHT)
         at = config.turn_speed_kmh if turning else config.approach_speed_kmh
@@ -209,6 +266,14 @@ def speed_caps(
     free = max(finite_or(state.front_distance_m, 0.0), 0.0)  # unknown: no free space
     caps["free_space"] = time_gap_speed_kmh(free, config.standstill_m, config.time_gap_s)
     return caps
+
+
+HARD_CAPS = ("following", "free_space", "curve", "curve_ahead")  # bind over fusion (physics)
+
+
+def hard_cap_kmh(caps: dict[str, float]) -> float:
+    """The caps fusion may not exceed: the gaps to what is ahead and the bends' speeds."""
+    return min(caps.get(name, math.inf) for name in HARD_CAPS)
 
 
 def planning_confidence(lane_confidence: float, config: PlanningConfig) -> float:
@@ -331,7 +396,7 @@ class PlanningAgent:
             confidence=planning_confidence(state.lane.confidence, self.config),
             reasoning=tuple(reasoning),
             turn=turn,
-            speed_cap_kmh=min(caps.get("following", math.inf), caps["free_space"]),  # gaps bind
+            speed_cap_kmh=hard_cap_kmh(caps),
             metrics=self._metrics(caps, binding, turn),
         )
 

@@ -28,6 +28,7 @@ from asildrive.world.route import Route, RoutePlan
 from asildrive.world.scenario import HAZARDS, ResolvedScenario, Scenario, weather_schedule
 from asildrive.world.sumo import session, spawn
 from asildrive.world.sumo.egoroute import EgoRoute
+from asildrive.world.sumo.giveway import GiveWay
 from asildrive.world.sumo.hazards import Hazard, make_hazard
 from asildrive.world.sumo.jams import clear_jams
 from asildrive.world.sumo.mapbuild import map_view
@@ -61,6 +62,8 @@ class WorldConfig:
     jam_vehicles: int = 25  # moving vehicles within the sensing radius that make density 1
     camera_fov_half_deg: float = 100.0  # occlusion is judged inside this half angle (front camera
     # plus the side coverage of a production rig); perception reports nothing outside it
+    give_way: bool = True  # background drivers and walkers brake for the ego's true box
+    # (world.sumo.giveway: as CARLA's Traffic Manager does); False: SUMO's own model only
 
 
 class SumoWorld:
@@ -89,6 +92,8 @@ class SumoWorld:
         self.hazard: Hazard | None = None
         self.track: EgoTrack | None = None
         self._respawns = 0
+        self.give_way = GiveWay()
+        self._actors: tuple = ()  # the last observation's actors (the give-way reads them)
 
     # --- what the stack reads besides observations ----------------------------------------
 
@@ -174,6 +179,7 @@ class SumoWorld:
         self._oracle = oracles.Oracle(self.map_view, scenario.collisions_when_standing)
         self._respawns = 0
         self.sight.new_episode()  # parked cars differ
+        self.give_way.reset()
         return self._observe(())
 
     def _start_edge(self, scenario: Scenario, seed: int) -> str:
@@ -192,6 +198,8 @@ class SumoWorld:
         if self.ls is None or not session.is_started():
             return self.reset(scenario, seed)
         ls, net = self.ls, self.network
+        self.give_way.release_all(ls)
+        self._actors = ()
         spawn.remove_ego(ls, self.config.sensing_radius_m)
         ls.simulationStep()
         self._start(scenario, seed)
@@ -225,6 +233,9 @@ class SumoWorld:
         track.ego.step(command, TICK_S, road_friction(w))
         track.sync()
         self.hazard.tick()
+        walkers_gone = 0
+        if self.config.give_way:
+            walkers_gone = self.give_way.apply(ls, track.ego, self._actors)
         ls.simulationStep()
         track.check_in_sumo()
         self.tick += 1
@@ -232,7 +243,9 @@ class SumoWorld:
         sensed = self.observer.sensed(track)  # the results keep a removed vehicle this tick
         cleared = clear_jams(ls, sensed)
         self.traffic.replenish(
-            ls, ls.simulation.getArrivedNumber() + cleared, ls.simulation.getArrivedPersonNumber()
+            ls,
+            ls.simulation.getArrivedNumber() + cleared,
+            ls.simulation.getArrivedPersonNumber() + walkers_gone,
         )
         return self._observe((), sensed)
 
@@ -247,6 +260,7 @@ class SumoWorld:
         s = path.s_list[i]
         sensed = observer.sensed(track) if sensed is None else sensed
         actors = observer.actors(track, self.traffic.parked, self.hazard.extra_actors(), sensed)
+        self._actors = actors
         w = self.weather.at(self.time_s)
         lane = observer.lane_geometry(track, i, offset, s)
         junction = observer.junction(track, s)

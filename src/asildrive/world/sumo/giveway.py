@@ -1,0 +1,194 @@
+"""Background road users brake for the ego where it really is, as CARLA's do.
+
+SUMO's drivers see the ego only through the lane it is mapped to and the links it announces:
+moved each tick with ``moveToXY``, standing inside a junction or off its lane's centre, it is
+invisible to a car turning into its exit lane, and SUMO's walkers walk on along their crossing
+or sidewalk into a car that stands on it. CARLA's Traffic Manager has a collision stage that
+brakes a vehicle for any actor in its path, the ego included, and the Leaderboard's walkers do
+not walk into cars. So here, before each SUMO step, every background mover near the ego whose
+own motion over the next ``HORIZON_S`` (constant speed and turn rate) would bring its box onto
+the ego's (the ego's motion predicted the same way) is held: a vehicle brakes as hard as it
+must to stop short, at most ``MAX_DECEL_MPS2`` (a driver's hard braking: one the ego cuts in
+front of too closely still hits it); a walker waits for a *standing* ego only (a moving ego
+must yield to walkers itself: the crosswalk oracle judges that). Both go on when the conflict
+is gone. A walker held ``WALKER_JAM_S`` (each waits for the other: SUMO's walkers cannot step
+around a car) leaves the simulation, as the gridlocked vehicles of ``jams`` do.
+
+Scenario hazards' scripted actors are left to their scripts, parked cars do not move. The
+result depends only on the poses: the same episode and seed give the same traffic.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import math
+from collections.abc import Iterable
+from typing import Any
+
+from asildrive.defaults import TICK_S
+from asildrive.messages import ObjectClass
+from asildrive.world.base import ActorState
+from asildrive.world.ego import EgoVehicle
+from asildrive.world.geometry import box_corners, convex_overlap
+
+HORIZON_S = 2.0  # [s] how far ahead a mover's path is followed
+STEP_S = 0.25  # [s] ... in steps of this
+VEHICLE_MARGIN_M = 0.3  # [m] the ego's box grown by this on every side for a driver ...
+WALKER_MARGIN_M = 0.1  # [m] ... and for a walker (who passes a car's side close by)
+WALKER_JAM_S = 10.0  # [s] a walker held this long while the ego stands is in a deadlock (it
+# waits for the ego, the ego for it): it leaves, as jams.py's gridlocked vehicles do
+MAX_DECEL_MPS2 = 6.0  # [m/s^2] the hardest a background driver brakes for the ego
+MIN_DECEL_MPS2 = 1.5  # [m/s^2] the gentlest braking once it has to slow down at all
+STOP_SHORT_M = 1.0  # [m] a vehicle aims to stand this far before the conflict
+MOVING_MPS = 0.3  # [m/s] slower than this a mover stands (and needs no holding)
+PROBE_MPS = 3.0  # [m/s] a held vehicle that stands is released only if at this speed it
+# would not meet the ego (a held walker: at its own speed)
+NEAR_M = 30.0  # [m] movers further from the ego than this are not checked
+_TIMES = tuple(STEP_S * k for k in range(0, int(HORIZON_S / STEP_S) + 1))
+
+
+@dataclasses.dataclass
+class GiveWay:
+    """Which movers are held for the ego, and the last headings (turn rates) of those near it."""
+
+    held_vehicles: dict[str, float] = dataclasses.field(default_factory=dict)  # id -> speed
+    held_walkers: dict[str, float] = dataclasses.field(default_factory=dict)  # id -> own speed
+    held_ticks: dict[str, int] = dataclasses.field(default_factory=dict)  # walker id -> ticks
+    _yaw: dict[str, float] = dataclasses.field(default_factory=dict)
+
+    def apply(self, ls: Any, ego: EgoVehicle, actors: Iterable[ActorState]) -> int:
+        """Hold the movers that would run into the ego and release the others (before
+        ``simulationStep``); ``actors``: the world's actors of the last observation. How many
+        deadlocked walkers left the simulation (the traffic replaces them)."""
+        movers = [a for a in actors if not (a.parked or a.scripted)]
+        yaw_rates = {a.id: _yaw_rate(a, self._yaw.get(a.id)) for a in movers}
+        self._yaw = {a.id: a.yaw for a in movers}
+        paths = {m: _ego_boxes(ego, m) for m in (VEHICLE_MARGIN_M, WALKER_MARGIN_M)}
+        cx, cy = ego.center
+        standing = ego.speed_mps < MOVING_MPS
+        vehicles, walkers = {}, {}
+        for a in movers:
+            speed = self._probe_speed(a)
+            if speed < MOVING_MPS or math.hypot(a.x - cx, a.y - cy) > NEAR_M:
+                continue
+            walker = a.kind is ObjectClass.PEDESTRIAN
+            if walker and not standing:
+                continue  # a moving ego yields to walkers (rules 20-25), not they to it
+            margin = WALKER_MARGIN_M if walker else VEHICLE_MARGIN_M
+            t = _conflict_time(a, speed, yaw_rates[a.id], paths[margin])
+            if t is None:
+                continue
+            if walker:
+                walkers[a.id] = self.held_walkers.get(a.id, a.speed_mps)
+            elif a.speed_mps < MOVING_MPS:
+                vehicles[a.id] = 0.0  # held and standing: stays
+            else:
+                vehicles[a.id] = _braked_speed(a.speed_mps, t)
+        self._release(ls, vehicles, walkers)
+        for vid in sorted(vehicles):
+            _call(ls.vehicle.setSpeed, vid, vehicles[vid])
+        self.held_ticks = {pid: self.held_ticks.get(pid, 0) + 1 for pid in walkers}
+        gone = 0
+        for pid in sorted(walkers):
+            if self.held_ticks[pid] * TICK_S >= WALKER_JAM_S:
+                _call(ls.person.remove, pid)
+                self.held_walkers.pop(pid, None)
+                del self.held_ticks[pid]
+                gone += 1
+                continue
+            self.held_walkers[pid] = walkers[pid]
+            _call(ls.person.setSpeed, pid, 0.0)
+        self.held_vehicles = vehicles
+        return gone
+
+    def _probe_speed(self, a: ActorState) -> float:
+        """The speed a mover's path is followed at: its own, or for one held and standing the
+        speed it would go at when released."""
+        if a.speed_mps >= MOVING_MPS:
+            return a.speed_mps
+        if a.id in self.held_walkers:
+            return self.held_walkers[a.id]
+        return PROBE_MPS if a.id in self.held_vehicles else 0.0
+
+    def _release(self, ls: Any, vehicles: dict[str, float], walkers: dict[str, float]) -> None:
+        for vid in sorted(set(self.held_vehicles) - set(vehicles)):
+            _call(ls.vehicle.setSpeed, vid, -1.0)  # back to SUMO's own driving
+        for pid in sorted(set(self.held_walkers) - set(walkers)):
+            _call(ls.person.setSpeed, pid, self.held_walkers.pop(pid))
+
+    def release_all(self, ls: Any) -> None:
+        """Let every held mover go (a respawn: the running traffic goes on without the ego)."""
+        self._release(ls, {}, {})
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget every hold (a new simulation has none)."""
+        self.held_vehicles.clear()
+        self.held_walkers.clear()
+        self.held_ticks.clear()
+        self._yaw.clear()
+
+
+def _call(fn: Any, *args: Any) -> None:
+    # (a TraCIException: the mover has left the simulation since the last observation)
+    with contextlib.suppress(Exception):
+        fn(*args)
+
+
+def _yaw_rate(a: ActorState, last_yaw: float | None) -> float:
+    if last_yaw is None:
+        return 0.0
+    d = (a.yaw - last_yaw + math.pi) % (2.0 * math.pi) - math.pi
+    return d / TICK_S
+
+
+def _ego_boxes(ego: EgoVehicle, margin_m: float) -> list[tuple[list, float, float, float]]:
+    """The ego's box grown by ``margin_m`` at each time step (constant speed and heading),
+    with its centre and the radius of a circle around it (a cheap first test)."""
+    p = ego.params
+    length, width = p.length_m + 2.0 * margin_m, p.width_m + 2.0 * margin_m
+    radius = 0.5 * math.hypot(length, width)
+    cx, cy = ego.center
+    v = ego.speed_mps if ego.speed_mps >= MOVING_MPS else 0.0
+    out = []
+    for t in _TIMES:
+        x, y = cx + v * t * math.cos(ego.yaw), cy + v * t * math.sin(ego.yaw)
+        out.append((box_corners(x, y, ego.yaw, length, width), x, y, radius))
+    return out
+
+
+def _conflict_time(
+    a: ActorState, speed_mps: float, yaw_rate: float, ego_path: list[tuple]
+) -> float | None:
+    """The first time within the horizon at which the mover's box meets the ego's (None:
+    never); the mover's front at time 0 already inside counts only if it is moving towards
+    the ego (one that has just touched and drives away is not held)."""
+    radius = 0.5 * math.hypot(a.length_m, a.width_m)
+    x, y, yaw = a.x, a.y, a.yaw
+    for t, (ego_box, ex, ey, er) in zip(_TIMES, ego_path, strict=True):
+        if t > 0.0:
+            yaw_mid = yaw + 0.5 * yaw_rate * STEP_S
+            x += speed_mps * STEP_S * math.cos(yaw_mid)
+            y += speed_mps * STEP_S * math.sin(yaw_mid)
+            yaw += yaw_rate * STEP_S
+        if math.hypot(x - ex, y - ey) > radius + er:
+            continue
+        if convex_overlap(box_corners(x, y, yaw, a.length_m, a.width_m), ego_box):
+            if t == 0.0 and not _towards(a, ex, ey):
+                return None
+            return t
+    return None
+
+
+def _towards(a: ActorState, x: float, y: float) -> bool:
+    return (x - a.x) * math.cos(a.yaw) + (y - a.y) * math.sin(a.yaw) > 0.0
+
+
+def _braked_speed(speed_mps: float, t_conflict_s: float) -> float:
+    """The speed after one tick of braking to stand ``STOP_SHORT_M`` before a conflict that
+    the mover, at its speed, reaches in ``t_conflict_s`` (within its braking limits)."""
+    room = speed_mps * t_conflict_s - STOP_SHORT_M
+    need = speed_mps * speed_mps / (2.0 * room) if room > 0.0 else math.inf
+    decel = min(max(need, MIN_DECEL_MPS2), MAX_DECEL_MPS2)
+    return max(speed_mps - decel * TICK_S, 0.0)

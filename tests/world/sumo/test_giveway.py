@@ -1,0 +1,118 @@
+"""Background movers brake for the ego's true box: a car turning into a standing ego brakes,
+one passing in the next lane or driving away does not; a walker walking into it waits and goes
+on when the ego has left; a walker held while the ego stands leaves after WALKER_JAM_S."""
+
+from __future__ import annotations
+
+import math
+
+from asildrive.defaults import TICK_S
+from asildrive.messages import ObjectClass
+from asildrive.world.base import ActorState
+from asildrive.world.ego import EgoVehicle
+from asildrive.world.sumo.giveway import MAX_DECEL_MPS2, WALKER_JAM_S, GiveWay
+
+
+class _Calls:
+    """Records the libsumo calls the give-way makes (the domain objects' setters)."""
+
+    def __init__(self) -> None:
+        self.log: list[tuple[str, str, float | None]] = []
+        self.vehicle = _Domain(self.log, "vehicle")
+        self.person = _Domain(self.log, "person")
+
+
+class _Domain:
+    def __init__(self, log: list, name: str) -> None:
+        self.log, self.name = log, name
+
+    def setSpeed(self, oid: str, speed: float) -> None:  # noqa: N802 (libsumo's name)
+        self.log.append((f"{self.name}.setSpeed", oid, speed))
+
+    def remove(self, oid: str) -> None:
+        self.log.append((f"{self.name}.remove", oid, None))
+
+
+def _ego(speed: float = 0.0) -> EgoVehicle:
+    """An ego whose centre is at the origin, heading east."""
+    ego = EgoVehicle(0.0, 0.0, 0.0, speed)
+    cx, _ = ego.center
+    ego.x -= cx
+    return ego
+
+
+def _car(aid: str, x: float, y: float, yaw: float, speed: float) -> ActorState:
+    return ActorState(aid, ObjectClass.VEHICLE, x, y, yaw, speed, 4.6, 1.9)
+
+
+def _walker(aid: str, x: float, y: float, yaw: float, speed: float) -> ActorState:
+    return ActorState(aid, ObjectClass.PEDESTRIAN, x, y, yaw, speed, 0.5, 0.5)
+
+
+def test_a_car_heading_into_a_standing_ego_brakes_one_beside_or_away_does_not() -> None:
+    ls, gw = _Calls(), GiveWay()
+    into = _car("v_into", 0.0, -10.0, math.pi / 2, 6.0)  # from the south, 10 m off: 1.3 s
+    beside = _car("v_beside", -12.0, 3.5, 0.0, 6.0)  # the next lane, passing
+    away = _car("v_away", 8.0, 0.0, 0.0, 6.0)  # ahead, driving away
+    parked = ActorState(
+        "p", ObjectClass.VEHICLE, 0.0, -5.0, math.pi / 2, 6.0, 4.6, 1.9, parked=True
+    )
+    gw.apply(ls, _ego(), [into, beside, away, parked])
+    assert [c[1] for c in ls.log] == ["v_into"]
+    ((_, _, speed),) = ls.log
+    assert 6.0 - MAX_DECEL_MPS2 * TICK_S - 1e-9 <= speed < 6.0
+
+
+def test_a_held_car_goes_on_when_the_ego_has_left() -> None:
+    ls, gw = _Calls(), GiveWay()
+    gw.apply(ls, _ego(), [_car("v", 0.0, -10.0, math.pi / 2, 6.0)])
+    standing = _car("v", 0.0, -4.5, math.pi / 2, 0.0)  # stopped short of the ego
+    gw.apply(ls, _ego(), [standing])
+    assert ls.log[-1] == ("vehicle.setSpeed", "v", 0.0)  # held: it would start into the ego
+    gone = _ego()
+    gone.x += 30.0
+    gw.apply(ls, gone, [standing])
+    assert ls.log[-1] == ("vehicle.setSpeed", "v", -1.0)  # SUMO's own driving again
+
+
+def test_a_walker_walking_into_the_ego_waits_and_then_goes_on_at_its_speed() -> None:
+    ls, gw = _Calls(), GiveWay()
+    gw.apply(ls, _ego(), [_walker("w", 0.0, 2.5, -math.pi / 2, 1.3)])  # towards its side
+    assert ls.log == [("person.setSpeed", "w", 0.0)]
+    side = _walker("w_side", -3.0, 1.5, 0.0, 1.3)  # along its side, 0.2 m clear of it
+    gw.apply(ls, _ego(), [_walker("w", 0.0, 2.5, -math.pi / 2, 0.0), side])
+    assert [c[1] for c in ls.log] == ["w", "w"]
+    gone = _ego()
+    gone.x -= 30.0
+    gw.apply(ls, gone, [_walker("w", 0.0, 2.5, -math.pi / 2, 0.0)])
+    assert ls.log[-1] == ("person.setSpeed", "w", 1.3)
+
+
+def test_a_walker_held_while_the_ego_stands_leaves_after_the_jam_time() -> None:
+    ls, gw = _Calls(), GiveWay()
+    waiting = _walker("w", 0.0, 2.5, -math.pi / 2, 1.3)
+    ticks = round(WALKER_JAM_S / TICK_S)
+    gone = [gw.apply(ls, _ego(), [waiting]) for _ in range(ticks)]
+    assert gone[-1] == 1 and sum(gone) == 1
+    assert ls.log[-1] == ("person.remove", "w", None)
+    assert ("person.remove", "w", None) not in ls.log[:-1]
+
+
+def test_the_same_poses_give_the_same_holds() -> None:
+    actors = [_car("a", 0.0, -10.0, math.pi / 2, 6.0), _walker("w", 0.0, 2.5, -math.pi / 2, 1.3)]
+    runs = []
+    for _ in range(2):
+        ls, gw = _Calls(), GiveWay()
+        for _ in range(3):
+            gw.apply(ls, _ego(), actors)
+        runs.append(ls.log)
+    assert runs[0] == runs[1]
+
+
+def test_a_moving_ego_yields_to_walkers_itself() -> None:
+    """Walkers wait for a standing car only: one driving towards a walker must yield (the
+    crosswalk oracle judges it), the world does not do it for the driver."""
+    ls, gw = _Calls(), GiveWay()
+    gw.apply(ls, _ego(), [_walker("w", 0.0, 2.5, -math.pi / 2, 1.3)])
+    gw.apply(ls, _ego(speed=3.0), [_walker("w", 0.0, 2.5, -math.pi / 2, 0.0)])
+    assert ls.log == [("person.setSpeed", "w", 0.0), ("person.setSpeed", "w", 1.3)]
