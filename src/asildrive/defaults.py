@@ -15,6 +15,7 @@ EPISODE_TICKS = 600  # ticks of a default episode: 30 s
 UNKNOWN_SPEED_LIMIT_KMH = 30.0  # [km/h] assumed where the speed limit is unknown
 EGO_LENGTH_M = 4.7  # [m] Tesla Model 3 class car, as CARLA's vehicle.tesla.model3
 EGO_WIDTH_M = 2.1  # [m] with mirrors
+EGO_REAR_OVERHANG_M = 0.9  # [m] rear axle to rear bumper
 # Tesla Model 3 (CARLA blueprint ``vehicle.tesla.model3``): 2875 mm wheelbase, maker's data.
 WHEELBASE_M = 2.875  # [m]
 # CARLA 0.9.x default front-wheel ``max_steer_angle`` (carla.WheelPhysicsControl, 70 deg in

@@ -6,7 +6,7 @@ import pytest
 
 from asildrive.control.lateral import LateralConfig, LateralController
 from asildrive.control.vehicle import MAX_STEER_ANGLE_RAD, WHEELBASE_M, steer_from_curvature
-from asildrive.messages import LaneGeometry, PerceptionState
+from asildrive.messages import ControlCommand, LaneGeometry, PerceptionState
 
 DT = 0.05  # s
 
@@ -102,3 +102,52 @@ def test_reset_matches_a_fresh_controller():
 def test_invalid_config_is_rejected():
     with pytest.raises(ValueError):
         LateralConfig(max_steer=1.5)
+
+
+def _turn_path(radius_m: float):
+    """30 m straight east, a 90 deg left turn of ``radius_m``, 40 m straight north."""
+    from asildrive.world.geometry import Path
+
+    pts = [(float(x), 0.0) for x in range(-30, 0)]
+    a = 0.0
+    while a < math.pi / 2:
+        pts.append((radius_m * math.sin(a), radius_m * (1.0 - math.cos(a))))
+        a += 1.0 / radius_m
+    pts += [(radius_m, radius_m + float(d)) for d in range(40)]
+    return Path.from_points(pts, 1.0)
+
+
+def _drive_turn(radius_m: float, speed_mps: float) -> float:
+    """The largest distance of the body's centre from the path on the turn, our ego model
+    driven by the lateral controller at a constant speed (the perception state as the world
+    reports it: the centre's offset, the mean curvature 6 m ahead, the path ahead)."""
+    from asildrive.corridor import bumper_frame
+    from asildrive.world.ego import EgoVehicle
+    from asildrive.world.geometry import wrap_angle
+
+    path, ctl = _turn_path(radius_m), LateralController()
+    ego, i, worst = EgoVehicle.at_front(-25.0, 0.0, 0.0, speed_mps), 0, 0.0
+    while i < len(path.s) - 3:
+        i, offset = path.project(*ego.center, hint=i)
+        heading = wrap_angle(ego.yaw - path.heading_list[i])
+        curvature = path.mean_curvature(i, min(i + 6, len(path.s) - 1))
+        ahead = bumper_frame(path.ahead(i, 40.0), *ego.front, ego.yaw)
+        state = PerceptionState(
+            lane=LaneGeometry(offset, curvature, heading, 3.5, abs(curvature) > 0.01, 1.0),
+            ego_speed_kmh=speed_mps * 3.6,
+            path=tuple((x, y) for x, y in ahead if x > 0.0),
+        )
+        steer = ctl.update(state, 0.0, 0.05)
+        ego.step(ControlCommand(throttle=0.0, brake=0.0, steer=steer), 0.05, 1.0)
+        ego.speed_mps = speed_mps
+        worst = max(worst, abs(offset))
+    return worst
+
+
+@pytest.mark.parametrize(("radius_m", "kmh"), [(8.0, 5.0), (8.0, 15.0), (12.0, 25.0)])
+def test_a_tight_turn_is_driven_within_a_third_of_a_metre(radius_m: float, kmh: float) -> None:
+    """Town02 route 15 seed 2 and town routes 9 and 15: the ego left a turn's path by 0.5-1.1 m
+    and its body touched walkers on the kerb. The feed-forward was the lane's mean curvature 6 m
+    ahead of the centre (it steers into a bend early and out of it early: 1.0 m off on this
+    turn at any speed); the pursuit point keeps it within 0.35 m."""
+    assert _drive_turn(radius_m, kmh / 3.6) < 0.35

@@ -13,7 +13,13 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from asildrive.defaults import EGO_LENGTH_M, EGO_WIDTH_M, MAX_STEER_ANGLE_RAD, WHEELBASE_M
+from asildrive.defaults import (
+    EGO_LENGTH_M,
+    EGO_REAR_OVERHANG_M,
+    EGO_WIDTH_M,
+    MAX_STEER_ANGLE_RAD,
+    WHEELBASE_M,
+)
 from asildrive.messages import ControlCommand
 from asildrive.numeric import GRAVITY_MPS2, clamp, finite_or
 from asildrive.world.geometry import wrap_angle
@@ -24,7 +30,7 @@ class EgoParams:
     length_m: float = EGO_LENGTH_M
     width_m: float = EGO_WIDTH_M
     wheelbase_m: float = WHEELBASE_M
-    rear_overhang_m: float = 0.9  # rear axle to rear bumper
+    rear_overhang_m: float = EGO_REAR_OVERHANG_M  # rear axle to rear bumper
     max_steer_angle_rad: float = MAX_STEER_ANGLE_RAD
     max_steer_rate_per_s: float = 2.5  # [1/s] of normalised steer (full lock in 0.4 s)
     max_accel_mps2: float = 3.5  # [m/s^2] at full throttle, low speed
