@@ -7,6 +7,17 @@ what must not happen, driven in-process for the first stretch of the route where
 - ``town_06`` seed 0: at the stop line of the T junction three cars waited at their own line
   for the ego, rule 72 waited for them (a crossing vehicle within 30 m) until the route was
   blocked at 21 m.
+- ``town_01`` seed 2: the ego stopped inside the junction for a cyclist in its turn, its rear on
+  the crossing it had passed; a walker walked into it (tick 676): SUMO's walkers do not see a
+  car, ours now wait for a standing ego (``world/sumo/giveway.py``).
+- ``town_09`` seed 2: waiting in the junction for walkers on the exit crossing, the ego was hit
+  by a car turning into its exit lane (tick 1080): SUMO's drivers did not see the ``moveToXY``
+  ego there; ours brake for its true box.
+- ``town_15`` seed 1: the ego left its left turn 0.5 m outside the path, angled across the kerb,
+  and stopped there for a walker on the sidewalk, who walked into its front corner (tick 1399):
+  the lateral feed-forward steered out of the turn early; it now aims at the pursuit point.
+- ``town_21`` seed 1: standing in the junction before a crowded exit crossing, the ego was hit
+  by a walker (tick 1642).
 """
 
 from __future__ import annotations
@@ -20,8 +31,16 @@ from asildrive.evaluation.benchmark.monitor import RouteMonitor
 from asildrive.evaluation.benchmark.run import MIN_TIMEOUT_S, RouteJob
 from asildrive.world.route import route_scenario, select_routes
 
+BEYOND_01 = BEYOND_09 = BEYOND_15 = BEYOND_21 = 1.0
 # (route, seed, ticks driven, the distance [m] it must get beyond by then)
-FIXED = (("town_02", 1, 1200, 80.0), ("town_06", 0, 1500, 60.0))
+FIXED = (
+    ("town_02", 1, 1200, 80.0),
+    ("town_06", 0, 1500, 60.0),
+    ("town_01", 2, 800, BEYOND_01),
+    ("town_09", 2, 1200, BEYOND_09),
+    ("town_15", 1, 1500, BEYOND_15),
+    ("town_21", 1, 1800, BEYOND_21),
+)
 
 
 @pytest.mark.slow
@@ -44,6 +63,7 @@ def test_a_fixed_route_failure_stays_fixed(
         monitor=RouteMonitor(plan),
     )
     s = result.summary
+    print(name, seed, s["distance_m"])
     assert s["distance_m"] > beyond_m, (name, seed, s["outcome"], s["distance_m"])
     assert s["collisions"]["total"] == 0 and s["stop_sign_violations"] == 0
     assert s["red_light_violations"] == 0 and s["crosswalk_yield_failures"] == 0

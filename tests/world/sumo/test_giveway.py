@@ -109,10 +109,12 @@ def test_the_same_poses_give_the_same_holds() -> None:
     assert runs[0] == runs[1]
 
 
-def test_a_moving_ego_yields_to_walkers_itself() -> None:
-    """Walkers wait for a standing car only: one driving towards a walker must yield (the
-    crosswalk oracle judges it), the world does not do it for the driver."""
+def test_a_moving_ego_yields_to_a_walker_ahead_and_one_at_its_flank_waits() -> None:
+    """Walkers wait for a moving car only where they would walk into its flank or rear (town_02
+    seed 1: a walker on the corner walked into the side of the ego creeping at 0.8 m/s). One
+    crossing in front of it is the driver's to yield to: the crosswalk oracle judges that."""
     ls, gw = _Calls(), GiveWay()
-    gw.apply(ls, _ego(), [_walker("w", 0.0, 2.5, -math.pi / 2, 1.3)])
-    gw.apply(ls, _ego(speed=3.0), [_walker("w", 0.0, 2.5, -math.pi / 2, 0.0)])
-    assert ls.log == [("person.setSpeed", "w", 0.0), ("person.setSpeed", "w", 1.3)]
+    ahead = _walker("w_ahead", 6.0, 2.0, -math.pi / 2, 1.3)  # crossing 3.6 m before the bumper
+    flank = _walker("w_flank", -0.5, 2.0, -math.pi / 2, 1.3)  # towards its side
+    gw.apply(ls, _ego(speed=3.0), [ahead, flank])
+    assert ls.log == [("person.setSpeed", "w_flank", 0.0)]

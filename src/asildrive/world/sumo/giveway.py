@@ -9,8 +9,9 @@ not walk into cars. So here, before each SUMO step, every background mover near 
 own motion over the next ``HORIZON_S`` (constant speed and turn rate) would bring its box onto
 the ego's (the ego's motion predicted the same way) is held: a vehicle brakes as hard as it
 must to stop short, at most ``MAX_DECEL_MPS2`` (a driver's hard braking: one the ego cuts in
-front of too closely still hits it); a walker waits for a *standing* ego only (a moving ego
-must yield to walkers itself: the crosswalk oracle judges that). Both go on when the conflict
+front of too closely still hits it); a walker waits for a standing ego, and for a moving one
+whose flank or rear it would walk into (a moving ego must yield to a walker in front of it
+itself: the crosswalk oracle judges that). Both go on when the conflict
 is gone. A walker held ``WALKER_JAM_S`` (each waits for the other: SUMO's walkers cannot step
 around a car) leaves the simulation, as the gridlocked vehicles of ``jams`` do.
 
@@ -26,7 +27,7 @@ import math
 from collections.abc import Iterable
 from typing import Any
 
-from asildrive.defaults import TICK_S
+from asildrive.defaults import EGO_LENGTH_M, TICK_S
 from asildrive.messages import ObjectClass
 from asildrive.world.base import ActorState
 from asildrive.world.ego import EgoVehicle
@@ -42,6 +43,9 @@ MAX_DECEL_MPS2 = 6.0  # [m/s^2] the hardest a background driver brakes for the e
 MIN_DECEL_MPS2 = 1.5  # [m/s^2] the gentlest braking once it has to slow down at all
 STOP_SHORT_M = 1.0  # [m] a vehicle aims to stand this far before the conflict
 MOVING_MPS = 0.3  # [m/s] slower than this a mover stands (and needs no holding)
+FRONT_ZONE_M = EGO_LENGTH_M / 2.0 - 1.0  # [m] a walker meeting a moving ego further ahead than
+# this (of its centre: the front metre) is in front of it, where the ego must yield; one
+# meeting its flank or rear walks into it, and waits
 PROBE_MPS = 3.0  # [m/s] a held vehicle that stands is released only if at this speed it
 # would not meet the ego (a held walker: at its own speed)
 NEAR_M = 30.0  # [m] movers further from the ego than this are not checked
@@ -73,12 +77,13 @@ class GiveWay:
             if speed < MOVING_MPS or math.hypot(a.x - cx, a.y - cy) > NEAR_M:
                 continue
             walker = a.kind is ObjectClass.PEDESTRIAN
-            if walker and not standing:
-                continue  # a moving ego yields to walkers (rules 20-25), not they to it
             margin = WALKER_MARGIN_M if walker else VEHICLE_MARGIN_M
-            t = _conflict_time(a, speed, yaw_rates[a.id], paths[margin])
-            if t is None:
+            hit = _conflict(a, speed, yaw_rates[a.id], paths[margin], ego.yaw)
+            if hit is None:
                 continue
+            t, along = hit
+            if walker and not (standing or along < FRONT_ZONE_M):
+                continue  # a moving ego yields to a walker ahead (rules 20-25), not he to it
             if walker:
                 walkers[a.id] = self.held_walkers.get(a.id, a.speed_mps)
             elif a.speed_mps < MOVING_MPS:
@@ -158,12 +163,13 @@ def _ego_boxes(ego: EgoVehicle, margin_m: float) -> list[tuple[list, float, floa
     return out
 
 
-def _conflict_time(
-    a: ActorState, speed_mps: float, yaw_rate: float, ego_path: list[tuple]
-) -> float | None:
-    """The first time within the horizon at which the mover's box meets the ego's (None:
-    never); the mover's front at time 0 already inside counts only if it is moving towards
-    the ego (one that has just touched and drives away is not held)."""
+def _conflict(
+    a: ActorState, speed_mps: float, yaw_rate: float, ego_path: list[tuple], ego_yaw: float
+) -> tuple[float, float] | None:
+    """The first time within the horizon at which the mover's box meets the ego's, and where
+    along the ego (the mover's centre then, metres ahead of the ego's centre); None: never.
+    The mover's box at time 0 already inside counts only if it is moving towards the ego (one
+    that has just touched and drives away is not held)."""
     radius = 0.5 * math.hypot(a.length_m, a.width_m)
     x, y, yaw = a.x, a.y, a.yaw
     for t, (ego_box, ex, ey, er) in zip(_TIMES, ego_path, strict=True):
@@ -177,7 +183,7 @@ def _conflict_time(
         if convex_overlap(box_corners(x, y, yaw, a.length_m, a.width_m), ego_box):
             if t == 0.0 and not _towards(a, ex, ey):
                 return None
-            return t
+            return t, (x - ex) * math.cos(ego_yaw) + (y - ey) * math.sin(ego_yaw)
     return None
 
 
