@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "8fcb6a2b8c6e8f952afcc27fcc6319d2a81e2043"
+BEHAVIOUR_COMMIT = "fd1a8f50c95c09049404302a6dc0ca94573da6db"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:

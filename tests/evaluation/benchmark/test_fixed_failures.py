@@ -31,15 +31,14 @@ from asildrive.evaluation.benchmark.monitor import RouteMonitor
 from asildrive.evaluation.benchmark.run import MIN_TIMEOUT_S, RouteJob
 from asildrive.world.route import route_scenario, select_routes
 
-BEYOND_01 = BEYOND_09 = BEYOND_15 = BEYOND_21 = 1.0
 # (route, seed, ticks driven, the distance [m] it must get beyond by then)
 FIXED = (
     ("town_02", 1, 1200, 80.0),
     ("town_06", 0, 1500, 60.0),
-    ("town_01", 2, 800, BEYOND_01),
-    ("town_09", 2, 1200, BEYOND_09),
-    ("town_15", 1, 1500, BEYOND_15),
-    ("town_21", 1, 1800, BEYOND_21),
+    ("town_01", 2, 800, 35.0),  # 48 m on fd1a8f5
+    ("town_09", 2, 1200, 110.0),  # 150 m
+    ("town_15", 1, 1500, 130.0),  # 173 m
+    ("town_21", 1, 1800, 30.0),  # 40 m
 )
 
 
@@ -63,7 +62,6 @@ def test_a_fixed_route_failure_stays_fixed(
         monitor=RouteMonitor(plan),
     )
     s = result.summary
-    print(name, seed, s["distance_m"])
     assert s["distance_m"] > beyond_m, (name, seed, s["outcome"], s["distance_m"])
     assert s["collisions"]["total"] == 0 and s["stop_sign_violations"] == 0
     assert s["red_light_violations"] == 0 and s["crosswalk_yield_failures"] == 0
