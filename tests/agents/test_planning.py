@@ -334,9 +334,11 @@ def _bend_path(radius_m: float, straight_m: float) -> tuple[tuple[float, float],
 
 def test_path_curvatures_of_a_bend() -> None:
     bends = path_curvatures(_bend_path(8.0, 10.0), 4.0)
-    assert [k for s, k in bends if s < 7.0] == [0.0, 0.0, 0.0]
+    assert [k for s, k in bends if s < 7.0] == [0.0, 0.0]  # at 4 m and 6 m
     assert all(k == pytest.approx(-1.0 / 8.0) for s, k in bends if s > 14.0)
-    assert path_curvatures(((2.0, math.nan), (4.0, 0.0), (6.0, 0.0)), 4.0) == []
+    assert path_curvatures(((2.0, math.nan), (4.0, 0.0), (6.0, 0.0)), 4.0) is None
+    unknown = curve_ahead_speed_kmh(((2.0, math.nan), (4.0, 0.0)), 2.0, 1.5, 4.0)
+    assert unknown == pytest.approx(curve_speed_kmh(0.1, 2.0))  # read at its worst
     assert curve_ahead_speed_kmh([(2.0 * i, 0.0) for i in range(1, 20)], 2.0, 1.5, 4.0) == math.inf
 
 
@@ -355,3 +357,13 @@ def test_a_bend_ahead_is_approached_at_its_curve_speed_and_binds_over_fusion() -
     assert rec.target_speed_kmh < expected + 1e-6
     assert rec.target_speed_kmh > math.sqrt(v_curve**2 + 2.0 * 1.5 * 20.0) * 3.6 - 5.0
     assert rec.speed_cap_kmh == pytest.approx(rec.target_speed_kmh)
+
+
+@pytest.mark.parametrize("offset_m", [0.1, 0.3, 1.0, -1.75])
+def test_a_straight_path_beside_the_bumper_has_no_bend(offset_m: float) -> None:
+    """A car off its lane's centre sees the straight path ahead beside it: the step from the
+    bumper to the path's first point is no bend (it capped a straight road at 32 km/h for a
+    0.3 m offset, 12.5 km/h for a lane's half width, when the bumper was the path's first point)."""
+    path = tuple((2.0 * i, offset_m) for i in range(1, 20))
+    assert all(k == pytest.approx(0.0) for _, k in path_curvatures(path, 4.0))
+    assert curve_ahead_speed_kmh(path, 2.0, 1.5, 4.0) == math.inf

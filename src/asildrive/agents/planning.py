@@ -63,10 +63,13 @@ class JunctionPhase(Label):
     IN_JUNCTION = "in_junction"
 
 
+UNKNOWN_CURVATURE_1PM = 0.1  # 1/m, an unknown bend is read as one of 10 m radius (its worst)
+
+
 @dataclasses.dataclass(frozen=True, slots=True)
 class PlanningConfig:
     a_lat_max_mps2: float = 2.0  # m/s^2, lateral acceleration allowed in curves
-    fallback_curvature_1pm: float = 0.1  # 1/m assumed when unknown (a 10 m radius bend)
+    fallback_curvature_1pm: float = UNKNOWN_CURVATURE_1PM  # 1/m assumed when unknown
     approach_speed_kmh: float = 20.0  # km/h approaching / crossing a junction straight on
     turn_speed_kmh: float = 12.0  # km/h approaching / in a junction with a left or right turn
     approach_decel_mps2: float = 1.5  # m/s^2, the junction speed is reached at the junction by
@@ -113,14 +116,18 @@ def curve_speed_kmh(curvature_1pm: float, a_lat_max_mps2: float) -> float:
 
 def path_curvatures(
     path: Sequence[tuple[float, float]], chord_m: float
-) -> list[tuple[float, float]]:
+) -> list[tuple[float, float]] | None:
     """(distance ahead, curvature) along a path: the curvature of the circle through the points
-    ``chord_m`` before and after each point (Menger: ``4 area / (a b c)``), measured from the
-    bumper. Too short a path, or one with a non-finite point: no bends (an empty list)."""
-    pts = [(0.0, 0.0), *path]
-    if len(pts) < 3 or not all(math.isfinite(x) and math.isfinite(y) for x, y in pts):
+    ``chord_m`` before and after each point (Menger: ``4 area / (a b c)``), the distance from
+    the bumper to the path's first point plus the arc length to the point. The path's points
+    only: the bumper itself is no point of it (a car off its lane's centre would read the step
+    to its first point as a bend). Too short a path: no bends; a non-finite point: None."""
+    pts = list(path)
+    if not all(math.isfinite(x) and math.isfinite(y) for x, y in pts):
+        return None
+    if len(pts) < 3:
         return []
-    along = [0.0]
+    along = [math.hypot(*pts[0])]
     for (x0, y0), (x1, y1) in itertools.pairwise(pts):
         along.append(along[-1] + math.hypot(x1 - x0, y1 - y0))
     out, lo, hi = [], 0, 0
@@ -144,12 +151,20 @@ def _menger(a: tuple[float, float], b: tuple[float, float], c: tuple[float, floa
 
 
 def curve_ahead_speed_kmh(
-    path: Sequence[tuple[float, float]], a_lat_max_mps2: float, decel_mps2: float, chord_m: float
+    path: Sequence[tuple[float, float]],
+    a_lat_max_mps2: float,
+    decel_mps2: float,
+    chord_m: float,
+    unknown_curvature_1pm: float = UNKNOWN_CURVATURE_1PM,
 ) -> float:
     """The fastest speed now from which every bend of the path ahead is reached at its curve
-    speed by braking at ``decel_mps2``: ``min_s sqrt(v_curve(s)^2 + 2 a s)`` (inf: no bend)."""
+    speed by braking at ``decel_mps2``: ``min_s sqrt(v_curve(s)^2 + 2 a s)`` (inf: no bend; a
+    path with a non-finite point: the curve speed of ``unknown_curvature_1pm`` now)."""
+    bends = path_curvatures(path, chord_m)
+    if bends is None:
+        return curve_speed_kmh(unknown_curvature_1pm, a_lat_max_mps2)
     best = math.inf
-    for s, k in path_curvatures(path, chord_m):
+    for s, k in bends:
         if k != 0.0:
             at = curve_speed_kmh(k, a_lat_max_mps2)
             best = min(best, approach_speed_kmh(at, s, decel_mps2))
@@ -250,7 +265,11 @@ def speed_caps(
         "curve": curve_speed_kmh(curvature, config.a_lat_max_mps2),
     }
     ahead = curve_ahead_speed_kmh(
-        state.path, config.a_lat_max_mps2, config.approach_decel_mps2, config.curve_chord_m
+        state.path,
+        config.a_lat_max_mps2,
+        config.approach_decel_mps2,
+        config.curve_chord_m,
+        config.fallback_curvature_1pm,
     )
     if math.isfinite(ahead):
         caps["curve_ahead"] = ahead

@@ -18,6 +18,7 @@ class _Calls:
 
     def __init__(self) -> None:
         self.log: list[tuple[str, str, float | None]] = []
+        self.TraCIException = RuntimeError
         self.vehicle = _Domain(self.log, "vehicle")
         self.person = _Domain(self.log, "person")
 
@@ -75,7 +76,7 @@ def test_a_held_car_goes_on_when_the_ego_has_left() -> None:
     assert ls.log[-1] == ("vehicle.setSpeed", "v", -1.0)  # SUMO's own driving again
 
 
-def test_a_walker_walking_into_the_ego_waits_and_then_goes_on_at_its_speed() -> None:
+def test_a_walker_walking_into_the_ego_waits_and_then_goes_on_at_its_own_pace() -> None:
     ls, gw = _Calls(), GiveWay()
     gw.apply(ls, _ego(), [_walker("w", 0.0, 2.5, -math.pi / 2, 1.3)])  # towards its side
     assert ls.log == [("person.setSpeed", "w", 0.0)]
@@ -85,7 +86,14 @@ def test_a_walker_walking_into_the_ego_waits_and_then_goes_on_at_its_speed() -> 
     gone = _ego()
     gone.x -= 30.0
     gw.apply(ls, gone, [_walker("w", 0.0, 2.5, -math.pi / 2, 0.0)])
-    assert ls.log[-1] == ("person.setSpeed", "w", 1.3)
+    # its type's speed again (-1), not the speed observed when it was held: that is below the
+    # pace the striping model was told, and would ratchet a walker held again and again down
+    assert ls.log[-1] == ("person.setSpeed", "w", -1.0)
+    gw.apply(ls, _ego(), [_walker("w", 0.0, 2.5, -math.pi / 2, 1.2)])  # held again
+    assert ls.log[-1] == ("person.setSpeed", "w", 0.0)
+    gw.release_all(ls)
+    assert ls.log[-1] == ("person.setSpeed", "w", -1.0)
+    assert not (gw.held_walkers or gw.held_vehicles or gw.held_ticks)
 
 
 def test_a_walker_held_while_the_ego_stands_leaves_after_the_jam_time() -> None:

@@ -8,7 +8,7 @@ brakes a vehicle for any actor in its path, the ego included, and the Leaderboar
 not walk into cars. So here, before each SUMO step, every background mover near the ego whose
 own motion over the next ``HORIZON_S`` (constant speed and turn rate) would bring its box onto
 the ego's (the ego's motion predicted the same way) is held: a vehicle brakes as hard as it
-must to stop short, at most ``MAX_DECEL_MPS2`` (a driver's hard braking: one the ego cuts in
+must to stop short, at most ``MAX_DECEL_MPS2`` (SUMO's car decel: one the ego cuts in
 front of too closely still hits it); a walker waits for a standing ego, and for a moving one
 whose flank or rear it would walk into (a moving ego must yield to a walker in front of it
 itself: the crosswalk oracle judges that). Both go on when the conflict
@@ -37,9 +37,10 @@ HORIZON_S = 2.0  # [s] how far ahead a mover's path is followed
 STEP_S = 0.25  # [s] ... in steps of this
 VEHICLE_MARGIN_M = 0.3  # [m] the ego's box grown by this on every side for a driver ...
 WALKER_MARGIN_M = 0.1  # [m] ... and for a walker (who passes a car's side close by)
-WALKER_JAM_S = 10.0  # [s] a walker held this long while the ego stands is in a deadlock (it
-# waits for the ego, the ego for it): it leaves, as jams.py's gridlocked vehicles do
-MAX_DECEL_MPS2 = 6.0  # [m/s^2] the hardest a background driver brakes for the ego
+WALKER_JAM_S = 10.0  # [s] a walker held this long without a break is in a deadlock (it waits
+# for the ego, the ego for it): it leaves, as jams.py's gridlocked vehicles do
+MAX_DECEL_MPS2 = 4.5  # [m/s^2] the hardest a background driver brakes for the ego: SUMO's
+# default car decel, which its default speed mode caps ``setSpeed`` at anyway
 MIN_DECEL_MPS2 = 1.5  # [m/s^2] the gentlest braking once it has to slow down at all
 STOP_SHORT_M = 1.0  # [m] a vehicle aims to stand this far before the conflict
 MOVING_MPS = 0.3  # [m/s] slower than this a mover stands (and needs no holding)
@@ -48,6 +49,7 @@ FRONT_ZONE_M = EGO_LENGTH_M / 2.0 - 1.0  # [m] a walker meeting a moving ego fur
 # meeting its flank or rear walks into it, and waits
 PROBE_MPS = 3.0  # [m/s] a held vehicle that stands is released only if at this speed it
 # would not meet the ego (a held walker: at its own speed)
+MIN_RADIUS_M = 5.0  # [m] the tightest turn a mover's path is followed on
 NEAR_M = 30.0  # [m] movers further from the ego than this are not checked
 _TIMES = tuple(STEP_S * k for k in range(0, int(HORIZON_S / STEP_S) + 1))
 
@@ -57,7 +59,8 @@ class GiveWay:
     """Which movers are held for the ego, and the last headings (turn rates) of those near it."""
 
     held_vehicles: dict[str, float] = dataclasses.field(default_factory=dict)  # id -> speed
-    held_walkers: dict[str, float] = dataclasses.field(default_factory=dict)  # id -> own speed
+    held_walkers: dict[str, float] = dataclasses.field(default_factory=dict)  # id -> its pace
+    # when held (the speed its path is probed at while it stands)
     held_ticks: dict[str, int] = dataclasses.field(default_factory=dict)  # walker id -> ticks
     _yaw: dict[str, float] = dataclasses.field(default_factory=dict)
 
@@ -92,18 +95,18 @@ class GiveWay:
                 vehicles[a.id] = _braked_speed(a.speed_mps, t)
         self._release(ls, vehicles, walkers)
         for vid in sorted(vehicles):
-            _call(ls.vehicle.setSpeed, vid, vehicles[vid])
+            _call(ls, ls.vehicle.setSpeed, vid, vehicles[vid])
         self.held_ticks = {pid: self.held_ticks.get(pid, 0) + 1 for pid in walkers}
         gone = 0
         for pid in sorted(walkers):
             if self.held_ticks[pid] * TICK_S >= WALKER_JAM_S:
-                _call(ls.person.remove, pid)
+                _call(ls, ls.person.remove, pid)
                 self.held_walkers.pop(pid, None)
                 del self.held_ticks[pid]
                 gone += 1
                 continue
             self.held_walkers[pid] = walkers[pid]
-            _call(ls.person.setSpeed, pid, 0.0)
+            _call(ls, ls.person.setSpeed, pid, 0.0)
         self.held_vehicles = vehicles
         return gone
 
@@ -118,9 +121,10 @@ class GiveWay:
 
     def _release(self, ls: Any, vehicles: dict[str, float], walkers: dict[str, float]) -> None:
         for vid in sorted(set(self.held_vehicles) - set(vehicles)):
-            _call(ls.vehicle.setSpeed, vid, -1.0)  # back to SUMO's own driving
+            _call(ls, ls.vehicle.setSpeed, vid, -1.0)  # back to SUMO's own driving
         for pid in sorted(set(self.held_walkers) - set(walkers)):
-            _call(ls.person.setSpeed, pid, self.held_walkers.pop(pid))
+            del self.held_walkers[pid]
+            _call(ls, ls.person.setSpeed, pid, -1.0)  # its own pace again (its type's speed)
 
     def release_all(self, ls: Any) -> None:
         """Let every held mover go (a respawn: the running traffic goes on without the ego)."""
@@ -135,17 +139,19 @@ class GiveWay:
         self._yaw.clear()
 
 
-def _call(fn: Any, *args: Any) -> None:
-    # (a TraCIException: the mover has left the simulation since the last observation)
-    with contextlib.suppress(Exception):
+def _call(ls: Any, fn: Any, *args: Any) -> None:
+    with contextlib.suppress(ls.TraCIException):  # it has left since the last observation
         fn(*args)
 
 
 def _yaw_rate(a: ActorState, last_yaw: float | None) -> float:
+    """The turn rate since the last tick, at most that of a ``MIN_RADIUS_M`` circle at its
+    speed (SUMO's headings jump at the vertices of a lane's polyline)."""
     if last_yaw is None:
         return 0.0
     d = (a.yaw - last_yaw + math.pi) % (2.0 * math.pi) - math.pi
-    return d / TICK_S
+    limit = max(a.speed_mps, MOVING_MPS) / MIN_RADIUS_M
+    return min(max(d / TICK_S, -limit), limit)
 
 
 def _ego_boxes(ego: EgoVehicle, margin_m: float) -> list[tuple[list, float, float, float]]:
