@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "fd1a8f50c95c09049404302a6dc0ca94573da6db"
+BEHAVIOUR_COMMIT = "2d69ad6f3f106f7664eef9178dcfc7059a196876"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
