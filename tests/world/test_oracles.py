@@ -371,6 +371,12 @@ def test_passing_a_pedestrian_on_a_crosswalk_once_per_crossing() -> None:
     assert judge(actors=(_walker("t", 6.0, 3.0, ":J4_c0_0"),)) == []  # 6.7 m: not near
 
 
+def test_a_walker_stepping_onto_the_crossing_behind_the_ego_was_not_owed_a_yield() -> None:
+    judge = Judge()  # the ego at the origin heading +x, 4.7 m long
+    assert judge(actors=(_walker("p", -4.0, -1.5, ":J1_c0_0"),)) == []  # behind the rear
+    assert judge(actors=(_walker("q", -1.0, -1.5, ":J2_c1_0"),)) == [EventKind.CROSSWALK_YIELD]
+
+
 # --- line of sight ------------------------------------------------------------------------
 
 EYE = (0.0, 0.0)

@@ -200,14 +200,22 @@ class Oracle:
         return events
 
     def _crosswalk(self, tick: int, ego: EgoState, actors: Sequence[ActorState]) -> list[Event]:
+        """A moving ego near a walker on a crossing who is not behind its rear bumper.
+
+        A walker who steps onto the crossing behind the car (it has passed) was
+        not owed a yield: judging only by the distance to the centre flagged it.
+        """
         events = []
+        cos_h, sin_h = math.cos(ego.yaw), math.sin(ego.yaw)
         for a in actors:
             if a.kind is not ObjectClass.PEDESTRIAN or a.lane_id not in self.crossing_ids:
                 continue
             if a.lane_id in self._crossings_judged:
                 continue
-            near = math.hypot(a.x - ego.x, a.y - ego.y) < 3.0 + ego.length_m / 2.0
-            if near and ego.speed_mps > 1.0:
+            dx, dy = a.x - ego.x, a.y - ego.y
+            near = math.hypot(dx, dy) < 3.0 + ego.length_m / 2.0
+            behind = dx * cos_h + dy * sin_h < -ego.length_m / 2.0
+            if near and not behind and ego.speed_mps > 1.0:
                 self._crossings_judged.add(a.lane_id)
                 events.append(
                     Event(
