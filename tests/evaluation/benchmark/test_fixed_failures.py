@@ -18,6 +18,10 @@ what must not happen, driven in-process for the first stretch of the route where
   the lateral feed-forward steered out of the turn early; it now aims at the pursuit point.
 - ``town_21`` seed 1: standing in the junction before a crowded exit crossing, the ego was hit
   by a walker (tick 1642).
+- ``town_13`` seed 2: creeping off the exit crossing it had stopped on for a walker, the ego
+  was touched at its rear corner by that walker (tick 7055): walking along the car's flank
+  0.28 m off, it was moved 0.36 m sideways by SUMO onto the crossing; walkers that close to a
+  moving car's side now wait.
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ FIXED = (
     ("town_09", 2, 1200, 110.0),  # 150 m
     ("town_15", 1, 1500, 130.0),  # 173 m
     ("town_21", 1, 1800, 30.0),  # 40 m
+    ("town_13", 2, 7100, 600.0),  # 624 m at the contact
 )
 
 

@@ -126,3 +126,23 @@ def test_a_moving_ego_yields_to_a_walker_ahead_and_one_at_its_flank_waits() -> N
     flank = _walker("w_flank", -0.5, 2.0, -math.pi / 2, 1.3)  # towards its side
     gw.apply(ls, _ego(speed=3.0), [ahead, flank])
     assert ls.log == [("person.setSpeed", "w_flank", 0.0)]
+
+
+def test_a_walker_right_beside_a_moving_ego_waits_one_walking_away_or_further_off_does_not() -> (
+    None
+):
+    """town_13 seed 2: a walker walked along the ego's flank 0.28 m from its side, and SUMO
+    moved it 0.36 m sideways onto the crossing the car's rear stood on, into its corner. A
+    walker that close to a moving car's side waits whatever its own path; one walking away, one
+    further off, and one beside a standing car (SUMO's walkers do not meet a standing one) go
+    on."""
+    half = EgoVehicle(0.0, 0.0, 0.0, 0.0).params.width_m / 2.0
+    along = _walker("w_along", -1.0, -(half + 0.25 + 0.28), 0.0, 1.3)  # parallel, 0.28 m off
+    away = _walker("w_away", -0.5, half + 0.25 + 0.2, math.pi / 2, 1.3)  # stepping away
+    off = _walker("w_off", -1.0, half + 0.25 + 0.6, math.pi, 1.3)  # parallel, 0.6 m off
+    ls, gw = _Calls(), GiveWay()
+    gw.apply(ls, _ego(speed=1.0), [along, away, off])
+    assert ls.log == [("person.setSpeed", "w_along", 0.0)]
+    ls = _Calls()
+    GiveWay().apply(ls, _ego(speed=0.0), [along])
+    assert ls.log == []

@@ -10,8 +10,9 @@ own motion over the next ``HORIZON_S`` (constant speed and turn rate) would brin
 the ego's (the ego's motion predicted the same way) is held: a vehicle brakes as hard as it
 must to stop short, at most ``MAX_DECEL_MPS2`` (SUMO's car decel: one the ego cuts in
 front of too closely still hits it); a walker waits for a standing ego, and for a moving one
-whose flank or rear it would walk into (a moving ego must yield to a walker in front of it
-itself: the crosswalk oracle judges that). Both go on when the conflict
+whose flank or rear it would walk into or walks right beside (SUMO shifts a walker sideways
+where its sidewalk meets a crossing); a moving ego must yield to a walker in front of it
+itself: the crosswalk oracle judges that. Both go on when the conflict
 is gone. A walker held ``WALKER_JAM_S`` (each waits for the other: SUMO's walkers cannot step
 around a car) leaves the simulation, as the gridlocked vehicles of ``jams`` do.
 
@@ -47,6 +48,10 @@ MOVING_MPS = 0.3  # [m/s] slower than this a mover stands (and needs no holding)
 FRONT_ZONE_M = EGO_LENGTH_M / 2.0 - 1.0  # [m] a walker meeting a moving ego further ahead than
 # this (of its centre: the front metre) is in front of it, where the ego must yield; one
 # meeting its flank or rear walks into it, and waits
+FLANK_MARGIN_M = 0.4  # [m] a walker this close to the car's flank or rear and not walking
+# away from it waits, whatever its path: SUMO moves a walker sideways by up to this where its
+# sidewalk meets a crossing (town_13 seed 2: 0.36 m, into the rear corner of the ego that had
+# just cleared the crossing)
 PROBE_MPS = 3.0  # [m/s] a held vehicle that stands is released only if at this speed it
 # would not meet the ego (a held walker: at its own speed)
 MIN_RADIUS_M = 5.0  # [m] the tightest turn a mover's path is followed on
@@ -72,6 +77,7 @@ class GiveWay:
         yaw_rates = {a.id: _yaw_rate(a, self._yaw.get(a.id)) for a in movers}
         self._yaw = {a.id: a.yaw for a in movers}
         paths = {m: _ego_boxes(ego, m) for m in (VEHICLE_MARGIN_M, WALKER_MARGIN_M)}
+        flank = _ego_boxes(ego, FLANK_MARGIN_M)[0][0]
         cx, cy = ego.center
         standing = ego.speed_mps < MOVING_MPS
         vehicles, walkers = {}, {}
@@ -82,6 +88,8 @@ class GiveWay:
             walker = a.kind is ObjectClass.PEDESTRIAN
             margin = WALKER_MARGIN_M if walker else VEHICLE_MARGIN_M
             hit = _conflict(a, speed, yaw_rates[a.id], paths[margin], ego.yaw)
+            if hit is None and walker and not standing and _beside(a, flank, (cx, cy), ego.yaw):
+                hit = (0.0, -math.inf)  # at the car's side: SUMO may shift it into the car
             if hit is None:
                 continue
             t, along = hit
@@ -191,6 +199,20 @@ def _conflict(
                 return None
             return t, (x - ex) * math.cos(ego_yaw) + (y - ey) * math.sin(ego_yaw)
     return None
+
+
+def _beside(a: ActorState, flank_box: list, center: tuple[float, float], ego_yaw: float) -> bool:
+    """A walker within ``FLANK_MARGIN_M`` of the ego's box, beside or behind its front zone,
+    not walking away from its axis."""
+    if not convex_overlap(box_corners(a.x, a.y, a.yaw, a.length_m, a.width_m), flank_box):
+        return False
+    c, s = math.cos(ego_yaw), math.sin(ego_yaw)
+    dx, dy = a.x - center[0], a.y - center[1]
+    if dx * c + dy * s >= FRONT_ZONE_M:
+        return False
+    lateral = -dx * s + dy * c
+    away = a.speed_mps * math.sin(a.yaw - ego_yaw) * lateral > 0.0
+    return not away
 
 
 def _towards(a: ActorState, x: float, y: float) -> bool:
