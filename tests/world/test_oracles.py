@@ -372,9 +372,10 @@ def test_passing_a_pedestrian_on_a_crosswalk_once_per_crossing() -> None:
 
 
 def test_a_walker_stepping_onto_the_crossing_behind_the_ego_was_not_owed_a_yield() -> None:
-    judge = Judge()  # the ego at the origin heading +x, 4.7 m long
+    judge = Judge()  # the ego's centre at the origin heading +x, 4.7 m long
     assert judge(actors=(_walker("p", -4.0, -1.5, ":J1_c0_0"),)) == []  # behind the rear
-    assert judge(actors=(_walker("q", -1.0, -1.5, ":J2_c1_0"),)) == [EventKind.CROSSWALK_YIELD]
+    assert judge(actors=(_walker("q", -1.6, 4.7, ":J2_c1_0"),)) == []  # beside the rear half
+    assert judge(actors=(_walker("r", 0.5, 4.7, ":J4_c0_0"),)) == [EventKind.CROSSWALK_YIELD]
 
 
 # --- line of sight ------------------------------------------------------------------------

@@ -200,10 +200,12 @@ class Oracle:
         return events
 
     def _crosswalk(self, tick: int, ego: EgoState, actors: Sequence[ActorState]) -> list[Event]:
-        """A moving ego near a walker on a crossing who is not behind its rear bumper.
+        """A moving ego near a walker on a crossing who is not behind its centre.
 
-        A walker who steps onto the crossing behind the car (it has passed) was
-        not owed a yield: judging only by the distance to the centre flagged it.
+        A walker who steps onto the crossing beside the car's rear half or behind it
+        (its front has passed the walker's line: town seed 99001, a walker 2.8 m behind
+        the rear axle; seed 101016, one stepping off the far kerb level with the rear
+        door) was not owed a yield: judging only by the distance flagged it.
         """
         events = []
         cos_h, sin_h = math.cos(ego.yaw), math.sin(ego.yaw)
@@ -214,7 +216,7 @@ class Oracle:
                 continue
             dx, dy = a.x - ego.x, a.y - ego.y
             near = math.hypot(dx, dy) < 3.0 + ego.length_m / 2.0
-            behind = dx * cos_h + dy * sin_h < -ego.length_m / 2.0
+            behind = dx * cos_h + dy * sin_h < 0.0
             if near and not behind and ego.speed_mps > 1.0:
                 self._crossings_judged.add(a.lane_id)
                 events.append(

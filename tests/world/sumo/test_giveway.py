@@ -18,20 +18,24 @@ class _Calls:
 
     def __init__(self) -> None:
         self.log: list[tuple[str, str, float | None]] = []
+        self.params: list[tuple[str, str, str]] = []  # setParameter calls, apart
         self.TraCIException = RuntimeError
-        self.vehicle = _Domain(self.log, "vehicle")
-        self.person = _Domain(self.log, "person")
+        self.vehicle = _Domain(self.log, "vehicle", self.params)
+        self.person = _Domain(self.log, "person", self.params)
 
 
 class _Domain:
-    def __init__(self, log: list, name: str) -> None:
-        self.log, self.name = log, name
+    def __init__(self, log: list, name: str, params: list) -> None:
+        self.log, self.name, self.params = log, name, params
 
     def setSpeed(self, oid: str, speed: float) -> None:  # noqa: N802 (libsumo's name)
         self.log.append((f"{self.name}.setSpeed", oid, speed))
 
     def remove(self, oid: str) -> None:
         self.log.append((f"{self.name}.remove", oid, None))
+
+    def setParameter(self, oid: str, key: str, value: str) -> None:  # noqa: N802
+        self.params.append((oid, key, value))
 
 
 def _ego(speed: float = 0.0) -> EgoVehicle:
@@ -146,3 +150,20 @@ def test_a_walker_right_beside_a_moving_ego_waits_one_walking_away_or_further_of
     ls = _Calls()
     GiveWay().apply(ls, _ego(speed=0.0), [along])
     assert ls.log == []
+
+
+def test_walkers_near_a_standing_ego_cross_in_front_of_it_and_yield_to_it_moving() -> None:
+    """town_21 seed 2: at the all-way stop a walker waited 30 s at the crossing (SUMO's walkers
+    yield to any car where they have no priority) for the ego that stood for it. Walkers near a
+    standing ego do not yield to it (SUMO's junctionModel.ignoreIDs); once it moves they do."""
+    ls, gw = _Calls(), GiveWay()
+    near = _walker("w_near", 8.0, 4.0, -math.pi / 2, 1.3)
+    far = _walker("w_far", 40.0, 4.0, -math.pi / 2, 1.3)
+    gw.apply(ls, _ego(), [near, far])
+    gw.apply(ls, _ego(), [near, far])  # told once
+    assert ls.params == [("w_near", "junctionModel.ignoreIDs", "ego")]
+    gw.apply(ls, _ego(speed=2.0), [near, far])
+    assert ls.params[-1] == ("w_near", "junctionModel.ignoreIDs", "")
+    gw.apply(ls, _ego(), [near])
+    gw.release_all(ls)  # a respawn: every walker yields as SUMO has it again
+    assert ls.params[-1] == ("w_near", "junctionModel.ignoreIDs", "") and not gw.crossing

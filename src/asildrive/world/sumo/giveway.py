@@ -12,9 +12,11 @@ must to stop short, at most ``MAX_DECEL_MPS2`` (SUMO's car decel: one the ego cu
 front of too closely still hits it); a walker waits for a standing ego, and for a moving one
 whose flank or rear it would walk into or walks right beside (SUMO shifts a walker sideways
 where its sidewalk meets a crossing); a moving ego must yield to a walker in front of it
-itself: the crosswalk oracle judges that. Both go on when the conflict
-is gone. A walker held ``WALKER_JAM_S`` (each waits for the other: SUMO's walkers cannot step
-around a car) leaves the simulation, as the gridlocked vehicles of ``jams`` do.
+itself: the crosswalk oracle judges that. Both go on when the conflict is gone. A walker
+held ``WALKER_JAM_S`` (each waits for the other: SUMO's walkers cannot step
+around a car) leaves the simulation, as the gridlocked vehicles of ``jams`` do. At a
+crossing, SUMO's walkers yield to cars where they have no priority; a car that stands for them
+is not yielded to (they cross in front of it, as people do).
 
 Scenario hazards' scripted actors are left to their scripts, parked cars do not move. The
 result depends only on the poses: the same episode and seed give the same traffic.
@@ -33,6 +35,7 @@ from asildrive.messages import ObjectClass
 from asildrive.world.base import ActorState
 from asildrive.world.ego import EgoVehicle
 from asildrive.world.geometry import box_corners, convex_overlap
+from asildrive.world.sumo.spawn import EGO_ID
 
 HORIZON_S = 2.0  # [s] how far ahead a mover's path is followed
 STEP_S = 0.25  # [s] ... in steps of this
@@ -56,6 +59,8 @@ PROBE_MPS = 3.0  # [m/s] a held vehicle that stands is released only if at this 
 # would not meet the ego (a held walker: at its own speed)
 MIN_RADIUS_M = 5.0  # [m] the tightest turn a mover's path is followed on
 NEAR_M = 30.0  # [m] movers further from the ego than this are not checked
+CROSS_NEAR_M = 20.0  # [m] walkers this near a standing ego cross in front of it
+IGNORE_KEY = "junctionModel.ignoreIDs"  # SUMO's per-person list of vehicles it does not yield to
 _TIMES = tuple(STEP_S * k for k in range(0, int(HORIZON_S / STEP_S) + 1))
 
 
@@ -67,6 +72,8 @@ class GiveWay:
     held_walkers: dict[str, float] = dataclasses.field(default_factory=dict)  # id -> its pace
     # when held (the speed its path is probed at while it stands)
     held_ticks: dict[str, int] = dataclasses.field(default_factory=dict)  # walker id -> ticks
+    crossing: set[str] = dataclasses.field(default_factory=set)  # walkers who do not yield to
+    # the standing ego at a crossing
     _yaw: dict[str, float] = dataclasses.field(default_factory=dict)
 
     def apply(self, ls: Any, ego: EgoVehicle, actors: Iterable[ActorState]) -> int:
@@ -102,6 +109,7 @@ class GiveWay:
             else:
                 vehicles[a.id] = _braked_speed(a.speed_mps, t)
         self._release(ls, vehicles, walkers)
+        self._cross_before(ls, movers if standing else [], (cx, cy))
         for vid in sorted(vehicles):
             _call(ls, ls.vehicle.setSpeed, vid, vehicles[vid])
         self.held_ticks = {pid: self.held_ticks.get(pid, 0) + 1 for pid in walkers}
@@ -134,9 +142,27 @@ class GiveWay:
             del self.held_walkers[pid]
             _call(ls, ls.person.setSpeed, pid, -1.0)  # its own pace again (its type's speed)
 
+    def _cross_before(self, ls: Any, movers: list[ActorState], center: tuple[float, float]) -> None:
+        """Walkers near a standing ego (``movers``: none while it moves) cross in front of it:
+        SUMO's walkers yield to any car at a crossing they have no priority on, and would wait
+        for the ego that waits for them (town_21 seed 2: 30 s at the all-way stop). A moving
+        ego is yielded to as SUMO does."""
+        cx, cy = center
+        near = {
+            a.id
+            for a in movers
+            if a.kind is ObjectClass.PEDESTRIAN and math.hypot(a.x - cx, a.y - cy) <= CROSS_NEAR_M
+        }
+        for pid in sorted(near - self.crossing):
+            _call(ls, ls.person.setParameter, pid, IGNORE_KEY, EGO_ID)
+        for pid in sorted(self.crossing - near):
+            _call(ls, ls.person.setParameter, pid, IGNORE_KEY, "")
+        self.crossing = near
+
     def release_all(self, ls: Any) -> None:
         """Let every held mover go (a respawn: the running traffic goes on without the ego)."""
         self._release(ls, {}, {})
+        self._cross_before(ls, [], (0.0, 0.0))
         self.reset()
 
     def reset(self) -> None:
@@ -144,6 +170,7 @@ class GiveWay:
         self.held_vehicles.clear()
         self.held_walkers.clear()
         self.held_ticks.clear()
+        self.crossing.clear()
         self._yaw.clear()
 
 
