@@ -42,13 +42,27 @@ def benchmark(
     trace: Annotated[bool, typer.Option("--trace", help="Keep every episode's trace.")] = False,
     host: HostOpt = None,
     port: PortOpt = None,
+    perception: Annotated[
+        str,
+        typer.Option(
+            help="Every driver's perception: privileged (ground truth + noise) or sensor."
+        ),
+    ] = "privileged",
+    detector: Annotated[
+        str, typer.Option(help="Sensor mode's object detector: simulated or yolo.")
+    ] = "simulated",
+    yolo_weights: Annotated[
+        Path | None, typer.Option(help="YOLO11 weights (.pt) for --detector yolo.")
+    ] = None,
 ) -> None:
     """Every driver on the same routes, seeds and worlds; benchmark.json and episodes.parquet."""
     from asildrive.evaluation.batch import check_executor
     from asildrive.evaluation.benchmark.run import run_benchmark
+    from asildrive.perception.factory import PerceptionOptions, check_options
     from asildrive.world.route import select_routes
 
     check_executor(executor)
+    sensing = check_options(PerceptionOptions(perception, detector, yolo_weights))
     chosen = select_routes(routes)
     names = [d.strip() for d in drivers.split(",") if d.strip()]
     batch = where(executor, jobs, address)
@@ -63,6 +77,7 @@ def benchmark(
         policies=policies,
         trace=trace,
         carla={"host": host, "port": port},
+        perception=None if sensing.mode == "privileged" else sensing,
     )
     doc = {"provenance": provenance, **doc}
     (out_dir / "benchmark.json").write_text(json.dumps(doc, indent=2) + "\n")

@@ -13,8 +13,9 @@ from typer.testing import CliRunner
 from asildrive.cli import app
 from asildrive.errors import UserError
 from asildrive.evaluation.batch import Where
-from asildrive.evaluation.benchmark.run import run_benchmark
+from asildrive.evaluation.benchmark.run import RouteJob, drive_route, run_benchmark
 from asildrive.evaluation.table import read_episodes
+from asildrive.perception.factory import PerceptionOptions
 from asildrive.world.route import select_routes
 from support import SHORT_ROUTE
 
@@ -94,9 +95,29 @@ def test_a_route_episode_and_the_same_benchmark_twice(routes: Path, tmp_path: Pa
         (["--routes", "nowhere"], "unknown route set 'nowhere'"),
         (["--routes", "town", "--drivers", "nobody"], "unknown driver 'nobody'"),
         (["--routes", "town:eval"], "unknown split 'eval'"),
+        (["--routes", "town", "--perception", "lidar"], "unknown perception 'lidar'"),
+        (["--routes", "town", "--perception", "sensor", "--detector", "x"], "unknown detector"),
     ],
 )
 def test_cli_mistakes_are_one_line(tmp_path: Path, args: list[str], message: str) -> None:
     result = CliRunner().invoke(app, ["benchmark", *args, "--out", str(tmp_path / "b")])
     assert result.exit_code == 2 and message in result.output
     assert "Traceback" not in result.output
+
+
+def test_a_sensor_mode_route_episode_perceives_through_the_sensors(
+    routes: Path, tmp_path: Path
+) -> None:
+    """``benchmark --perception sensor``: the route's episode perceives through the camera and
+    the LiDAR (its first 200 ticks here: sensor mode renders every tick), which its summary and
+    trace say."""
+    route = select_routes([str(routes)])[0]
+    job = RouteJob(
+        route, 0, "stack", tmp_path / "ep", None, trace=True, steps=200,
+        perception=PerceptionOptions("sensor"),
+    )  # fmt: skip
+    summary = drive_route(job)
+    assert summary["perception"] == "sensor" and summary["steps"] == 200
+    lines = (tmp_path / "ep" / "trace.jsonl").read_text().splitlines()
+    assert len(lines) == 200 and all('"sensor"' in line for line in lines[1:])
+    assert summary["collisions"]["total"] == 0

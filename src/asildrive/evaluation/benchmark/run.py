@@ -22,6 +22,7 @@ from asildrive.evaluation.benchmark.aggregate import aggregate_benchmark
 from asildrive.evaluation.benchmark.monitor import RouteMonitor
 from asildrive.evaluation.campaign import SUMMARY_SHAPE, run_batch
 from asildrive.evaluation.executor import Worker
+from asildrive.perception.factory import PerceptionOptions, check_options
 from asildrive.serialization import BOOL, LIST, NUMBER, OBJECT, STR
 from asildrive.world.factory import network_file
 from asildrive.world.route import CARLA_PREFIX, Route, route_scenario
@@ -61,8 +62,8 @@ class RouteJob:
     policies: Any = None
     trace: bool = False
     strategy: str = "base"
-    perception: Any = None
-    steps: Any = None
+    perception: PerceptionOptions | None = None  # None: privileged
+    steps: int | None = None  # None: until the route ends (a test drives its first ticks)
 
     summary_shape = ROUTE_SUMMARY_SHAPE  # run_batch checks a done episode's summary with it
 
@@ -131,10 +132,11 @@ def drive_route(job: RouteJob) -> dict[str, Any]:
     result = run_episode(
         world,
         driver,
-        None,
+        job.perception,
         scenario,
         job.world_seed,
         out_dir=job.folder,
+        steps=job.steps,
         trace=job.trace,
         monitor=RouteMonitor(plan),
         decisions=True,
@@ -157,10 +159,14 @@ def run_benchmark(
     trace: bool = False,
     progress: bool = True,
     carla: dict[str, Any] | None = None,
+    perception: PerceptionOptions | None = None,
 ) -> dict[str, Any]:
     """Check everything (drivers, networks, every route on its network), then drive the
     batch; ``benchmark.json`` in ``out``. ``carla``: the server (``host``, ``port``) that the
-    ``carla:<Map>`` route sets run on."""
+    ``carla:<Map>`` route sets run on; ``perception``: every driver's (privileged unless
+    told: a sensor-mode run is another benchmark, its folder's manifest says which)."""
+    if perception is not None:
+        check_options(perception)
     for name in drivers:
         make_driver(name, policies=policies)
     out.mkdir(parents=True, exist_ok=True)
@@ -178,6 +184,7 @@ def run_benchmark(
             nets[r.network],
             policies,
             trace,
+            perception=perception,
         )
         for d in drivers
         for r in routes
@@ -190,6 +197,7 @@ def run_benchmark(
         s.setdefault("route_seed", job.seed)
         s.setdefault("split", job.route.split)
     doc = aggregate_benchmark(summaries, drivers, routes, lengths, seeds)
+    doc["perception"] = perception.mode if perception else "privileged"
     doc["worst"] = _worst_again(out, batch, summaries, where, progress)
     (out / "benchmark.json").write_bytes(orjson.dumps(doc, option=orjson.OPT_INDENT_2))
     return doc
