@@ -165,6 +165,13 @@ def test_rules_off_is_a_driver_config() -> None:
     assert len(on.stack.orchestrator.safety.engine.rules) > 90
 
 
+@pytest.mark.parametrize("strategy", ["curve", "speed", "hybrid"])
+def test_the_benchmark_names_each_strategy_as_a_driver(strategy: str) -> None:
+    driver = make_driver(f"stack-{strategy}")
+    driver.reset(1)
+    assert driver.config["strategy"] == strategy and driver.name == f"stack-{strategy}"
+
+
 def test_registry_names_the_choices() -> None:
     assert {"stack", "stack_no_rules"} <= set(DRIVERS)
     with pytest.raises(UnknownDriverError, match=r"unknown driver 'nope' \(choose from: stack"):

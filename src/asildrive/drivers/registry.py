@@ -72,6 +72,22 @@ register(
 )
 
 
+def _stack_with(strategy_name: str) -> Callable[..., Driver]:
+    def build(strategy: str = "base", policies: Any = None) -> Driver:
+        config = StackConfig(strategy=strategy_name, policies=policies)
+        return StackDriver(config, name=f"stack-{strategy_name}")
+
+    return build
+
+
+for _strategy in ("curve", "speed", "hybrid"):  # the benchmark compares strategies by driver
+    register(
+        f"stack-{_strategy}",
+        _stack_with(_strategy),
+        f"the stack with the {_strategy} control strategy (the PPO policies of --policies)",
+    )
+
+
 def _behavior(profile: str) -> Callable[..., Driver]:
     def build(strategy: str = "base", policies: Any = None) -> Driver:
         from asildrive.drivers.baselines.behavior import BehaviorDriver
