@@ -80,15 +80,18 @@ rules:
   - id: 75
     name: cross_traffic_not_observable_slow
     category: intersections
-    condition: "(approaching_intersection or at_intersection) and not cross_traffic_observable"
+    condition: "(approaching_intersection or at_intersection) and not cross_traffic_observable and not (junction_control == 'traffic_light' and (light_state == 'green' or at_intersection))"
     action: {type: approach, distance: intersection_distance_m, factor: 0.5, decel_mps2: 2.0}
     severity: high
-    rationale: When cross traffic at the junction ahead cannot be seen, reduce speed so a hidden vehicle can still be avoided.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: half the limit at the junction, reached by a 2 m/s^2 approach (was half the limit on the whole 50 m approach)'}
+    rationale: When cross traffic at the junction ahead cannot be seen, reduce speed so a hidden vehicle can still be avoided; where the ego has green (or has entered on it) the cross traffic faces red.
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: half the limit at the junction, reached by a 2 m/s^2 approach (was half the limit on the whole 50 m approach); quiet on green at a signalised junction and inside one (cross traffic has red: the rule governed a third of the moving ticks of town_21, a quarter of them at green lights)'}
     examples:
       fires:
         - {approaching_intersection: true, intersection_distance_m: 25, cross_traffic_observable: false, ego_speed_kmh: 28}
+        - {approaching_intersection: true, intersection_distance_m: 25, cross_traffic_observable: false, junction_control: traffic_light, light_state: none, ego_speed_kmh: 28}
       quiet:
+        - {approaching_intersection: true, intersection_distance_m: 25, cross_traffic_observable: false, junction_control: traffic_light, light_state: green, ego_speed_kmh: 28}
+        - {at_intersection: true, cross_traffic_observable: false, junction_control: traffic_light, light_state: none, ego_speed_kmh: 20}
         - {approaching_intersection: true, intersection_distance_m: 25, cross_traffic_observable: true, ego_speed_kmh: 28}
         - {approaching_intersection: false, cross_traffic_observable: false, ego_speed_kmh: 28}
 
