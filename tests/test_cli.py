@@ -304,3 +304,11 @@ def test_record_sensors_needs_sensor_mode(tmp_path: Path) -> None:
         "run", "--scenario", "random", "--seed", "1", "--record-sensors", "--out", str(tmp_path)
     )
     assert result.exit_code == 2 and "it needs --perception sensor" in result.output
+
+
+@pytest.mark.parametrize("command", ["run", "benchmark"])
+def test_another_detector_needs_sensor_mode(command: str, tmp_path: Path) -> None:
+    where = ["--routes", "town:test"] if command == "benchmark" else ["--scenario", "random"]
+    result = _run(command, *where, "--detector", "yolo", "--out", str(tmp_path))
+    assert result.exit_code == 2
+    assert "--detector yolo detects in camera frames: it needs --perception sensor" in result.output

@@ -15,6 +15,7 @@ from asildrive.agents.roster import DEFAULT_AGENTS, AgentSpec
 from asildrive.drivers import DRIVERS, StackConfig, StackDriver, driver_decision, make_driver
 from asildrive.drivers.registry import UnknownDriverError
 from asildrive.episode import Episode, guarded, run_episode
+from asildrive.errors import UserError
 from asildrive.messages import (
     AgentName,
     Asil,
@@ -166,10 +167,13 @@ def test_rules_off_is_a_driver_config() -> None:
 
 
 @pytest.mark.parametrize("strategy", ["curve", "speed", "hybrid"])
-def test_the_benchmark_names_each_strategy_as_a_driver(strategy: str) -> None:
-    driver = make_driver(f"stack-{strategy}")
+def test_the_benchmark_names_each_strategy_as_a_driver(strategy: str, tmp_path: Path) -> None:
+    driver = make_driver(f"stack-{strategy}")  # the committed results/policies
     driver.reset(1)
     assert driver.config["strategy"] == strategy and driver.name == f"stack-{strategy}"
+    assert not driver.stack.strategy.warnings  # it drives on its policies, not on PID
+    with pytest.raises(UserError, match=f"stack-{strategy} needs its PPO policies"):
+        make_driver(f"stack-{strategy}", policies=tmp_path)  # no policies there
 
 
 def test_registry_names_the_choices() -> None:

@@ -378,6 +378,16 @@ def test_a_walker_stepping_onto_the_crossing_behind_the_ego_was_not_owed_a_yield
     assert judge(actors=(_walker("r", 0.5, 4.7, ":J4_c0_0"),)) == [EventKind.CROSSWALK_YIELD]
 
 
+def test_where_the_walker_stood_on_the_crossing_first_decides_not_where_it_is_now() -> None:
+    """Creeping past a walker on the crossing (below 1 m/s) and speeding up once the centre is
+    past it, its rear still beside the walker, is not a yield."""
+    judge = Judge()
+    assert judge(ego=_ego(speed=0.8), actors=(_walker("p", 1.0, 4.0, ":J1_c0_0"),)) == []
+    assert judge(ego=_ego(x=2.0, speed=2.0), actors=(_walker("p", 1.0, 4.0, ":J1_c0_0"),)) == [
+        EventKind.CROSSWALK_YIELD
+    ]
+
+
 # --- line of sight ------------------------------------------------------------------------
 
 EYE = (0.0, 0.0)

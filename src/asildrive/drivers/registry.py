@@ -72,8 +72,20 @@ register(
 )
 
 
+class MissingPoliciesError(UserError):
+    """A strategy driver whose PPO policies cannot be loaded: it would drive as the base stack."""
+
+
 def _stack_with(strategy_name: str) -> Callable[..., Driver]:
     def build(strategy: str = "base", policies: Any = None) -> Driver:
+        from asildrive.control.registry import make_strategy
+
+        missing = getattr(make_strategy(strategy_name, policies=policies), "warnings", ())
+        if missing:  # the strategy would fall back to PID: a comparison of base with base
+            raise MissingPoliciesError(
+                f"driver stack-{strategy_name} needs its PPO policies: {'; '.join(missing)} "
+                "(give --policies DIR, a folder with curve/ and speed/ of 'asildrive train')"
+            )
         config = StackConfig(strategy=strategy_name, policies=policies)
         return StackDriver(config, name=f"stack-{strategy_name}")
 

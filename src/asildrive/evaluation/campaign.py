@@ -220,8 +220,16 @@ def _identity(job: Any) -> dict[str, Any]:
         "driver": job.driver,
         "strategy": job.strategy,
         "weather": job.weather,
-        "perception": job.perception.mode if job.perception else "privileged",
+        "perception": perception_label(job.perception),
     }
+
+
+def perception_label(options: PerceptionOptions | None) -> str:
+    """How a job perceives, as its manifest and tables name it: ``privileged``, ``sensor``, or
+    ``sensor+<detector>`` for another detector than the simulated one (another campaign)."""
+    if options is None or options.mode != "sensor":
+        return "privileged" if options is None else options.mode
+    return "sensor" if options.detector == "simulated" else f"sensor+{options.detector}"
 
 
 def _done(folder: Path, shape: dict[str, Any] = SUMMARY_SHAPE) -> dict[str, Any] | None:

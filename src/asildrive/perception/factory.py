@@ -31,6 +31,10 @@ def check_options(options: PerceptionOptions) -> PerceptionOptions:
         raise PerceptionModeError(
             "--record-sensors records the camera and the LiDAR: it needs --perception sensor"
         )
+    if options.detector != "simulated" and options.mode != "sensor":
+        raise PerceptionModeError(
+            f"--detector {options.detector} detects in camera frames: it needs --perception sensor"
+        )
     from asildrive.perception.sensor.detector import check_detector
 
     check_detector(options.detector, options.yolo_weights)  # e.g. the YOLO extra's install hint

@@ -125,6 +125,8 @@ class Oracle:
         self._was_in_junction = False
         self._min_speed_before_junction = math.inf
         self._crossings_judged: set[str] = set()
+        self._stepped_on_behind: dict[tuple[str, str], bool] = {}  # (walker, crossing) -> it
+        # was behind the ego's centre when first seen on that crossing
         self._static_contact = False
 
     def update(
@@ -200,12 +202,15 @@ class Oracle:
         return events
 
     def _crosswalk(self, tick: int, ego: EgoState, actors: Sequence[ActorState]) -> list[Event]:
-        """A moving ego near a walker on a crossing who is not behind its centre.
+        """A moving ego near a walker on a crossing who did not step onto it behind the
+        ego's centre.
 
-        A walker who steps onto the crossing beside the car's rear half or behind it
-        (its front has passed the walker's line: town seed 99001, a walker 2.8 m behind
-        the rear axle; seed 101016, one stepping off the far kerb level with the rear
-        door) was not owed a yield: judging only by the distance flagged it.
+        A walker who steps onto the crossing beside the car's rear half or behind it (its
+        front has passed the walker's line: town seed 99001, a walker 2.8 m behind the rear
+        axle; seed 101016, one stepping off the far kerb level with the rear door) was not
+        owed a yield: judging only by the distance flagged it. Where the walker was when it
+        first stood on the crossing decides, not where it is now (an ego that creeps past a
+        walker and then speeds up beside it has not yielded).
         """
         events = []
         cos_h, sin_h = math.cos(ego.yaw), math.sin(ego.yaw)
@@ -215,8 +220,10 @@ class Oracle:
             if a.lane_id in self._crossings_judged:
                 continue
             dx, dy = a.x - ego.x, a.y - ego.y
+            behind = self._stepped_on_behind.setdefault(
+                (a.id, a.lane_id), dx * cos_h + dy * sin_h < 0.0
+            )
             near = math.hypot(dx, dy) < 3.0 + ego.length_m / 2.0
-            behind = dx * cos_h + dy * sin_h < 0.0
             if near and not behind and ego.speed_mps > 1.0:
                 self._crossings_judged.add(a.lane_id)
                 events.append(

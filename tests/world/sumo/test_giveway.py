@@ -167,3 +167,30 @@ def test_walkers_near_a_standing_ego_cross_in_front_of_it_and_yield_to_it_moving
     gw.apply(ls, _ego(), [near])
     gw.release_all(ls)  # a respawn: every walker yields as SUMO has it again
     assert ls.params[-1] == ("w_near", "junctionModel.ignoreIDs", "") and not gw.crossing
+
+
+def test_a_walker_beside_the_flank_angled_in_waits_and_one_held_facing_away_goes() -> None:
+    """Beside the car's middle 0.25 m off, angled 6 deg towards it: its path meets the car's
+    front part, and it waits all the same (the flank rule holds whatever its path). A held
+    walker that stands facing away from the car is not held on for standing."""
+    half = EgoVehicle(0.0, 0.0, 0.0, 0.0).params.width_m / 2.0
+    angled = _walker("w_in", 1.0, -(half + 0.25 + 0.25), math.radians(6.0), 1.3)
+    ls, gw = _Calls(), GiveWay()
+    gw.apply(ls, _ego(speed=0.5), [angled])  # its path meets the car 1.9 m ahead of its centre
+    assert ls.log == [("person.setSpeed", "w_in", 0.0)]
+    turned = _walker("w_in", 1.0, -(half + 0.25 + 0.25), -math.pi / 2, 0.0)  # now faces away
+    gw.apply(ls, _ego(speed=0.5), [turned])
+    assert ls.log[-1] == ("person.setSpeed", "w_in", -1.0)
+
+
+def test_only_walkers_ahead_of_a_standing_ego_cross_before_it_and_creeping_keeps_it() -> None:
+    ls, gw = _Calls(), GiveWay()
+    ahead = _walker("w_ahead", 6.0, 3.0, -math.pi / 2, 1.3)
+    beside = _walker("w_beside", 0.0, 3.0, -math.pi / 2, 1.3)
+    behind = _walker("w_behind", -6.0, 3.0, -math.pi / 2, 1.3)
+    gw.apply(ls, _ego(), [ahead, beside, behind])
+    assert ls.params == [("w_ahead", "junctionModel.ignoreIDs", "ego")]
+    gw.apply(ls, _ego(speed=0.6), [ahead, beside, behind])  # creeping off: no flicker
+    assert len(ls.params) == 1 and gw.crossing == {"w_ahead"}
+    gw.apply(ls, _ego(speed=1.2), [ahead, beside, behind])  # driving off: yielded to again
+    assert ls.params[-1] == ("w_ahead", "junctionModel.ignoreIDs", "") and not gw.crossing

@@ -20,7 +20,7 @@ from asildrive.episode import run_episode
 from asildrive.evaluation.batch import Where
 from asildrive.evaluation.benchmark.aggregate import aggregate_benchmark
 from asildrive.evaluation.benchmark.monitor import RouteMonitor
-from asildrive.evaluation.campaign import SUMMARY_SHAPE, run_batch
+from asildrive.evaluation.campaign import SUMMARY_SHAPE, perception_label, run_batch
 from asildrive.evaluation.executor import Worker
 from asildrive.perception.factory import PerceptionOptions, check_options
 from asildrive.serialization import BOOL, LIST, NUMBER, OBJECT, STR
@@ -113,12 +113,18 @@ def _world(net: Path | dict[str, Any] | None) -> Any:
 
 
 def _network(
-    network: str, town02: Path | None, cache: Path, carla: dict[str, Any]
+    network: str,
+    town02: Path | None,
+    cache: Path,
+    carla: dict[str, Any],
+    sensors: bool = False,
 ) -> Path | dict[str, Any] | None:
     """What a route set's network is to a worker: a CARLA map by name (``carla:Town02``: the
-    server ``carla`` names), else the SUMO network file."""
+    server ``carla`` names; ``sensors``: CARLA's own camera and LiDAR for sensor mode), else
+    the SUMO network file."""
     if network.startswith(CARLA_PREFIX):
-        return {"backend": "carla", "map_name": network[len(CARLA_PREFIX) :], **carla}
+        name = network[len(CARLA_PREFIX) :]
+        return {"backend": "carla", "map_name": name, "sensors": sensors, **carla}
     return network_file(network, town02, cache)
 
 
@@ -171,7 +177,10 @@ def run_benchmark(
         make_driver(name, policies=policies)
     out.mkdir(parents=True, exist_ok=True)
     server = {k: v for k, v in (carla or {}).items() if v is not None}
-    nets = {r.network: _network(r.network, town02, out / "networks", server) for r in routes}
+    sensors = perception is not None and perception.mode == "sensor"
+    nets = {
+        r.network: _network(r.network, town02, out / "networks", server, sensors) for r in routes
+    }
     lengths = {}
     for r in routes:
         lengths[r.name] = _world(nets[r.network]).plan_route(r).length_m
@@ -197,7 +206,7 @@ def run_benchmark(
         s.setdefault("route_seed", job.seed)
         s.setdefault("split", job.route.split)
     doc = aggregate_benchmark(summaries, drivers, routes, lengths, seeds)
-    doc["perception"] = perception.mode if perception else "privileged"
+    doc["perception"] = perception_label(perception)
     doc["worst"] = _worst_again(out, batch, summaries, where, progress)
     (out / "benchmark.json").write_bytes(orjson.dumps(doc, option=orjson.OPT_INDENT_2))
     return doc

@@ -59,7 +59,8 @@ PROBE_MPS = 3.0  # [m/s] a held vehicle that stands is released only if at this 
 # would not meet the ego (a held walker: at its own speed)
 MIN_RADIUS_M = 5.0  # [m] the tightest turn a mover's path is followed on
 NEAR_M = 30.0  # [m] movers further from the ego than this are not checked
-CROSS_NEAR_M = 20.0  # [m] walkers this near a standing ego cross in front of it
+CROSS_NEAR_M = 20.0  # [m] walkers this near a standing ego, ahead of it, cross in front of it
+CROSS_RELEASE_MPS = 1.0  # [m/s] ... until it drives off at this speed (they yield to it again)
 IGNORE_KEY = "junctionModel.ignoreIDs"  # SUMO's per-person list of vehicles it does not yield to
 _TIMES = tuple(STEP_S * k for k in range(0, int(HORIZON_S / STEP_S) + 1))
 
@@ -95,8 +96,9 @@ class GiveWay:
             walker = a.kind is ObjectClass.PEDESTRIAN
             margin = WALKER_MARGIN_M if walker else VEHICLE_MARGIN_M
             hit = _conflict(a, speed, yaw_rates[a.id], paths[margin], ego.yaw)
-            if hit is None and walker and not standing and _beside(a, flank, (cx, cy), ego.yaw):
-                hit = (0.0, -math.inf)  # at the car's side: SUMO may shift it into the car
+            if walker and not standing and _beside(a, speed, flank, (cx, cy), ego.yaw):
+                hit = (0.0, -math.inf)  # at the car's side, whatever its path: SUMO may
+                # shift it into the car
             if hit is None:
                 continue
             t, along = hit
@@ -109,7 +111,7 @@ class GiveWay:
             else:
                 vehicles[a.id] = _braked_speed(a.speed_mps, t)
         self._release(ls, vehicles, walkers)
-        self._cross_before(ls, movers if standing else [], (cx, cy))
+        self._cross_before(ls, movers, ego)
         for vid in sorted(vehicles):
             _call(ls, ls.vehicle.setSpeed, vid, vehicles[vid])
         self.held_ticks = {pid: self.held_ticks.get(pid, 0) + 1 for pid in walkers}
@@ -142,17 +144,30 @@ class GiveWay:
             del self.held_walkers[pid]
             _call(ls, ls.person.setSpeed, pid, -1.0)  # its own pace again (its type's speed)
 
-    def _cross_before(self, ls: Any, movers: list[ActorState], center: tuple[float, float]) -> None:
-        """Walkers near a standing ego (``movers``: none while it moves) cross in front of it:
-        SUMO's walkers yield to any car at a crossing they have no priority on, and would wait
-        for the ego that waits for them (town_21 seed 2: 30 s at the all-way stop). A moving
-        ego is yielded to as SUMO does."""
-        cx, cy = center
+    def _cross_before(self, ls: Any, movers: list[ActorState], ego: EgoVehicle) -> None:
+        """Walkers ahead of a standing ego's front, within ``CROSS_NEAR_M``, cross in front of
+        it: SUMO's walkers yield to any car at a crossing they have no priority on, and would
+        wait for the ego that waits for them (town_21 seed 2: 30 s at the all-way stop). They
+        yield to it again once it drives off (``CROSS_RELEASE_MPS``: no flicker while it
+        creeps); walkers beside or behind it cross behind it as SUMO has them."""
+        if ego.speed_mps >= CROSS_RELEASE_MPS:
+            self._set_crossing(ls, set())
+            return
+        if ego.speed_mps >= MOVING_MPS:
+            return  # creeping: as it was
+        cx, cy = ego.center
+        c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+        front = ego.params.length_m / 2.0
         near = {
             a.id
             for a in movers
-            if a.kind is ObjectClass.PEDESTRIAN and math.hypot(a.x - cx, a.y - cy) <= CROSS_NEAR_M
+            if a.kind is ObjectClass.PEDESTRIAN
+            and math.hypot(a.x - cx, a.y - cy) <= CROSS_NEAR_M
+            and (a.x - cx) * c + (a.y - cy) * s > front
         }
+        self._set_crossing(ls, near)
+
+    def _set_crossing(self, ls: Any, near: set[str]) -> None:
         for pid in sorted(near - self.crossing):
             _call(ls, ls.person.setParameter, pid, IGNORE_KEY, EGO_ID)
         for pid in sorted(self.crossing - near):
@@ -162,7 +177,7 @@ class GiveWay:
     def release_all(self, ls: Any) -> None:
         """Let every held mover go (a respawn: the running traffic goes on without the ego)."""
         self._release(ls, {}, {})
-        self._cross_before(ls, [], (0.0, 0.0))
+        self._set_crossing(ls, set())
         self.reset()
 
     def reset(self) -> None:
@@ -228,9 +243,11 @@ def _conflict(
     return None
 
 
-def _beside(a: ActorState, flank_box: list, center: tuple[float, float], ego_yaw: float) -> bool:
+def _beside(
+    a: ActorState, speed_mps: float, flank_box: list, center: tuple[float, float], ego_yaw: float
+) -> bool:
     """A walker within ``FLANK_MARGIN_M`` of the ego's box, beside or behind its front zone,
-    not walking away from its axis."""
+    not walking away from its axis (at ``speed_mps``: its pace, for a held one standing)."""
     if not convex_overlap(box_corners(a.x, a.y, a.yaw, a.length_m, a.width_m), flank_box):
         return False
     c, s = math.cos(ego_yaw), math.sin(ego_yaw)
@@ -238,7 +255,7 @@ def _beside(a: ActorState, flank_box: list, center: tuple[float, float], ego_yaw
     if dx * c + dy * s >= FRONT_ZONE_M:
         return False
     lateral = -dx * s + dy * c
-    away = a.speed_mps * math.sin(a.yaw - ego_yaw) * lateral > 0.0
+    away = speed_mps * math.sin(a.yaw - ego_yaw) * lateral > 0.0
     return not away
 
 
