@@ -362,6 +362,9 @@ def test_stop_sign_with_a_stop() -> None:
 
 def test_passing_a_pedestrian_on_a_crosswalk_once_per_crossing() -> None:
     judge = Judge()
+    back = _ego(x=-15.0)  # each walker is first seen on its crossing from 15 m back
+    for aid, lane in (("p", ":J1_c0_0"), ("q", ":J2_c1_0"), ("t", ":J4_c0_0")):
+        assert judge(ego=back, actors=(_walker(aid, 4.0, 3.0, lane),)) == []
     on_crossing = (_walker("p", 4.0, 3.0, ":J1_c0_0"),)  # 5 m from the ego's centre
     assert judge(actors=on_crossing) == [EventKind.CROSSWALK_YIELD]
     assert judge(actors=on_crossing) == []  # the crossing is judged once
@@ -375,17 +378,31 @@ def test_a_walker_stepping_onto_the_crossing_behind_the_ego_was_not_owed_a_yield
     judge = Judge()  # the ego's centre at the origin heading +x, 4.7 m long
     assert judge(actors=(_walker("p", -4.0, -1.5, ":J1_c0_0"),)) == []  # behind the rear
     assert judge(actors=(_walker("q", -1.6, 4.7, ":J2_c1_0"),)) == []  # beside the rear half
+    assert judge(ego=_ego(x=-12.0), actors=(_walker("r", 0.5, 4.7, ":J4_c0_0"),)) == []
     assert judge(actors=(_walker("r", 0.5, 4.7, ":J4_c0_0"),)) == [EventKind.CROSSWALK_YIELD]
+
+
+def test_a_walker_stepping_out_too_close_in_front_was_not_owed_a_yield() -> None:
+    """town_13 seed 2: a walker stepped onto the crossing 4 m ahead of the ego at 3.7 m/s (it
+    could not stop before passing it); one stepping on 12 m ahead could have been yielded to."""
+    judge = Judge()
+    close = _walker("p", 4.0, 5.0, ":J1_c0_0")
+    assert judge(ego=_ego(speed=3.7), actors=(close,)) == []
+    assert judge(ego=_ego(x=1.5, speed=1.6), actors=(close,)) == []  # still not owed
+    judge = Judge()
+    far = _walker("q", 12.0, 4.0, ":J2_c1_0")
+    assert judge(ego=_ego(speed=3.7), actors=(far,)) == []
+    assert judge(ego=_ego(x=9.0, speed=2.0), actors=(far,)) == [EventKind.CROSSWALK_YIELD]
 
 
 def test_where_the_walker_stood_on_the_crossing_first_decides_not_where_it_is_now() -> None:
     """Creeping past a walker on the crossing (below 1 m/s) and speeding up once the centre is
     past it, its rear still beside the walker, is not a yield."""
     judge = Judge()
-    assert judge(ego=_ego(speed=0.8), actors=(_walker("p", 1.0, 4.0, ":J1_c0_0"),)) == []
-    assert judge(ego=_ego(x=2.0, speed=2.0), actors=(_walker("p", 1.0, 4.0, ":J1_c0_0"),)) == [
-        EventKind.CROSSWALK_YIELD
-    ]
+    walker = (_walker("p", 1.0, 4.0, ":J1_c0_0"),)
+    assert judge(ego=_ego(x=-12.0, speed=0.8), actors=walker) == []  # first seen from 12 m back
+    assert judge(ego=_ego(speed=0.8), actors=walker) == []  # creeping beside it
+    assert judge(ego=_ego(x=2.0, speed=2.0), actors=walker) == [EventKind.CROSSWALK_YIELD]
 
 
 # --- line of sight ------------------------------------------------------------------------

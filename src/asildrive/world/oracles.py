@@ -125,8 +125,8 @@ class Oracle:
         self._was_in_junction = False
         self._min_speed_before_junction = math.inf
         self._crossings_judged: set[str] = set()
-        self._stepped_on_behind: dict[tuple[str, str], bool] = {}  # (walker, crossing) -> it
-        # was behind the ego's centre when first seen on that crossing
+        self._not_owed: dict[tuple[str, str], bool] = {}  # (walker, crossing) -> it stepped
+        # on behind the ego's centre or too close in front of it (first seen on that crossing)
         self._static_contact = False
 
     def update(
@@ -202,15 +202,16 @@ class Oracle:
         return events
 
     def _crosswalk(self, tick: int, ego: EgoState, actors: Sequence[ActorState]) -> list[Event]:
-        """A moving ego near a walker on a crossing who did not step onto it behind the
-        ego's centre.
+        """A moving ego near a walker on a crossing who was owed a yield.
 
-        A walker who steps onto the crossing beside the car's rear half or behind it (its
-        front has passed the walker's line: town seed 99001, a walker 2.8 m behind the rear
-        axle; seed 101016, one stepping off the far kerb level with the rear door) was not
-        owed a yield: judging only by the distance flagged it. Where the walker was when it
-        first stood on the crossing decides, not where it is now (an ego that creeps past a
-        walker and then speeds up beside it has not yielded).
+        Not owed one (:func:`_not_owed_a_yield`): a walker who steps onto the crossing
+        beside the car's rear half or behind it (its front has passed the walker's line: town
+        seed 99001, a walker 2.8 m behind the rear axle; seed 101016, one stepping off the far
+        kerb level with the rear door), or one who steps out so close in front of it that it
+        cannot stop short (town_13 seed 2: 4 m ahead of the ego at 13 km/h, which braked
+        hard). Where the walker was when it first stood on the crossing decides, not where it
+        is now (an ego that creeps past a walker and then speeds up beside it has not
+        yielded).
         """
         events = []
         cos_h, sin_h = math.cos(ego.yaw), math.sin(ego.yaw)
@@ -220,11 +221,11 @@ class Oracle:
             if a.lane_id in self._crossings_judged:
                 continue
             dx, dy = a.x - ego.x, a.y - ego.y
-            behind = self._stepped_on_behind.setdefault(
-                (a.id, a.lane_id), dx * cos_h + dy * sin_h < 0.0
-            )
-            near = math.hypot(dx, dy) < 3.0 + ego.length_m / 2.0
-            if near and not behind and ego.speed_mps > 1.0:
+            key = (a.id, a.lane_id)
+            if key not in self._not_owed:
+                self._not_owed[key] = _not_owed_a_yield(ego, dx, dy, cos_h, sin_h)
+            near = math.hypot(dx, dy) < CROSSWALK_RADIUS_M + ego.length_m / 2.0
+            if near and not self._not_owed[key] and ego.speed_mps > 1.0:
                 self._crossings_judged.add(a.lane_id)
                 events.append(
                     Event(
@@ -235,6 +236,28 @@ class Oracle:
                     )
                 )
         return events
+
+
+CROSSWALK_RADIUS_M = 3.0  # a walker on a crossing within this + half the ego's length of its
+# centre is passed
+YIELD_REACTION_S = 0.5  # a walker who steps onto a crossing where the ego, braking after this
+YIELD_DECEL_MPS2 = 4.0  # ... at this (a firm stop), cannot stop before passing it was not owed
+# a yield: no pedestrian shall suddenly walk into the path of a vehicle so close that it is
+# an immediate hazard (the Uniform Vehicle Code, 11-502(b))
+
+
+def _not_owed_a_yield(ego: EgoState, dx: float, dy: float, cos_h: float, sin_h: float) -> bool:
+    """A walker first seen on a crossing at ``(dx, dy)`` from the ego's centre: behind the
+    centre, or ahead where the ego cannot stop before its centre comes within the radius."""
+    along, lateral = dx * cos_h + dy * sin_h, -dx * sin_h + dy * cos_h
+    if along < 0.0:
+        return True
+    radius = CROSSWALK_RADIUS_M + ego.length_m / 2.0
+    if abs(lateral) >= radius:
+        return False
+    room = along - math.sqrt(radius * radius - lateral * lateral)
+    v = max(ego.speed_mps, 0.0)
+    return v * YIELD_REACTION_S + v * v / (2.0 * YIELD_DECEL_MPS2) > room
 
 
 def outcome(
