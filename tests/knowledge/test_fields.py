@@ -253,7 +253,8 @@ def test_pedestrian_behind_is_not_in_path() -> None:
     facts = scene(obj(P, 5.0, bearing=-150.0))
     assert facts["pedestrian_in_path"] is False
     assert facts["pedestrian_distance_m"] == math.inf
-    assert facts["pedestrian_count"] == 1.0  # counted all around
+    assert facts["pedestrian_count"] == 0.0  # one behind the car is no crowd it drives into
+    assert scene(obj(P, 5.0, bearing=30.0))["pedestrian_count"] == 1.0
 
 
 def test_pedestrian_near_road_and_distance() -> None:

@@ -36,7 +36,7 @@ INF = math.inf
 NAN = math.nan
 LEAD_MATCH_M = 2.0  # [m] a lead this close to the front distance is what it measures
 AHEAD_BEARING_DEG = 60.0  # objects within +-60 deg of the heading count as "ahead"
-NEAR_RANGE_M = 30.0  # pedestrians/cyclists counted as "near" within this range
+NEAR_RANGE_M = 30.0  # pedestrians/cyclists ahead counted as "near" within this range
 VEHICLE_COUNT_RANGE_M = 50.0
 MOVING_MPS = 0.5  # [m/s] a crossing vehicle slower than this is waiting, not arriving
 ARRIVING_MPS = 0.3  # [m/s] ... and one closing slower than this is not coming towards the ego
@@ -250,10 +250,10 @@ _FIELDS: tuple[Field, ...] = (
         "a pedestrian on the sidewalk within 30 m ahead",
         _scene("pedestrian_near_road"),
     ),
-    _num("pedestrian_count", "1", "pedestrians within 30 m", _scene("pedestrian_count")),
+    _num("pedestrian_count", "1", "pedestrians within 30 m ahead", _scene("pedestrian_count")),
     _num("cyclist_distance_m", "m", "nearest cyclist ahead", _scene("cyclist_distance_m")),
     _bool("cyclist_in_lane", "a cyclist ahead in the ego lane", _scene("cyclist_in_lane")),
-    _num("cyclist_count", "1", "cyclists within 30 m", _scene("cyclist_count")),
+    _num("cyclist_count", "1", "cyclists within 30 m ahead", _scene("cyclist_count")),
     _num(
         "static_obstacle_distance_m",
         "m",
@@ -323,10 +323,10 @@ def _arrival_s(distance: float, speed: float, closing: float) -> float:
 
 def _note_pedestrian(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool) -> None:
     d = obj.distance_m
+    if not ahead:  # one behind or beside the car does not cross its way (the path counts
+        return  # one walking into its flank as ahead)
     if d <= NEAR_RANGE_M:
         scene["pedestrian_count"] += 1.0
-    if not ahead:
-        return
     scene["pedestrian_distance_m"] = min(scene["pedestrian_distance_m"], d)
     if in_path:
         scene["pedestrian_in_path"] = True
@@ -338,7 +338,7 @@ def _note_pedestrian(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool
 
 
 def _note_cyclist(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool) -> None:
-    if obj.distance_m <= NEAR_RANGE_M:
+    if ahead and obj.distance_m <= NEAR_RANGE_M:
         scene["cyclist_count"] += 1.0
     if ahead:
         scene["cyclist_distance_m"] = min(scene["cyclist_distance_m"], obj.distance_m)

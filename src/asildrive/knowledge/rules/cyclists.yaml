@@ -80,7 +80,7 @@ rules:
     action: {type: speed_factor, factor: 0.6}
     severity: medium
     rationale: Several cyclists together ride side by side and overtake each other unpredictably.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: cyclist_count counts those ahead (within +-60 deg or in the path), not those behind the car'}
     examples:
       fires:
         - {cyclist_count: 3, cyclist_distance_m: 25}

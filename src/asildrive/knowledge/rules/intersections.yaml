@@ -184,16 +184,19 @@ rules:
   - id: 85
     name: pedestrians_at_junction_corners
     category: intersections
-    condition: "(approaching_intersection or at_intersection) and pedestrian_near_road"
+    condition: "(at_intersection or approaching_intersection and intersection_distance_m < 20) and pedestrian_near_road and pedestrian_distance_m < intersection_distance_m + 10"
     action: {type: speed_factor, factor: 0.6}
     severity: medium
     rationale: Pedestrians waiting at junction corners often cross in front of turning vehicles.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: pedestrians at the corners (within 10 m past the junction entry), the ego within 20 m of it (was any pedestrian on a sidewalk within 30 m anywhere on the 50 m approach: in a town of junctions 50 m apart, a cap on the whole drive)'}
     examples:
       fires:
-        - {at_intersection: true, pedestrian_near_road: true, pedestrian_distance_m: 15}
+        - {at_intersection: true, intersection_distance_m: 0, pedestrian_near_road: true, pedestrian_distance_m: 8}
+        - {approaching_intersection: true, intersection_distance_m: 15, pedestrian_near_road: true, pedestrian_distance_m: 20}
       quiet:
         - {at_intersection: false, pedestrian_near_road: true, pedestrian_distance_m: 15}
+        - {approaching_intersection: true, intersection_distance_m: 40, pedestrian_near_road: true, pedestrian_distance_m: 15}
+        - {approaching_intersection: true, intersection_distance_m: 15, pedestrian_near_road: true, pedestrian_distance_m: 28}
 
   - id: 87
     name: wet_stop_junction_brake_early

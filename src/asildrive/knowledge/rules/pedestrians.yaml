@@ -111,7 +111,7 @@ rules:
     action: {type: speed_factor, factor: 0.6}
     severity: medium
     rationale: Groups of pedestrians are less predictable and one may be hidden behind another.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: pedestrian_count counts those ahead (within +-60 deg or in the path), not those behind the car'}
     examples:
       fires:
         - {pedestrian_count: 4, pedestrian_near_road: true, pedestrian_distance_m: 20}
@@ -149,16 +149,17 @@ rules:
   - id: 31
     name: crosswalk_with_pedestrians_nearby
     category: pedestrians
-    condition: "crosswalk_ahead and crosswalk_distance_m < 30 and pedestrian_count >= 1"
+    condition: "crosswalk_ahead and crosswalk_distance_m < 30 and pedestrian_count >= 1 and abs(pedestrian_distance_m - crosswalk_distance_m) < 8"
     action: {type: speed_factor, factor: 0.6}
     severity: medium
     rationale: A pedestrian near a crosswalk may start crossing, so approach it ready to stop.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the nearest pedestrian ahead within 8 m of the crosswalk (was any pedestrian within 30 m, behind the car too)'}
     examples:
       fires:
-        - {crosswalk_ahead: true, crosswalk_distance_m: 20, pedestrian_count: 1, ego_speed_kmh: 30}
+        - {crosswalk_ahead: true, crosswalk_distance_m: 20, pedestrian_count: 1, pedestrian_distance_m: 23, ego_speed_kmh: 30}
       quiet:
         - {crosswalk_ahead: true, crosswalk_distance_m: 20, pedestrian_count: 0, ego_speed_kmh: 30}
+        - {crosswalk_ahead: true, crosswalk_distance_m: 20, pedestrian_count: 1, pedestrian_distance_m: 5, ego_speed_kmh: 30}
 
   - id: 32
     name: crosswalk_low_visibility_slow
