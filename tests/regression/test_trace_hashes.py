@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "3eff4ebd873983d68b9e3c6f738e658176a82ec8"
+BEHAVIOUR_COMMIT = "57042fad5735cd74367b7bec5bc3e5f88dc4ccd4"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
