@@ -10,7 +10,17 @@ from typing import Annotated
 import typer
 
 from asildrive.cli.app import out
-from asildrive.cli.options import AddressOpt, ExecutorOpt, HostOpt, JobsOpt, PortOpt, where
+from asildrive.cli.options import (
+    AddressOpt,
+    DetectorOpt,
+    ExecutorOpt,
+    HostOpt,
+    JobsOpt,
+    PerceptionOpt,
+    PortOpt,
+    YoloWeightsOpt,
+    where,
+)
 from asildrive.cli.routes import Town02Opt
 
 
@@ -42,18 +52,9 @@ def benchmark(
     trace: Annotated[bool, typer.Option("--trace", help="Keep every episode's trace.")] = False,
     host: HostOpt = None,
     port: PortOpt = None,
-    perception: Annotated[
-        str,
-        typer.Option(
-            help="Every driver's perception: privileged (ground truth + noise) or sensor."
-        ),
-    ] = "privileged",
-    detector: Annotated[
-        str, typer.Option(help="Sensor mode's object detector: simulated or yolo.")
-    ] = "simulated",
-    yolo_weights: Annotated[
-        Path | None, typer.Option(help="YOLO11 weights (.pt) for --detector yolo.")
-    ] = None,
+    perception: PerceptionOpt = "privileged",
+    detector: DetectorOpt = "simulated",
+    yolo_weights: YoloWeightsOpt = None,
 ) -> None:
     """Every driver on the same routes, seeds and worlds; benchmark.json and episodes.parquet."""
     from asildrive.evaluation.batch import check_executor

@@ -34,6 +34,13 @@ RecordingOpt = Annotated[
 AttemptsOpt = Annotated[int, typer.Option(min=1, max=10, help="Answers asked for at most.")]
 TimeoutOpt = Annotated[float, typer.Option(min=1, help="Seconds per HTTP request.")]
 ReviewerOpt = Annotated[str | None, typer.Option(help="Who reviews (default: the user).")]
+PerceptionOpt = Annotated[
+    str, typer.Option(help="privileged (ground truth + noise) or sensor (camera + LiDAR).")
+]
+DetectorOpt = Annotated[str, typer.Option(help="Sensor mode's object detector: simulated or yolo.")]
+YoloWeightsOpt = Annotated[
+    Path | None, typer.Option(help="YOLO11 weights (.pt) for --detector yolo.")
+]
 
 
 def chosen_provider(

@@ -10,7 +10,14 @@ import typer
 from rich.table import Column, Table
 
 from asildrive.cli.app import out
-from asildrive.cli.options import HostOpt, PortOpt, WorldOpt
+from asildrive.cli.options import (
+    DetectorOpt,
+    HostOpt,
+    PerceptionOpt,
+    PortOpt,
+    WorldOpt,
+    YoloWeightsOpt,
+)
 
 
 def register(app: typer.Typer) -> None:
@@ -82,15 +89,9 @@ def run(
         list[Path] | None,
         typer.Option(help="A train folder or policy.npz (repeatable; default: results/policies)."),
     ] = None,
-    perception: Annotated[
-        str, typer.Option(help="privileged (ground truth + noise) or sensor (camera + LiDAR).")
-    ] = "privileged",
-    detector: Annotated[
-        str, typer.Option(help="Sensor mode's object detector: simulated or yolo.")
-    ] = "simulated",
-    yolo_weights: Annotated[
-        Path | None, typer.Option(help="YOLO11 weights (.pt) for --detector yolo.")
-    ] = None,
+    perception: PerceptionOpt = "privileged",
+    detector: DetectorOpt = "simulated",
+    yolo_weights: YoloWeightsOpt = None,
     record_sensors: Annotated[
         bool,
         typer.Option(
