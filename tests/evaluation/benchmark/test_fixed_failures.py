@@ -22,6 +22,9 @@ what must not happen, driven in-process for the first stretch of the route where
   was touched at its rear corner by that walker (tick 7055): walking along the car's flank
   0.28 m off, it was moved 0.36 m sideways by SUMO onto the crossing; walkers that close to a
   moving car's side now wait.
+- ``town_13`` seed 0 (tick 2405) and ``town_01`` seed 1 (tick 971): creeping past a walker who
+  stood on the crossing, under rule 25's walking pace (3.4 km/h), the speed PI overshot to
+  1.05 m/s, over the crosswalk oracle's 1 m/s; the cap is 3.0 km/h now.
 """
 
 from __future__ import annotations
@@ -44,6 +47,8 @@ FIXED = (
     ("town_15", 1, 1500, 130.0),  # 173 m
     ("town_21", 1, 1800, 30.0),  # 40 m
     ("town_13", 2, 7100, 600.0),  # 624 m at the contact
+    ("town_13", 0, 2500, 250.0),  # 292 m on the fix
+    ("town_01", 1, 1100, 110.0),  # 136 m
 )
 
 

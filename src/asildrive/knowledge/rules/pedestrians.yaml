@@ -80,10 +80,10 @@ rules:
     name: crosswalk_pedestrian_pass_at_walking_pace
     category: pedestrians
     condition: "crosswalk_pedestrian_pass_m < 30"
-    action: {type: approach, distance: crosswalk_pedestrian_pass_m, factor: 1.0, cap_kmh: 3.4, decel_mps2: 2.0}
+    action: {type: approach, distance: crosswalk_pedestrian_pass_m, factor: 1.0, cap_kmh: 3.0, decel_mps2: 2.0}
     severity: high
     rationale: Pass a pedestrian on a crosswalk, one standing at its end beside the lane or crossing the next road, at walking pace (below 1 m/s), never at speed.
-    provenance: {source: human, model: "", reviewed: human, added: 'issue 16: the crosswalk oracle fails a pass above 1 m/s within 3 m + half a car of a pedestrian on a crossing, and rule 20 yields only to one in the path'}
+    provenance: {source: human, model: "", reviewed: human, added: 'issue 16: the crosswalk oracle fails a pass above 1 m/s within 3 m + half a car of a pedestrian on a crossing, and rule 20 yields only to one in the path', revised: 'issue 16: 3.0 km/h (was 3.4): the speed PI overshoots a creep target by up to 11 % (town_13 seed 0 and town_01 seed 1: 1.05 m/s under a 3.4 km/h cap, past the walker)'}
     examples:
       fires:
         - {crosswalk_pedestrian_pass_m: 12, speed_limit_kmh: 30, ego_speed_kmh: 25}
