@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "57042fad5735cd74367b7bec5bc3e5f88dc4ccd4"
+BEHAVIOUR_COMMIT = "9960c327e7e894b9aa4a2528969c8259fc82ada5"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
