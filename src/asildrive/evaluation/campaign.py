@@ -227,9 +227,11 @@ def _identity(job: Any) -> dict[str, Any]:
 def perception_label(options: PerceptionOptions | None) -> str:
     """How a job perceives, as its manifest and tables name it: ``privileged``, ``sensor``, or
     ``sensor+<detector>`` for another detector than the simulated one (another campaign)."""
-    if options is None or options.mode != "sensor":
-        return "privileged" if options is None else options.mode
-    return "sensor" if options.detector == "simulated" else f"sensor+{options.detector}"
+    if options is None:
+        return "privileged"
+    if options.mode != "sensor" or options.detector == "simulated":
+        return options.mode
+    return f"sensor+{options.detector}"
 
 
 def _done(folder: Path, shape: dict[str, Any] = SUMMARY_SHAPE) -> dict[str, Any] | None:

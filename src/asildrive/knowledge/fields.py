@@ -338,12 +338,13 @@ def _note_pedestrian(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool
 
 
 def _note_cyclist(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool) -> None:
-    if ahead and obj.distance_m <= NEAR_RANGE_M:
+    if not ahead:  # as a pedestrian: one behind the car does not cross its way
+        return
+    if obj.distance_m <= NEAR_RANGE_M:
         scene["cyclist_count"] += 1.0
-    if ahead:
-        scene["cyclist_distance_m"] = min(scene["cyclist_distance_m"], obj.distance_m)
-        if obj.lane is LaneRelation.EGO_LANE and in_path:
-            scene["cyclist_in_lane"] = True
+    scene["cyclist_distance_m"] = min(scene["cyclist_distance_m"], obj.distance_m)
+    if obj.lane is LaneRelation.EGO_LANE and in_path:
+        scene["cyclist_in_lane"] = True
 
 
 def _note_static(scene: dict[str, Any], obj: Any, ahead: bool, in_path: bool) -> None:

@@ -222,9 +222,10 @@ class Oracle:
                 continue
             dx, dy = a.x - ego.x, a.y - ego.y
             key = (a.id, a.lane_id)
+            radius = CROSSWALK_RADIUS_M + ego.length_m / 2.0
             if key not in self._not_owed:
-                self._not_owed[key] = _not_owed_a_yield(ego, dx, dy, cos_h, sin_h)
-            near = math.hypot(dx, dy) < CROSSWALK_RADIUS_M + ego.length_m / 2.0
+                self._not_owed[key] = _not_owed_a_yield(ego, dx, dy, cos_h, sin_h, radius)
+            near = math.hypot(dx, dy) < radius
             if near and not self._not_owed[key] and ego.speed_mps > 1.0:
                 self._crossings_judged.add(a.lane_id)
                 events.append(
@@ -246,13 +247,14 @@ YIELD_DECEL_MPS2 = 4.0  # ... at this (a firm stop), cannot stop before passing 
 # an immediate hazard (the Uniform Vehicle Code, 11-502(b))
 
 
-def _not_owed_a_yield(ego: EgoState, dx: float, dy: float, cos_h: float, sin_h: float) -> bool:
+def _not_owed_a_yield(
+    ego: EgoState, dx: float, dy: float, cos_h: float, sin_h: float, radius: float
+) -> bool:
     """A walker first seen on a crossing at ``(dx, dy)`` from the ego's centre: behind the
-    centre, or ahead where the ego cannot stop before its centre comes within the radius."""
+    centre, or ahead where the ego cannot stop before its centre comes within ``radius``."""
     along, lateral = dx * cos_h + dy * sin_h, -dx * sin_h + dy * cos_h
     if along < 0.0:
         return True
-    radius = CROSSWALK_RADIUS_M + ego.length_m / 2.0
     if abs(lateral) >= radius:
         return False
     room = along - math.sqrt(radius * radius - lateral * lateral)

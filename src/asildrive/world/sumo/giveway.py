@@ -85,7 +85,7 @@ class GiveWay:
         yaw_rates = {a.id: _yaw_rate(a, self._yaw.get(a.id)) for a in movers}
         self._yaw = {a.id: a.yaw for a in movers}
         paths = {m: _ego_boxes(ego, m) for m in (VEHICLE_MARGIN_M, WALKER_MARGIN_M)}
-        flank = _ego_boxes(ego, FLANK_MARGIN_M)[0][0]
+        flank = _ego_boxes(ego, FLANK_MARGIN_M, (0.0,))[0][0]  # where it is now
         cx, cy = ego.center
         standing = ego.speed_mps < MOVING_MPS
         vehicles, walkers = {}, {}
@@ -204,8 +204,10 @@ def _yaw_rate(a: ActorState, last_yaw: float | None) -> float:
     return min(max(d / TICK_S, -limit), limit)
 
 
-def _ego_boxes(ego: EgoVehicle, margin_m: float) -> list[tuple[list, float, float, float]]:
-    """The ego's box grown by ``margin_m`` at each time step (constant speed and heading),
+def _ego_boxes(
+    ego: EgoVehicle, margin_m: float, times: tuple[float, ...] = _TIMES
+) -> list[tuple[list, float, float, float]]:
+    """The ego's box grown by ``margin_m`` at each of ``times`` (constant speed and heading),
     with its centre and the radius of a circle around it (a cheap first test)."""
     p = ego.params
     length, width = p.length_m + 2.0 * margin_m, p.width_m + 2.0 * margin_m
@@ -213,7 +215,7 @@ def _ego_boxes(ego: EgoVehicle, margin_m: float) -> list[tuple[list, float, floa
     cx, cy = ego.center
     v = ego.speed_mps if ego.speed_mps >= MOVING_MPS else 0.0
     out = []
-    for t in _TIMES:
+    for t in times:
         x, y = cx + v * t * math.cos(ego.yaw), cy + v * t * math.sin(ego.yaw)
         out.append((box_corners(x, y, ego.yaw, length, width), x, y, radius))
     return out
