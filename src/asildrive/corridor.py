@@ -19,6 +19,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from asildrive.defaults import EGO_LENGTH_M, EGO_REAR_OVERHANG_M, EGO_WIDTH_M
 from asildrive.messages import DetectedObject, LaneRelation, ObjectClass, PerceptionState
 from asildrive.numeric import finite_or
 
@@ -337,3 +338,52 @@ def _pass_room(station: float, offset: float) -> float:
     if station + reach < -EGO_HALF_LENGTH_M:
         return math.inf  # its centre is past it
     return max(station - reach + EGO_HALF_LENGTH_M, 0.0)
+
+
+# --- the body's sweep past a road user beside it ------------------------------------------
+
+SWEEP_M = 6.0  # [m] how far the body's sweep is followed: its rear passes a road user beside
+# the front corner (a car's length and a metre)
+SWEEP_STEP_M = 0.25
+SWEEP_LOOKAHEAD_M = 4.0  # the lateral controller's pure-pursuit look-ahead at low speed
+AXLE_TO_BUMPER_M = EGO_LENGTH_M - EGO_REAR_OVERHANG_M  # the rear axle this far behind the bumper
+_HALF_WIDTH_M = EGO_WIDTH_M / 2.0
+
+
+def body_sweep_clearance_m(state: PerceptionState, x: float, y: float) -> float:
+    """The least distance between a point (bumper frame) and the ego's body while its rear axle
+    follows the planned path for ``SWEEP_M`` by pure pursuit (as the lateral controller steers:
+    the inner rear cuts a turn's corner), the body as it stands included; the lane's arc
+    without a path; an unknown point: 0 (the worst). The body is a car's
+    (``asildrive.defaults``), which the perception state does not carry."""
+    if not (math.isfinite(x) and math.isfinite(y)):
+        return 0.0
+    pts = _pursuit_points(state)
+    ax, ay, th, least, first = -AXLE_TO_BUMPER_M, 0.0, 0.0, math.inf, 0
+    for _ in range(int(SWEEP_M / SWEEP_STEP_M) + 1):
+        c, s = math.cos(th), math.sin(th)
+        along, lateral = (x - ax) * c + (y - ay) * s, -(x - ax) * s + (y - ay) * c
+        gap_x = max(-EGO_REAR_OVERHANG_M - along, 0.0, along - AXLE_TO_BUMPER_M)
+        least = min(least, math.hypot(gap_x, max(abs(lateral) - _HALF_WIDTH_M, 0.0)))
+        rel = pts[first:] - (ax, ay)
+        ahead = (np.hypot(rel[:, 0], rel[:, 1]) >= SWEEP_LOOKAHEAD_M) & (rel @ (c, s) > 0.0)
+        first += int(np.argmax(ahead))  # the first path point a look-ahead away (the last one
+        # lies far past the path's end: there is always one)
+        tx, ty = pts[first] - (ax, ay)
+        th += 2.0 * math.sin(math.atan2(ty, tx) - th) / SWEEP_LOOKAHEAD_M * SWEEP_STEP_M
+        ax, ay = ax + SWEEP_STEP_M * math.cos(th), ay + SWEEP_STEP_M * math.sin(th)
+    return least
+
+
+def _pursuit_points(state: PerceptionState) -> np.ndarray:
+    """The planned path as the controller pursues it (its points behind the bumper too: a car
+    in a turn stands with its rear axle on it), the lane's arc without a finite one, extended
+    along its last segment past where the sweep can reach."""
+    pts = np.asarray(state.path, dtype=float).reshape(-1, 2)
+    if len(pts) < 2 or not np.isfinite(pts).all():
+        k = finite_or(state.lane.curvature_1pm, 0.0)
+        pts = np.column_stack((_ARC_X, k * _ARC_HALF_X2))
+    d = pts[-1] - pts[-2]
+    n = math.hypot(d[0], d[1])
+    unit = d / n if n > 1e-9 else np.array([1.0, 0.0])
+    return np.vstack((pts, pts[-1] + 100.0 * unit))

@@ -28,11 +28,19 @@ from collections.abc import Mapping, Sequence
 
 from asildrive.agents.base import SafetyAssessment
 from asildrive.agents.roster import DEFAULT_AGENTS, base_weights
-from asildrive.corridor import SMALL_SIZE_M, TYPICAL_SIZE_M, corridor_of, vru_in_path
+from asildrive.corridor import (
+    SMALL_SIZE_M,
+    STANDING_MPS,
+    TYPICAL_SIZE_M,
+    body_sweep_clearance_m,
+    corridor_of,
+    vru_in_path,
+)
 from asildrive.frozen import frozen
 from asildrive.messages import (
     AgentWeight,
     Asil,
+    DetectedObject,
     DrivingMode,
     JunctionControl,
     LaneRelation,
@@ -44,6 +52,10 @@ from asildrive.messages import (
     Veto,
 )
 from asildrive.numeric import clamp, kmh_to_mps
+
+BESIDE_CLEARANCE_M = 0.5  # [m] a road user standing beside the body that its sweep passes this
+# far off (body to body: past half its typical width) does not hold the car (more than the
+# 0.4 m within which the world's walkers wait beside a moving car, giveway.FLANK_MARGIN_M)
 
 
 def _default_base() -> dict[str, float]:
@@ -282,13 +294,34 @@ def _vulnerable_in_path(state: PerceptionState, within_m: float) -> tuple[str, f
 
 def _vulnerable_close(state: PerceptionState, clearance_m: float) -> tuple[str, float] | None:
     """A pedestrian or cyclist at the front or beside the front corners (any bearing: one at
-    the side can be 1 m from the bumper's centre and touch the body): do not move off."""
+    the side can be 1 m from the bumper's centre and touch the body): do not move off. Not
+    one that stands beside the body, behind the bumper line, which the body's sweep along the
+    path passes ``BESIDE_CLEARANCE_M`` off (a car on a crossing with a walker waiting beside its
+    front corner for it to clear drives on: Town02 route 15 seed 2 stood 150 s, the walker
+    waiting for the car, the car for the walker)."""
     near = [
         (o.kind.value, o.distance_m)
         for o in state.objects
-        if o.kind in _VRU and o.distance_m < clearance_m
+        if o.kind in _VRU
+        and not o.distance_m >= clearance_m  # an unknown range: close
+        and not _passed_beside(state, o)
     ]
     return min(near, key=lambda n: n[1]) if near else None
+
+
+def _passed_beside(state: PerceptionState, o: DetectedObject) -> bool:
+    """A road user standing beside the body (behind the bumper line) whose centre the body's
+    sweep (``corridor.body_sweep_clearance_m``) passes by ``BESIDE_CLEARANCE_M``; an unknown
+    speed or place is not (the worst)."""
+    if not (math.isfinite(o.speed_mps) and o.speed_mps < STANDING_MPS):
+        return False
+    bearing = math.radians(o.bearing_deg)
+    if not math.isfinite(bearing) or abs(bearing) <= math.pi / 2.0:
+        return False
+    length, width = TYPICAL_SIZE_M.get(o.kind, SMALL_SIZE_M)
+    r = o.distance_m + length / 2.0
+    clearance = body_sweep_clearance_m(state, r * math.cos(bearing), r * math.sin(bearing))
+    return clearance >= width / 2.0 + BESIDE_CLEARANCE_M
 
 
 def find_veto(recommendations: Sequence[Recommendation], config: ArbiterConfig) -> Veto | None:

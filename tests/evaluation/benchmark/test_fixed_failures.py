@@ -25,9 +25,15 @@ what must not happen, driven in-process for the first stretch of the route where
 - ``town_13`` seed 0 (tick 2405) and ``town_01`` seed 1 (tick 971): creeping past a walker who
   stood on the crossing, under rule 25's walking pace (3.4 km/h), the speed PI overshot to
   1.05 m/s, over the crosswalk oracle's 1 m/s; the cap is 3.0 km/h now.
+- ``town02_15`` seed 2 (Town02): stopped in its right turn on a crossing, a walker waiting on
+  the kerb beside its front corner (0.95 m off the flank) for it to clear, the ego held for
+  the walker within its 2 m clearance for 150 s (blocked at 624 m); a road user standing
+  beside the body that its sweep passes holds it no more (``orchestrator/arbiter.py``).
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import pytest
 
@@ -36,7 +42,10 @@ from asildrive.drivers.stack import StackDriver
 from asildrive.episode import run_episode
 from asildrive.evaluation.benchmark.monitor import RouteMonitor
 from asildrive.evaluation.benchmark.run import MIN_TIMEOUT_S, RouteJob
+from asildrive.world.factory import network_file
 from asildrive.world.route import route_scenario, select_routes
+
+XODR = Path(__file__).resolve().parents[3] / ".." / "shared" / "maps" / "Town02.xodr"
 
 # (route, seed, ticks driven, the distance [m] it must get beyond by then)
 FIXED = (
@@ -50,6 +59,16 @@ FIXED = (
     ("town_13", 0, 2500, 250.0),  # 292 m on the fix
     ("town_01", 1, 1100, 110.0),  # 136 m
 )
+FIXED_TOWN02 = (("town02_15", 2, 7500, 640.0),)  # 650 m at tick 7430 on the fix
+
+
+@pytest.fixture(scope="module")
+def town02(tmp_path_factory):
+    from asildrive.world.factory import make_world
+
+    if not XODR.exists():
+        pytest.skip(f"{XODR} is absent (never committed)")
+    return make_world(net=network_file("town02", XODR, tmp_path_factory.mktemp("net")))
 
 
 @pytest.mark.slow
@@ -57,7 +76,19 @@ FIXED = (
 def test_a_fixed_route_failure_stays_fixed(
     world, name: str, seed: int, ticks: int, beyond_m: float
 ) -> None:
-    route = next(r for r in select_routes(["town"]) if r.name == name)
+    _drive(world, "town", name, seed, ticks, beyond_m)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("name", "seed", "ticks", "beyond_m"), FIXED_TOWN02)
+def test_a_fixed_town02_route_failure_stays_fixed(
+    town02, name: str, seed: int, ticks: int, beyond_m: float
+) -> None:
+    _drive(town02, "town02", name, seed, ticks, beyond_m)
+
+
+def _drive(world, routes: str, name: str, seed: int, ticks: int, beyond_m: float) -> None:
+    route = next(r for r in select_routes([routes]) if r.name == name)
     job = RouteJob(route, seed, "stack", None, None)  # type: ignore[arg-type]
     plan = world.plan_route(route)
     longest = int((MIN_TIMEOUT_S + plan.length_m / (0.1 * plan.speed_limit_mps)) / TICK_S)
