@@ -26,6 +26,9 @@ from typing import Any
 from asildrive.defaults import UNKNOWN_SPEED_LIMIT_KMH
 from asildrive.frozen import Label, frozen
 
+NEAR_FOG_M = 50.0  # [m] the fog that matters lies this near the car (the sight distances the
+# rules read: a walker beside the road, a crosswalk, a lead car, a light's stop line)
+
 
 @enum.unique
 class Asil(Label):
@@ -312,6 +315,16 @@ class Environment:
     sun_altitude_deg: float = 60.0  # [-90, 90]
     is_night: bool = False
     trend: WeatherTrend = WeatherTrend.STABLE
+    fog_distance_m: float = 0.0  # [m] where the fog starts (CARLA's fog_distance)
+
+    @property
+    def fog_density_near(self) -> float:
+        """The fog within ``NEAR_FOG_M`` of the car: ``fog_density`` x the share of those metres
+        inside the fog (CARLA's night presets ClearNight and WetNight have density 60 from
+        75 m on: none near the car); an unknown start: all of them (the worst)."""
+        d = self.fog_distance_m
+        share = 1.0 if math.isnan(d) else min(max(1.0 - d / NEAR_FOG_M, 0.0), 1.0)
+        return self.fog_density * share
 
 
 @_frozen

@@ -74,6 +74,7 @@ def test_default_state_is_inside_the_odd() -> None:
         ({"ego_speed_kmh": 35.1}, "speed"),  # limit 30 + tolerance 5
         ({"environment": Environment(precipitation=50.1)}, "weather"),
         ({"environment": Environment(fog_density=40.1)}, "weather"),
+        ({"environment": Environment(fog_density=90.0, fog_distance_m=20.0)}, "weather"),
         ({"visibility": Visibility(range_m=49.9)}, "weather"),
         ({"environment": Environment(is_night=True)}, "lighting"),
         ({"environment": Environment(sun_altitude_deg=-0.1)}, "lighting"),
@@ -84,6 +85,12 @@ def test_default_state_is_inside_the_odd() -> None:
 )
 def test_each_violation(changes: dict[str, object], name: str) -> None:
     assert odd_violations(_state(**changes), ODD) == (name,)
+
+
+def test_fog_that_starts_beyond_50_m_is_no_weather_violation() -> None:
+    # CARLA's ClearNight: density 60 from 75 m on (its 70 m headlight range is the visibility)
+    env = Environment(fog_density=60.0, fog_distance_m=75.0, is_night=True)
+    assert odd_violations(_state(environment=env), ODD) == ("lighting",)
 
 
 def test_the_perception_limitation_is_not_a_sensor_fault() -> None:

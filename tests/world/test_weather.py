@@ -98,7 +98,23 @@ def test_to_environment() -> None:
         sun_altitude_deg=-90.0,
         is_night=True,
         trend=WeatherTrend.WORSENING,
+        fog_distance_m=0.75,
     )
+
+
+@pytest.mark.parametrize(
+    ("name", "near"),
+    [("ClearNight", 0.0), ("WetNight", 0.0), ("CloudyNight", 59.1), ("HardRainNight", 98.5)],
+)
+def test_the_fog_near_the_car(name: str, near: float) -> None:
+    """CARLA's ClearNight and WetNight fog starts 75 m off: none within 50 m of the car."""
+    env = preset(name).to_environment()
+    assert env.fog_density_near == pytest.approx(near, abs=0.05)
+
+
+@pytest.mark.parametrize(("start", "near"), [(25.0, 30.0), (math.nan, 60.0), (math.inf, 0.0)])
+def test_the_fog_near_the_car_is_the_share_of_50_m_inside_it(start: float, near: float) -> None:
+    assert Environment(fog_density=60.0, fog_distance_m=start).fog_density_near == near
 
 
 def test_schedule_interpolates_at_mid_time() -> None:

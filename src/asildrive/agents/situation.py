@@ -129,7 +129,7 @@ def odd_violations(state: PerceptionState, config: OddConfig) -> tuple[str, ...]
         (
             "weather",  # one ODD factor: rain, fog or the visibility they leave
             _exceeds(env.precipitation, config.max_precipitation)
-            or _exceeds(env.fog_density, config.max_fog_density)
+            or _exceeds(env.fog_density_near, config.max_fog_density)  # near the car
             or _below(state.visibility.range_m, config.min_visibility_m),
         ),
         ("lighting", env.is_night or _below(env.sun_altitude_deg, config.min_sun_altitude_deg)),

@@ -135,6 +135,12 @@ _FIELDS: tuple[Field, ...] = (
     # environment
     _num("precipitation", "%", "0..100", lambda s, _: s.environment.precipitation),
     _num("fog_density", "%", "0..100", lambda s, _: s.environment.fog_density),
+    _num(
+        "fog_density_near",
+        "%",
+        "0..100, the fog within 50 m (none where it starts further off)",
+        lambda s, _: s.environment.fog_density_near,
+    ),
     _num("wetness", "%", "0..100", lambda s, _: s.environment.wetness),
     _num("cloudiness", "%", "0..100", lambda s, _: s.environment.cloudiness),
     _num("sun_altitude_deg", "deg", "-90..90", lambda s, _: s.environment.sun_altitude_deg),

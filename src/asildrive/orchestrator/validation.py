@@ -51,6 +51,7 @@ RANGES: tuple[tuple[str, float, float, Worst], ...] = (
     ("traffic_light.distance_m", 0.0, 1e4, 0.0),
     ("environment.precipitation", 0.0, 100.0, 100.0),
     ("environment.fog_density", 0.0, 100.0, 100.0),
+    ("environment.fog_distance_m", 0.0, 1e6, 0.0),  # the fog at the car
     ("environment.wetness", 0.0, 100.0, 100.0),
     ("environment.cloudiness", 0.0, 100.0, 100.0),
     ("environment.sun_altitude_deg", -90.0, 90.0, -90.0),  # night

@@ -98,6 +98,7 @@ class Weather:
             sun_altitude_deg=self.sun_altitude_angle,
             is_night=self.is_night,
             trend=trend,
+            fog_distance_m=self.fog_distance,
         )
 
 

@@ -105,16 +105,16 @@ rules:
   - id: 157
     name: fog_following_larger_gap
     category: following_distance
-    condition: "lead_distance_m < 60 and (fog_density >= 40 or visibility_m < 50)"
+    condition: "lead_distance_m < 60 and (fog_density_near >= 40 or visibility_m < 50)"
     action: {type: time_gap, time_gap_s: 3.0, standstill_m: 4.0}
     severity: medium
     rationale: In fog the lead's brake lights are seen late, so keep a longer gap.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {lead_distance_m: 25, ego_speed_kmh: 25, time_gap_s: 3.6, fog_density: 50}
+        - {lead_distance_m: 25, ego_speed_kmh: 25, time_gap_s: 3.6, fog_density_near: 50}
       quiet:
-        - {lead_distance_m: 25, ego_speed_kmh: 25, time_gap_s: 3.6, fog_density: 35, visibility_m: 60}
+        - {lead_distance_m: 25, ego_speed_kmh: 25, time_gap_s: 3.6, fog_density_near: 35, visibility_m: 60}
 
   - id: 158
     name: night_following_larger_gap

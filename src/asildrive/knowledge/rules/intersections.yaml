@@ -112,16 +112,16 @@ rules:
   - id: 77
     name: fog_junction_approach_slow
     category: intersections
-    condition: "(approaching_intersection or at_intersection) and (fog_density >= 30 or visibility_m < 50)"
+    condition: "(approaching_intersection or at_intersection) and (fog_density_near >= 30 or visibility_m < 50)"
     action: {type: speed_factor, factor: 0.5}
     severity: high
     rationale: In fog crossing vehicles and pedestrians at a junction appear late.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {at_intersection: true, fog_density: 40}
+        - {at_intersection: true, fog_density_near: 40}
       quiet:
-        - {at_intersection: true, fog_density: 25, visibility_m: 60}
+        - {at_intersection: true, fog_density_near: 25, visibility_m: 60}
 
   - id: 78
     name: night_junction_approach_slow

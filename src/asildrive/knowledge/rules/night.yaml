@@ -90,16 +90,16 @@ rules:
   - id: 107
     name: night_fog_slow
     category: night
-    condition: "is_night and fog_density >= 20"
+    condition: "is_night and fog_density_near >= 20"
     action: {type: speed_factor, factor: 0.5}
     severity: high
     rationale: Fog scatters headlight beams at night and shortens sight distance drastically.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {is_night: true, fog_density: 30}
+        - {is_night: true, fog_density_near: 30}
       quiet:
-        - {is_night: true, fog_density: 15}
+        - {is_night: true, fog_density_near: 15}
 
   - id: 108
     name: night_wet_road_glare

@@ -121,16 +121,16 @@ rules:
   - id: 28
     name: pedestrian_low_visibility_slow
     category: pedestrians
-    condition: "pedestrian_near_road and (fog_density >= 30 or visibility_m < 50)"
+    condition: "pedestrian_near_road and (fog_density_near >= 30 or visibility_m < 50)"
     action: {type: speed_factor, factor: 0.5}
     severity: high
     rationale: In fog or poor visibility pedestrians are seen late, so pass them at a much lower speed.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {pedestrian_near_road: true, pedestrian_distance_m: 20, fog_density: 50, visibility_m: 40}
+        - {pedestrian_near_road: true, pedestrian_distance_m: 20, fog_density_near: 50, visibility_m: 40}
       quiet:
-        - {pedestrian_near_road: true, pedestrian_distance_m: 20, fog_density: 25, visibility_m: 60}
+        - {pedestrian_near_road: true, pedestrian_distance_m: 20, fog_density_near: 25, visibility_m: 60}
 
   - id: 29
     name: pedestrian_in_path_wet_road
@@ -164,11 +164,11 @@ rules:
   - id: 32
     name: crosswalk_low_visibility_slow
     category: pedestrians
-    condition: "crosswalk_ahead and crosswalk_distance_m < 25 and (visibility_m < 60 or fog_density >= 40)"
+    condition: "crosswalk_ahead and crosswalk_distance_m < 25 and (visibility_m < 60 or fog_density_near >= 40)"
     action: {type: speed_factor, factor: 0.5}
     severity: high
     rationale: Pedestrians on a crosswalk are hard to see in poor visibility, so cross it slowly.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
         - {crosswalk_ahead: true, crosswalk_distance_m: 15, visibility_m: 45}
@@ -234,13 +234,13 @@ rules:
   - id: 39
     name: pedestrian_in_path_low_visibility
     category: pedestrians
-    condition: "pedestrian_in_path and pedestrian_path_distance_m < 50 and (fog_density >= 40 or visibility_m < 40)"
+    condition: "pedestrian_in_path and pedestrian_path_distance_m < 50 and (fog_density_near >= 40 or visibility_m < 40)"
     action: {type: stop_before, distance: pedestrian_path_distance_m, margin_m: 6.0, decel_mps2: 2.0}
     severity: critical
     rationale: A pedestrian in the path in fog is detected late, so brake earlier and keep a larger margin.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead'}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the distance of the pedestrian in the path, not of the nearest pedestrian anywhere ahead; issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {pedestrian_in_path: true, pedestrian_path_distance_m: 40, fog_density: 60, ego_speed_kmh: 30}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 40, fog_density_near: 60, ego_speed_kmh: 30}
       quiet:
-        - {pedestrian_in_path: true, pedestrian_path_distance_m: 40, fog_density: 30, visibility_m: 60, ego_speed_kmh: 30}
+        - {pedestrian_in_path: true, pedestrian_path_distance_m: 40, fog_density_near: 30, visibility_m: 60, ego_speed_kmh: 30}

@@ -181,13 +181,13 @@ rules:
   - id: 15
     name: red_light_low_visibility_stop_early
     category: traffic_signals
-    condition: "light_state == 'red' and (fog_density >= 40 or visibility_m < 50) and light_distance_m >= 0 and light_distance_m < 70"
+    condition: "light_state == 'red' and (fog_density_near >= 40 or visibility_m < 50) and light_distance_m >= 0 and light_distance_m < 70"
     action: {type: stop_before, distance: light_distance_m, margin_m: 2.5, decel_mps2: 2.0}
     severity: critical
     rationale: In fog the queue or stop line behind a red light is seen late, so brake earlier and gentler.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {light_state: red, light_distance_m: 60, fog_density: 60, ego_speed_kmh: 30}
+        - {light_state: red, light_distance_m: 60, fog_density_near: 60, ego_speed_kmh: 30}
       quiet:
-        - {light_state: red, light_distance_m: 60, fog_density: 30, visibility_m: 70, ego_speed_kmh: 30}
+        - {light_state: red, light_distance_m: 60, fog_density_near: 30, visibility_m: 70, ego_speed_kmh: 30}

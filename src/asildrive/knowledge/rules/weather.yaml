@@ -92,44 +92,44 @@ rules:
   - id: 60
     name: light_fog_slow
     category: weather
-    condition: "fog_density >= 25"
+    condition: "fog_density_near >= 25"
     action: {type: speed_factor, factor: 0.8}
     severity: low
     rationale: Light fog reduces contrast, so other road users are recognised later.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {fog_density: 30}
+        - {fog_density_near: 30}
       quiet:
-        - {fog_density: 20}
+        - {fog_density_near: 20}
 
   - id: 61
     name: fog_slow
     category: weather
-    condition: "fog_density >= 50"
+    condition: "fog_density_near >= 50"
     action: {type: speed_factor, factor: 0.6}
     severity: medium
     rationale: In fog the vehicle must be able to stop within the distance it can see.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {fog_density: 60}
+        - {fog_density_near: 60}
       quiet:
-        - {fog_density: 45}
+        - {fog_density_near: 45}
 
   - id: 62
     name: dense_fog_slow
     category: weather
-    condition: "fog_density >= 75"
+    condition: "fog_density_near >= 75"
     action: {type: speed_factor, factor: 0.4}
     severity: high
     rationale: Dense fog leaves only a few metres of sight, so drive very slowly.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {fog_density: 90}
+        - {fog_density_near: 90}
       quiet:
-        - {fog_density: 70}
+        - {fog_density_near: 70}
 
   - id: 64
     name: reduced_visibility_slow
@@ -205,16 +205,16 @@ rules:
   - id: 69
     name: rain_and_fog_slow
     category: weather
-    condition: "precipitation >= 40 and fog_density >= 30"
+    condition: "precipitation >= 40 and fog_density_near >= 30"
     action: {type: speed_factor, factor: 0.5}
     severity: high
     rationale: Rain and fog together compound reduced grip with reduced sight distance.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {precipitation: 50, fog_density: 40}
+        - {precipitation: 50, fog_density_near: 40}
       quiet:
-        - {precipitation: 50, fog_density: 25}
+        - {precipitation: 50, fog_density_near: 25}
 
   - id: 90
     name: storm_building_ease_off
@@ -264,16 +264,16 @@ rules:
   - id: 95
     name: fog_thickening_slow
     category: weather
-    condition: "weather_trend == 'worsening' and fog_density >= 20"
+    condition: "weather_trend == 'worsening' and fog_density_near >= 20"
     action: {type: speed_factor, factor: 0.7}
     severity: medium
     rationale: Thickening fog will cut visibility further, so slow down early.
-    provenance: {source: llm, model: claude-sonnet, reviewed: human}
+    provenance: {source: llm, model: claude-sonnet, reviewed: human, revised: 'issue 16: the fog within 50 m of the car (fog_density_near), not fog that starts beyond it (ClearNight and WetNight: from 75 m)'}
     examples:
       fires:
-        - {weather_trend: worsening, fog_density: 25}
+        - {weather_trend: worsening, fog_density_near: 25}
       quiet:
-        - {weather_trend: improving, fog_density: 25}
+        - {weather_trend: improving, fog_density_near: 25}
 
   - id: 96
     name: rain_stopped_road_still_wet
