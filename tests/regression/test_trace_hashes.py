@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "9960c327e7e894b9aa4a2528969c8259fc82ada5"
+BEHAVIOUR_COMMIT = "8d5a8fe78da5209c757569d3f8cff334ab501eb3"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
