@@ -263,6 +263,35 @@ def test_the_breakdown_is_the_same_for_the_same_ticks() -> None:
     assert orjson.dumps(_tally()) == orjson.dumps(_tally())
 
 
+def test_the_speed_short_of_the_background_is_kept_by_reason_and_signed() -> None:
+    import dataclasses
+
+    from asildrive.episode import DecisionTally
+    from asildrive.messages import ObjectClass
+    from asildrive.world.base import ActorState
+
+    def with_background(speed_mps: float, *speeds: float):
+        cars = tuple(
+            ActorState(f"v{i}", ObjectClass.VEHICLE, 10.0 + i, 0.0, 0.0, v, 4.5, 1.9)
+            for i, v in enumerate(speeds)
+        )
+        return dataclasses.replace(_obs(speed_mps), actors=cars)
+
+    tally = DecisionTally()
+    held = _decision(
+        "emergency", emergency=("red light 3.0 m ahead, inside stopping distance 9.4 m",)
+    )
+    tally.add(with_background(0.0, 8.0, 2.0), held)  # standing, the background at 5 m/s
+    tally.add(with_background(6.0, 4.0), _decision("driver"))  # faster than the background
+    tally.add(_obs(1.0), _decision("driver"))  # no background: not counted
+    got = tally.summary()
+    assert got["background_kmh_s"] == round((18.0 + 14.4) * 0.05, 3)
+    assert got["short_of_background_kmh_s"] == {
+        "emergency:red_light": round(18.0 * 0.05, 3),
+        "driver": round(-7.2 * 0.05, 3),
+    }
+
+
 def test_an_unknown_emergency_reason_is_other() -> None:
     from asildrive.episode import DecisionTally
 
@@ -300,5 +329,6 @@ def test_a_route_episode_has_the_breakdown_and_a_plain_one_not(world, tmp_path: 
     assert sum(d["by_reason"].values()) == d["ticks"] == sum(d["slowest_agent"].values())
     assert sum(d["standing_by_reason"].values()) == d["standing_ticks"]
     assert set(d["speed_lost_kmh_s"]) <= set(d["by_reason"])
+    assert set(d["short_of_background_kmh_s"]) <= set(d["by_reason"])
     assert set(d["by_cascade"]) <= {"emergency", "watchdog", "veto", "fusion"}
     assert all(not k.endswith(":other") for k in d["by_reason"]), d["by_reason"]

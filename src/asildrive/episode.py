@@ -186,9 +186,22 @@ class DecisionTally:
     not the stack. The slowest agent is the one whose advice had the lowest target (a stop is
     0 km/h; on a tie the first in the Decision's order), failed agents left out. Speed lost:
     ``max(0, speed limit - ego speed)`` in km/h times the tick (km/h·s); standing: the ego
-    below :data:`STANDING_MPS`."""
+    below :data:`STANDING_MPS`. Short of the background: the mean speed of the background
+    vehicles near the ego (:func:`~asildrive.world.oracles.background_speeds`, what the
+    minimum-speed criterion compares with) minus the ego's, signed, on the ticks that have
+    any (km/h·s); with the background's own total its sum over the reasons is one minus the
+    pooled speed ratio."""
 
-    __slots__ = ("cascade", "lost", "reasons", "slowest", "standing", "ticks")
+    __slots__ = (
+        "background",
+        "cascade",
+        "lost",
+        "reasons",
+        "short",
+        "slowest",
+        "standing",
+        "ticks",
+    )
 
     def __init__(self) -> None:
         self.ticks = 0
@@ -197,6 +210,8 @@ class DecisionTally:
         self.standing: Counter = Counter()
         self.lost: Counter = Counter()  # reason key -> km/h below the limit, summed over ticks
         self.slowest: Counter = Counter()
+        self.short: Counter = Counter()  # reason key -> km/h short of the background, summed
+        self.background = 0.0  # the background's mean speed [km/h], summed over the ticks
 
     def add(self, obs: Observation, decision: Decision) -> None:
         self.ticks += 1
@@ -229,11 +244,17 @@ class DecisionTally:
         lost = obs.road.speed_limit_kmh - v * 3.6
         if lost > 0.0:
             self.lost[key] += lost
+        background = oracles.background_speeds(obs)
+        if background:
+            mean_kmh = 3.6 * sum(background) / len(background)
+            self.background += mean_kmh
+            self.short[key] += mean_kmh - v * 3.6
 
     def summary(self) -> dict[str, Any]:
         """The ``decisions`` record: ``ticks``, ``standing_ticks``, ``by_cascade``,
-        ``by_reason``, ``standing_by_reason``, ``speed_lost_kmh_s``, ``slowest_agent``; each
-        breakdown largest first (then by name)."""
+        ``by_reason``, ``standing_by_reason``, ``speed_lost_kmh_s``, ``slowest_agent``,
+        ``background_kmh_s``, ``short_of_background_kmh_s``; each breakdown largest first (then
+        by name)."""
         names = {k: _reason_name(k) for k in self.reasons}
         return {
             "ticks": self.ticks,
@@ -243,6 +264,10 @@ class DecisionTally:
             "standing_by_reason": _ranked((names[k], n) for k, n in self.standing.items()),
             "speed_lost_kmh_s": _ranked((names[k], v * TICK_S) for k, v in self.lost.items()),
             "slowest_agent": _ranked((str(a), n) for a, n in self.slowest.items()),
+            "background_kmh_s": round(self.background * TICK_S, 3),
+            "short_of_background_kmh_s": _ranked(
+                (names[k], v * TICK_S) for k, v in self.short.items()
+            ),
         }
 
 

@@ -21,6 +21,7 @@ from asildrive.report.benchmark import (
     KIND_LABELS,
     PLOT_ALTS,
     episode_rows,
+    pct,
     score_groups,
 )
 
@@ -97,7 +98,11 @@ def test_where_the_time_goes_has_each_drivers_shares(benchmark_copy: Path) -> No
         assert t["episodes"] == 1 and t["by_cascade"] == {"driver": 1.0}
         standing = f"{100.0 * t['standing_share']:.1f}"
         assert f"<h3>{name}: top reasons</h3>" in page
-        row = f"<tr><td>driver</td><td>100.0</td><td>{standing}</td><td>100.0</td></tr>"
+        short = pct(t["top_by_ticks"][0].get("short_of_background_share"))
+        row = (
+            f"<tr><td>driver</td><td>100.0</td><td>{standing}</td><td>100.0</td>"
+            f"<td>{short}</td></tr>"
+        )
         assert row in page
 
 
@@ -130,6 +135,10 @@ def test_where_the_time_goes_lists_the_top_reasons_by_ticks_then_by_speed_lost(
         "speed_lost_kmh_s": 100.0,
         "top_by_ticks": by_ticks,
         "top_by_speed_lost": by_lost,
+        "top_by_short_of_background": [
+            {**by_ticks[0], "short_of_background_share": 0.2},
+            {**by_lost[0], "reason": "emergency:s0", "short_of_background_share": 0.1},
+        ],
     }
     del doc["drivers"][bare]["decisions"]
     (benchmark_copy / "benchmark.json").write_text(json.dumps(doc))
@@ -139,10 +148,15 @@ def test_where_the_time_goes_lists_the_top_reasons_by_ticks_then_by_speed_lost(
     start = page.index(f"<h3>{shown}: top reasons</h3>")
     table = page[start : page.index("</table>", start)]
     rows = re.findall(r"<tr><td>([^<]+)</td>", table)
-    # the five with the most ticks, then the two of the top-five by speed lost not among them
-    assert rows == [f"fusion:rule {k}" for k in range(5)] + ["emergency:k0", "emergency:k1"]
-    assert "<tr><td>fusion:rule 0</td><td>30.0</td><td>15.0</td><td>1.0</td></tr>" in table
-    assert "<tr><td>emergency:k0</td><td>1.0</td><td>0.5</td><td>40.0</td></tr>" in table
+    # the five with the most ticks, then the two of the top-five by speed lost not among them,
+    # then the one furthest short of the background not among those
+    top = [f"fusion:rule {k}" for k in range(5)] + ["emergency:k0", "emergency:k1"]
+    assert rows == [*top, "emergency:s0"]
+    assert (
+        "<tr><td>fusion:rule 0</td><td>30.0</td><td>15.0</td><td>1.0</td><td>-</td></tr>" in table
+    )
+    assert "<tr><td>emergency:k0</td><td>1.0</td><td>0.5</td><td>40.0</td><td>-</td></tr>" in table
+    assert "<tr><td>emergency:s0</td><td>1.0</td><td>0.5</td><td>40.0</td><td>10.0</td>" in table
     # the cascade in its order, the steps no driver has left out; then standing
     steps = re.findall(r"<tr><td>(\w+) % of ticks</td>", page)
     assert steps == [s for s in CASCADE if s in ("emergency", "veto", "fusion")] + ["standing"]

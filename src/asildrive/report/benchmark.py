@@ -126,12 +126,21 @@ def _time_table(drivers: dict[str, dict[str, Any]]) -> str:
     ]
     rows.append(("standing % of ticks", *(pct(d.get("standing_share")) for d in ds)))
     rows.append(("speed lost [km/h·s]", *(num(d.get("speed_lost_kmh_s"), 0) for d in ds)))
+    rows.append(
+        (
+            "short of the background, % of its speed",
+            *(pct(d.get("short_of_background_share")) for d in ds),
+        )
+    )
     text = (
         '<p class="sub">Every tick counts once, for the cascade step that decided it and its '
         "reason: the first emergency check that fired, the vetoing agent, the rule governing "
         "fusion or else the agent with the lowest target (the planning agent with the cap that "
         "set it). Standing: the ego below 0.1 m/s. Speed lost: the speed limit minus the ego's "
-        "speed (when below it) times the tick, summed.</p>"
+        "speed (when below it) times the tick, summed. Short of the background: the mean speed "
+        "of the background vehicles within 50 m (what the minimum-speed ratio compares with) "
+        "minus the ego's, signed, summed, as a share of the background's summed speed: over "
+        "all reasons it is one minus the pooled speed ratio.</p>"
     )
     out = [head, html.table(("", *have), rows), text]
     missing = [n for n in drivers if n not in have]
@@ -140,22 +149,34 @@ def _time_table(drivers: dict[str, dict[str, Any]]) -> str:
     for name, d in have.items():
         by_ticks = (d.get("top_by_ticks") or [])[:TIME_REASONS]
         shown = [r.get("reason") for r in by_ticks]
-        extra = (d.get("top_by_speed_lost") or [])[:TIME_REASONS]
-        reasons = by_ticks + [r for r in extra if r.get("reason") not in shown]
+        reasons = list(by_ticks)
+        for extra in ("top_by_speed_lost", "top_by_short_of_background"):
+            for r in (d.get(extra) or [])[:TIME_REASONS]:
+                if r.get("reason") not in shown:
+                    shown.append(r.get("reason"))
+                    reasons.append(r)
         body = [
             (
                 str(r.get("reason", "-")),
                 pct(r.get("tick_share")),
                 pct(r.get("standing_share")),
                 pct(r.get("speed_lost_share")),
+                pct(r.get("short_of_background_share")),
             )
             for r in reasons
         ]
-        header = ("reason", "% of ticks", "standing % of ticks", "% of speed lost")
+        header = (
+            "reason",
+            "% of ticks",
+            "standing % of ticks",
+            "% of speed lost",
+            "short of the background, % of its speed",
+        )
         out.append(f"<h3>{html.esc(name)}: top reasons</h3>" + html.table(header, body))
     out.append(
         f'<p class="sub">Per driver the {TIME_REASONS} reasons with the most ticks, then any '
-        f"of the {TIME_REASONS} that cost the most speed not among them.</p>"
+        f"of the {TIME_REASONS} that cost the most speed, then of the {TIME_REASONS} furthest "
+        "short of the background, not among them.</p>"
     )
     return "".join(out)
 

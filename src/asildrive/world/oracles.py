@@ -24,7 +24,7 @@ from asildrive.messages import (
     TrafficLightInfo,
 )
 from asildrive.messages import TrafficLightState as Light
-from asildrive.world.base import ActorState, EgoState, Event, EventKind
+from asildrive.world.base import ActorState, EgoState, Event, EventKind, Observation
 from asildrive.world.geometry import Point, box_corners, convex_overlap
 from asildrive.world.mapview import MapView
 
@@ -293,3 +293,22 @@ def driving_score(
     for e in events:
         penalty *= PENALTIES.get(e.kind, 1.0)
     return completion * penalty, completion, penalty
+
+
+BACKGROUND_RADIUS_M = 50.0  # background vehicles this near count for the minimum speed (ours)
+
+
+def background_speeds(obs: Observation) -> list[float]:
+    """The speeds of the background vehicles for the minimum speed: as the Leaderboard's
+    ``MinimumSpeedRouteTest`` (every vehicle whose role is ``background``, standing or
+    moving), those within ``BACKGROUND_RADIUS_M`` (its Background Activity keeps its vehicles
+    around the ego), parked cars and hazard actors (its scenario actors) left out."""
+    e, r2 = obs.ego, BACKGROUND_RADIUS_M**2
+    return [
+        a.speed_mps
+        for a in obs.actors
+        if a.kind is ObjectClass.VEHICLE
+        and not a.parked
+        and not a.scripted
+        and (a.x - e.x) ** 2 + (a.y - e.y) ** 2 <= r2
+    ]

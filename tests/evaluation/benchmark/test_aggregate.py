@@ -26,6 +26,8 @@ RED = {
     "standing_by_reason": {"emergency:red_light": 30},
     "speed_lost_kmh_s": {"emergency:red_light": 300.0, "fusion:planning:limit": 100.0},
     "slowest_agent": {"planning": 70, "safety": 30},
+    "background_kmh_s": 400.0,
+    "short_of_background_kmh_s": {"emergency:red_light": 150.0, "fusion:planning:limit": -50.0},
 }
 VETO = {
     "ticks": 100,
@@ -35,6 +37,8 @@ VETO = {
     "standing_by_reason": {"veto:safety:rule 93": 10},
     "speed_lost_kmh_s": {"veto:safety:rule 93": 100.0},
     "slowest_agent": {"planning": 50, "safety": 50},
+    "background_kmh_s": 200.0,
+    "short_of_background_kmh_s": {"veto:safety:rule 93": 60.0, "fusion:planning:limit": 20.0},
 }
 
 
@@ -60,7 +64,7 @@ def _aggregate(summaries: list[dict], drivers: list[str]) -> dict:
     return aggregate_benchmark(summaries, drivers, routes, lengths, 3)
 
 
-def _row(reason, ticks, tick_share, standing_share, lost, lost_share) -> dict:
+def _row(reason, ticks, tick_share, standing_share, lost, lost_share, short=0.0) -> dict:
     return {
         "reason": reason,
         "ticks": ticks,
@@ -68,6 +72,7 @@ def _row(reason, ticks, tick_share, standing_share, lost, lost_share) -> dict:
         "standing_share": standing_share,
         "speed_lost_kmh_s": lost,
         "speed_lost_share": lost_share,
+        "short_of_background_share": short,
     }
 
 
@@ -87,11 +92,14 @@ def test_the_shares_sum_over_the_episodes_that_have_the_breakdown() -> None:
     assert got["episodes"] == 2 and got["ticks"] == 200
     assert got["by_cascade"] == {"emergency": 0.2, "fusion": 0.55, "veto": 0.25}
     assert got["standing_share"] == 0.2 and got["speed_lost_kmh_s"] == 500.0
-    limit = _row("fusion:planning:limit", 110, 0.55, 0.0, 100.0, 0.2)
-    red = _row("emergency:red_light", 40, 0.2, 0.15, 300.0, 0.6)
-    veto = _row("veto:safety:rule 93", 50, 0.25, 0.05, 100.0, 0.2)
+    limit = _row("fusion:planning:limit", 110, 0.55, 0.0, 100.0, 0.2, -0.05)
+    red = _row("emergency:red_light", 40, 0.2, 0.15, 300.0, 0.6, 0.25)
+    veto = _row("veto:safety:rule 93", 50, 0.25, 0.05, 100.0, 0.2, 0.1)
     assert got["top_by_ticks"] == [limit, veto, red]
     assert got["top_by_speed_lost"] == [red, limit, veto]  # a tie by name
+    # short of the background: signed, ahead of it is no reason to show
+    assert got["short_of_background_share"] == 0.3
+    assert got["top_by_short_of_background"] == [red, veto]
     assert got["slowest_agent"] == {"planning": 0.6, "safety": 0.4}
     old = doc["drivers"]["old"]["decisions"]
     assert old["episodes"] == 0 and old["ticks"] == 0

@@ -122,20 +122,27 @@ TOP_REASONS = 10  # reasons listed per driver, by ticks and by speed lost
 def _decisions(rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Where the driver's time goes, over the episodes whose summary has the ``decisions``
     record (older runs' do not: ``episodes`` says how many had it): the shares of its ticks by
-    cascade step and standing, and the reasons with the most ticks and with the most speed
-    lost, each with its shares of the driver's ticks, standing ticks and speed lost."""
+    cascade step and standing, and the reasons with the most ticks, the most speed lost and
+    the most speed short of the background's (what the minimum-speed ratio compares: its
+    share of the background's speed, summed over the reasons, is one minus the driver's
+    pooled ratio), each with its shares of the driver's ticks, standing ticks, speed lost and
+    the background's speed."""
     records = [s["decisions"] for s in rows if isinstance(s.get("decisions"), dict)]
     ticks: Counter = Counter()
     standing: Counter = Counter()
     lost: Counter = Counter()
     cascade: Counter = Counter()
     slowest: Counter = Counter()
+    short: Counter = Counter()
+    background = 0.0
     for rec in records:
         cascade.update(rec.get("by_cascade") or {})
         ticks.update(rec.get("by_reason") or {})
         standing.update(rec.get("standing_by_reason") or {})
         lost.update(rec.get("speed_lost_kmh_s") or {})
         slowest.update(rec.get("slowest_agent") or {})
+        short.update(rec.get("short_of_background_kmh_s") or {})
+        background += rec.get("background_kmh_s") or 0.0
     total = sum(rec.get("ticks", 0) for rec in records)
     total_lost = sum(lost.values())
 
@@ -150,6 +157,7 @@ def _decisions(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "standing_share": share(standing[reason], total),
             "speed_lost_kmh_s": round(lost[reason], 3),
             "speed_lost_share": share(lost[reason], total_lost),
+            "short_of_background_share": share(short[reason], background),
         }
 
     def top(counts: Counter) -> list[dict[str, Any]]:
@@ -164,6 +172,8 @@ def _decisions(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "speed_lost_kmh_s": round(total_lost, 3),
         "top_by_ticks": top(ticks),
         "top_by_speed_lost": top(lost),
+        "short_of_background_share": share(sum(short.values()), background),
+        "top_by_short_of_background": top(short),
         "slowest_agent": {k: share(v, total) for k, v in sorted(slowest.items())},
     }
 

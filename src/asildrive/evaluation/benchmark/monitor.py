@@ -26,11 +26,11 @@ from asildrive.evaluation.leaderboard.criteria import (
     RouteTimeout,
 )
 from asildrive.evaluation.leaderboard.score import driving_score, penalty_20, penalty_21, success
-from asildrive.messages import LaneRelation, ObjectClass
+from asildrive.messages import LaneRelation
 from asildrive.world.base import EventKind, Observation
+from asildrive.world.oracles import background_speeds
 from asildrive.world.route import RoutePlan
 
-BACKGROUND_RADIUS_M = 50.0  # background vehicles this near count for the minimum speed (ours)
 TTC_LIMIT_S = 1.5
 _COLLISION = {
     EventKind.COLLISION_VEHICLE: "vehicle",
@@ -79,7 +79,7 @@ class RouteMonitor:
         deviated = self.in_route.update(e.x, e.y)
         step, self._distance = e.distance_m - self._distance, e.distance_m
         self.outside.update(step, self._outside(obs))
-        self.min_speed.update(self.completion.passed_m, e.speed_mps, self._background(obs))
+        self.min_speed.update(self.completion.passed_m, e.speed_mps, background_speeds(obs))
         self.ttc_ticks += self._ttc(obs) < TTC_LIMIT_S
         timed_out = self.timeout.update(t, e.x, e.y, obs.road.speed_limit_kmh / 3.6)
         for status, ended in (
@@ -125,23 +125,6 @@ class RouteMonitor:
         """Outside the route's lanes: over the lane's edge (the other lane or off the road)."""
         lane = obs.lane
         return abs(lane.center_offset_m) > lane.lane_width_m / 2.0
-
-    @staticmethod
-    def _background(obs: Observation) -> list[float]:
-        """The speeds of the background vehicles for the minimum speed: as the source's
-        ``MinimumSpeedRouteTest`` (every vehicle whose role is ``background``, standing or
-        moving), those within ``BACKGROUND_RADIUS_M`` (the Leaderboard's Background Activity
-        keeps its vehicles around the ego), parked cars and hazard actors (its scenario
-        actors) left out."""
-        e, r2 = obs.ego, BACKGROUND_RADIUS_M**2
-        return [
-            a.speed_mps
-            for a in obs.actors
-            if a.kind is ObjectClass.VEHICLE
-            and not a.parked
-            and not a.scripted
-            and (a.x - e.x) ** 2 + (a.y - e.y) ** 2 <= r2
-        ]
 
     @staticmethod
     def _ttc(obs: Observation) -> float:

@@ -1,13 +1,13 @@
-"""The route monitor's background for the minimum speed: as the source's
+"""The background for the minimum speed (``oracles.background_speeds``): as the source's
 ``MinimumSpeedRouteTest``, every background vehicle near the ego counts, standing or moving."""
 
 from __future__ import annotations
 
 from types import SimpleNamespace
 
-from asildrive.evaluation.benchmark.monitor import BACKGROUND_RADIUS_M, RouteMonitor
 from asildrive.messages import ObjectClass
 from asildrive.world.base import ActorState
+from asildrive.world.oracles import BACKGROUND_RADIUS_M, background_speeds
 
 
 def _actor(name: str, x: float, speed: float, **kw) -> ActorState:
@@ -25,4 +25,4 @@ def test_standing_background_vehicles_count_parked_scripted_far_and_walkers_do_n
         _actor("walker", 3.0, 1.4, kind=ObjectClass.PEDESTRIAN),
     )
     obs = SimpleNamespace(ego=SimpleNamespace(x=0.0, y=0.0), actors=actors)
-    assert sorted(RouteMonitor._background(obs)) == [0.0, 8.0]
+    assert sorted(background_speeds(obs)) == [0.0, 8.0]
