@@ -19,7 +19,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from asildrive.defaults import EGO_LENGTH_M, EGO_REAR_OVERHANG_M, EGO_WIDTH_M
+from asildrive.defaults import EGO_LENGTH_M, EGO_REAR_OVERHANG_M, EGO_WIDTH_M, PURSUIT_MIN_M
 from asildrive.messages import DetectedObject, LaneRelation, ObjectClass, PerceptionState
 from asildrive.numeric import finite_or
 
@@ -345,20 +345,21 @@ def _pass_room(station: float, offset: float) -> float:
 SWEEP_M = 6.0  # [m] how far the body's sweep is followed: its rear passes a road user beside
 # the front corner (a car's length and a metre)
 SWEEP_STEP_M = 0.25
-SWEEP_LOOKAHEAD_M = 4.0  # the lateral controller's pure-pursuit look-ahead at low speed
+SWEEP_LOOKAHEAD_M = PURSUIT_MIN_M  # the lateral controller's pure-pursuit look-ahead at low speed
 AXLE_TO_BUMPER_M = EGO_LENGTH_M - EGO_REAR_OVERHANG_M  # the rear axle this far behind the bumper
 _HALF_WIDTH_M = EGO_WIDTH_M / 2.0
 
 
 def body_sweep_clearance_m(state: PerceptionState, x: float, y: float) -> float:
     """The least distance between a point (bumper frame) and the ego's body while its rear axle
-    follows the planned path for ``SWEEP_M`` by pure pursuit (as the lateral controller steers:
-    the inner rear cuts a turn's corner), the body as it stands included; the lane's arc
-    without a path; an unknown point: 0 (the worst). The body is a car's
-    (``asildrive.defaults``), which the perception state does not carry."""
-    if not (math.isfinite(x) and math.isfinite(y)):
-        return 0.0
+    follows the planned path for ``SWEEP_M`` by pure pursuit (as the lateral controller steers,
+    without its curvature bound and error terms: the inner rear cuts a turn's corner at least
+    as much as the car does), the body as it stands included; the lane's arc without a path.
+    0 (the worst) for an unknown point, path or curvature, or a path it cannot follow. The
+    body is a car's (``asildrive.defaults``), which the perception state does not carry."""
     pts = _pursuit_points(state)
+    if pts is None or not (math.isfinite(x) and math.isfinite(y)):
+        return 0.0
     ax, ay, th, least, first = -AXLE_TO_BUMPER_M, 0.0, 0.0, math.inf, 0
     for _ in range(int(SWEEP_M / SWEEP_STEP_M) + 1):
         c, s = math.cos(th), math.sin(th)
@@ -367,21 +368,27 @@ def body_sweep_clearance_m(state: PerceptionState, x: float, y: float) -> float:
         least = min(least, math.hypot(gap_x, max(abs(lateral) - _HALF_WIDTH_M, 0.0)))
         rel = pts[first:] - (ax, ay)
         ahead = (np.hypot(rel[:, 0], rel[:, 1]) >= SWEEP_LOOKAHEAD_M) & (rel @ (c, s) > 0.0)
-        first += int(np.argmax(ahead))  # the first path point a look-ahead away (the last one
-        # lies far past the path's end: there is always one)
+        if not ahead.any():
+            return 0.0  # a path that turns back on itself: no pursuit point ahead
+        first += int(np.argmax(ahead))  # the first path point a look-ahead away
         tx, ty = pts[first] - (ax, ay)
         th += 2.0 * math.sin(math.atan2(ty, tx) - th) / SWEEP_LOOKAHEAD_M * SWEEP_STEP_M
         ax, ay = ax + SWEEP_STEP_M * math.cos(th), ay + SWEEP_STEP_M * math.sin(th)
     return least
 
 
-def _pursuit_points(state: PerceptionState) -> np.ndarray:
+def _pursuit_points(state: PerceptionState) -> np.ndarray | None:
     """The planned path as the controller pursues it (its points behind the bumper too: a car
-    in a turn stands with its rear axle on it), the lane's arc without a finite one, extended
-    along its last segment past where the sweep can reach."""
+    in a turn stands with its rear axle on it), the lane's arc without one, extended along its
+    last segment well past where the sweep reaches; None for a path with an unknown point or,
+    without a path, an unknown curvature."""
     pts = np.asarray(state.path, dtype=float).reshape(-1, 2)
-    if len(pts) < 2 or not np.isfinite(pts).all():
-        k = finite_or(state.lane.curvature_1pm, 0.0)
+    if len(pts) and not np.isfinite(pts).all():
+        return None
+    if len(pts) < 2:
+        k = state.lane.curvature_1pm
+        if not math.isfinite(k):
+            return None
         pts = np.column_stack((_ARC_X, k * _ARC_HALF_X2))
     d = pts[-1] - pts[-2]
     n = math.hypot(d[0], d[1])

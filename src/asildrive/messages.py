@@ -321,9 +321,10 @@ class Environment:
     def fog_density_near(self) -> float:
         """The fog within ``NEAR_FOG_M`` of the car: ``fog_density`` x the share of those metres
         inside the fog (CARLA's night presets ClearNight and WetNight have density 60 from
-        75 m on: none near the car); an unknown start: all of them (the worst)."""
+        75 m on: none near the car); a start not finite: all of them (the worst, as the input
+        checks read it)."""
         d = self.fog_distance_m
-        share = 1.0 if math.isnan(d) else min(max(1.0 - d / NEAR_FOG_M, 0.0), 1.0)
+        share = min(max(1.0 - d / NEAR_FOG_M, 0.0), 1.0) if math.isfinite(d) else 1.0
         return self.fog_density * share
 
 

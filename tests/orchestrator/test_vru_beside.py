@@ -9,8 +9,15 @@ import math
 import pytest
 
 from asildrive.corridor import body_sweep_clearance_m
-from asildrive.messages import DetectedObject, LaneRelation, ObjectClass, PerceptionState
+from asildrive.messages import (
+    DetectedObject,
+    LaneGeometry,
+    LaneRelation,
+    ObjectClass,
+    PerceptionState,
+)
 from asildrive.orchestrator.arbiter import ArbiterConfig, emergency_checks
+from asildrive.orchestrator.validation import sanitize
 
 from .test_emergency_kind import _safety
 
@@ -26,9 +33,9 @@ def _in_right_turn(radius_m: float) -> tuple[tuple[float, float], ...]:
     )
 
 
-def _walker(distance: float, bearing: float, speed: float = 0.0, heading=None):
+def _walker(distance: float, bearing: float, speed: float = 0.0, heading=None, kind=None):
     return DetectedObject(
-        ObjectClass.PEDESTRIAN,
+        kind or ObjectClass.PEDESTRIAN,
         0.95,
         distance,
         0.0,
@@ -39,10 +46,13 @@ def _walker(distance: float, bearing: float, speed: float = 0.0, heading=None):
     )
 
 
-def _holds(walker: DetectedObject, path=STRAIGHT) -> bool:
-    state = PerceptionState(objects=(walker,), path=path)
-    reasons = [e.reason for e in emergency_checks(state, _safety(), ArbiterConfig())]
-    return any("from the front, inside the clearance" in r for r in reasons)
+def _holds(walker: DetectedObject, path=STRAIGHT, **fields) -> bool:
+    """Whether the clearance holds the car, judged as the orchestrator does: on the state the
+    input checks cleaned, with the perceived one beside it."""
+    state = PerceptionState(objects=(walker,), path=path, **fields)
+    clean, _ = sanitize(state, None)
+    found = emergency_checks(clean, _safety(), ArbiterConfig(), raw=state)
+    return any("from the front, inside the clearance" in e.reason for e in found)
 
 
 def test_the_sweep_of_a_straight_path_keeps_the_flank_gap() -> None:
@@ -62,8 +72,23 @@ def test_the_sweep_of_a_turn_cuts_towards_its_inner_side() -> None:
     assert body_sweep_clearance_m(turn, -1.0, 1.95) >= straight - 0.05
 
 
-def test_unknown_points_are_hit() -> None:
+def test_unknown_points_paths_and_curvatures_are_hit() -> None:
     assert body_sweep_clearance_m(PerceptionState(path=STRAIGHT), math.nan, 1.0) == 0.0
+    broken = PerceptionState(path=((1.0, 0.0), (math.nan, 0.0), (5.0, 0.0)))
+    assert body_sweep_clearance_m(broken, -0.5, -2.05) == 0.0
+    no_path = PerceptionState(lane=LaneGeometry(curvature_1pm=math.nan))
+    assert body_sweep_clearance_m(no_path, -0.5, -2.05) == 0.0
+    # without a path the lane's arc: a straight lane keeps the flank gap
+    assert body_sweep_clearance_m(PerceptionState(), -0.5, -2.05) == pytest.approx(1.0, abs=0.01)
+
+
+def test_a_path_that_turns_back_has_no_pursuit_point_and_is_hit() -> None:
+    back = PerceptionState(path=((1.0, 0.0), (2.0, 0.0), (1.5, 0.0)))
+    assert body_sweep_clearance_m(back, -0.5, -2.05) == 0.0
+
+
+def test_an_unknown_path_holds_the_car() -> None:
+    assert _holds(_walker(1.9, -102.0), ((1.0, 0.0), (math.inf, 0.0)))
 
 
 def test_a_walker_waiting_beside_the_front_corner_lets_the_car_drive_on() -> None:
@@ -78,7 +103,8 @@ def test_a_walker_waiting_beside_the_front_corner_lets_the_car_drive_on() -> Non
         _walker(1.5, -60.0),  # ahead of the bumper line
         _walker(1.5, 95.0),  # beside, but only 0.44 m off the flank
         _walker(math.nan, -102.0),  # an unknown place
-        _walker(1.9, -102.0, speed=math.nan),  # an unknown speed
+        _walker(1.9, -102.0, speed=math.nan),  # an unknown speed (the checks read it as 0)
+        _walker(1.9, -102.0, kind=ObjectClass.CYCLIST),  # a cyclist: a vehicle about to move
     ],
 )
 def test_other_walkers_within_the_clearance_still_hold_the_car(walker) -> None:

@@ -112,7 +112,9 @@ def test_the_fog_near_the_car(name: str, near: float) -> None:
     assert env.fog_density_near == pytest.approx(near, abs=0.05)
 
 
-@pytest.mark.parametrize(("start", "near"), [(25.0, 30.0), (math.nan, 60.0), (math.inf, 0.0)])
+@pytest.mark.parametrize(
+    ("start", "near"), [(25.0, 30.0), (math.nan, 60.0), (math.inf, 60.0), (80.0, 0.0)]
+)
 def test_the_fog_near_the_car_is_the_share_of_50_m_inside_it(start: float, near: float) -> None:
     assert Environment(fog_density=60.0, fog_distance_m=start).fog_density_near == near
 

@@ -15,7 +15,7 @@ import math
 
 from asildrive.control.pid import PID
 from asildrive.control.vehicle import MAX_STEER_ANGLE_RAD, WHEELBASE_M, steer_from_curvature
-from asildrive.defaults import EGO_LENGTH_M, EGO_REAR_OVERHANG_M
+from asildrive.defaults import EGO_LENGTH_M, EGO_REAR_OVERHANG_M, PURSUIT_MIN_M
 from asildrive.messages import PerceptionState
 from asildrive.numeric import clamp, finite_or
 
@@ -31,7 +31,7 @@ class LateralConfig:
     lookahead_m: float = 2.0  # m, lever arm that turns heading error into lateral error (with
     # the pursuit feed-forward: 5 m left 0.31 m on an 8 m turn, 2 m 0.26 m, p90 0.21 -> 0.12)
     feedforward_gain: float = 1.0  # 1 = full kinematic-bicycle curvature feed-forward
-    pursuit_min_m: float = 4.0  # m, shortest look-ahead from the rear axle (just past the bumper)
+    pursuit_min_m: float = PURSUIT_MIN_M  # m, shortest look-ahead from the rear axle
     pursuit_time_s: float = 0.5  # s, look-ahead per m/s of speed
     rear_axle_m: float = EGO_LENGTH_M - EGO_REAR_OVERHANG_M  # m, the rear axle behind the bumper
     max_error_m: float = 3.5  # m, |lateral error| is clipped here (about one lane width)

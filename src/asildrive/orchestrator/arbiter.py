@@ -103,10 +103,13 @@ def emergency_checks(
     safety: SafetyAssessment,
     config: ArbiterConfig,
     committed: bool = False,
+    raw: PerceptionState | None = None,
 ) -> list[Emergency]:
     """Step 1 of the cascade; an empty list means no emergency. ``committed``: the previous
     tick already stopped for this light's line (it stays a stop point while braking for it,
-    even when the idealised full-brake distance says it is marginal)."""
+    even when the idealised full-brake distance says it is marginal). ``raw``: the state as
+    perceived, before the input checks read its bad numbers at their worst (``state`` is
+    then the checked one): an object they repaired gets no exception from the clearance."""
     found = []
     if safety.ttc_tier is TtcTier.EMERGENCY:
         found.append(Emergency(f"emergency TTC {safety.ttc_s:.2f} s", DrivingMode.EMERGENCY))
@@ -152,7 +155,7 @@ def emergency_checks(
                 DrivingMode.EMERGENCY if near else DrivingMode.DEFENSIVE,
             )
         )
-    close = _vulnerable_close(state, config.vru_clearance_m)
+    close = _vulnerable_close(state, config.vru_clearance_m, raw)
     if close is not None:
         found.append(
             Emergency(
@@ -292,33 +295,42 @@ def _vulnerable_in_path(state: PerceptionState, within_m: float) -> tuple[str, f
     return nearest
 
 
-def _vulnerable_close(state: PerceptionState, clearance_m: float) -> tuple[str, float] | None:
+def _vulnerable_close(
+    state: PerceptionState, clearance_m: float, raw: PerceptionState | None = None
+) -> tuple[str, float] | None:
     """A pedestrian or cyclist at the front or beside the front corners (any bearing: one at
-    the side can be 1 m from the bumper's centre and touch the body): do not move off. Not
-    one that stands beside the body, behind the bumper line, which the body's sweep along the
-    path passes ``BESIDE_CLEARANCE_M`` off (a car on a crossing with a walker waiting beside its
-    front corner for it to clear drives on: Town02 route 15 seed 2 stood 150 s, the walker
-    waiting for the car, the car for the walker)."""
+    the side can be 1 m from the bumper's centre and touch the body): do not move off. Not a
+    pedestrian who stands beside the body, behind the bumper line, whom the body's sweep along
+    the path passes ``BESIDE_CLEARANCE_M`` off (a car on a crossing with a walker waiting
+    beside its front corner for it to clear drives on: Town02 route 15 seed 2 stood 150 s, the
+    walker waiting for the car, the car for the walker); nor is a cyclist ever (a vehicle
+    about to move, longer than its typical place says), nor an object whose numbers the input
+    checks repaired (``raw``: a NaN speed they read as standing)."""
+    perceived = raw.objects if raw is not None else state.objects
+    if len(perceived) != len(state.objects):
+        perceived = (None,) * len(state.objects)  # not the same objects: none is exempt
     near = [
         (o.kind.value, o.distance_m)
-        for o in state.objects
+        for o, p in zip(state.objects, perceived, strict=True)
         if o.kind in _VRU
         and not o.distance_m >= clearance_m  # an unknown range: close
-        and not _passed_beside(state, o)
+        and not (p is o and _passed_beside(state, o))
     ]
     return min(near, key=lambda n: n[1]) if near else None
 
 
 def _passed_beside(state: PerceptionState, o: DetectedObject) -> bool:
-    """A road user standing beside the body (behind the bumper line) whose centre the body's
-    sweep (``corridor.body_sweep_clearance_m``) passes by ``BESIDE_CLEARANCE_M``; an unknown
-    speed or place is not (the worst)."""
+    """A pedestrian standing beside the body (behind the bumper line) whose centre the body's
+    sweep (``corridor.body_sweep_clearance_m``) passes by half its typical width and
+    ``BESIDE_CLEARANCE_M``; an unknown speed or place is not (the worst)."""
+    if o.kind is not ObjectClass.PEDESTRIAN:
+        return False
     if not (math.isfinite(o.speed_mps) and o.speed_mps < STANDING_MPS):
         return False
     bearing = math.radians(o.bearing_deg)
     if not math.isfinite(bearing) or abs(bearing) <= math.pi / 2.0:
         return False
-    length, width = TYPICAL_SIZE_M.get(o.kind, SMALL_SIZE_M)
+    length, width = TYPICAL_SIZE_M[ObjectClass.PEDESTRIAN]
     r = o.distance_m + length / 2.0
     clearance = body_sweep_clearance_m(state, r * math.cos(bearing), r * math.sin(bearing))
     return clearance >= width / 2.0 + BESIDE_CLEARANCE_M

@@ -126,7 +126,7 @@ class Orchestrator:
         rules_state = state if clean.objects is state.objects else _with_objects(state, clean)
         assessment, recs, failed = self._split(clean, self._consult(clean, rules_state))
         committed = self._line_committed
-        emergencies = emergency_checks(clean, assessment, self._arbiter, committed)
+        emergencies = emergency_checks(clean, assessment, self._arbiter, committed, state)
         decision = self._cascade(clean, assessment, recs, emergencies, status, failed)
         # a stop for a light's line stays committed to that line until the light changes
         self._line_committed = decision["stop"] and line_stop(
