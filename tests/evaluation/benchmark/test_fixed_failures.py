@@ -29,6 +29,9 @@ what must not happen, driven in-process for the first stretch of the route where
   the kerb beside its front corner (0.95 m off the flank) for it to clear, the ego held for
   the walker within its 2 m clearance for 150 s (blocked at 624 m); a road user standing
   beside the body that its sweep passes holds it no more (``orchestrator/arbiter.py``).
+- ``town02_11`` seed 2 (Town02): standing in its turn, the ego was touched at tick 1711 by a car
+  that SUMO inched towards it at 0.04-0.1 m/s, which the give-way ignored (slower than
+  0.3 m/s it counted as standing); a creeping mover's path is followed at its pace now.
 """
 
 from __future__ import annotations
@@ -59,7 +62,10 @@ FIXED = (
     ("town_13", 0, 2500, 250.0),  # 292 m on the fix
     ("town_01", 1, 1100, 110.0),  # 136 m
 )
-FIXED_TOWN02 = (("town02_15", 2, 7500, 640.0),)  # 650 m at tick 7430 on the fix
+FIXED_TOWN02 = (
+    ("town02_15", 2, 7500, 640.0),  # 650 m at tick 7430 on the fix
+    ("town02_11", 2, 2500, 80.0),  # 92 m
+)
 
 
 @pytest.fixture(scope="module")

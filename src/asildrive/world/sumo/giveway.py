@@ -47,7 +47,10 @@ MAX_DECEL_MPS2 = 4.5  # [m/s^2] the hardest a background driver brakes for the e
 # default car decel, which its default speed mode caps ``setSpeed`` at anyway
 MIN_DECEL_MPS2 = 1.5  # [m/s^2] the gentlest braking once it has to slow down at all
 STOP_SHORT_M = 1.0  # [m] a vehicle aims to stand this far before the conflict
-MOVING_MPS = 0.3  # [m/s] slower than this a mover stands (and needs no holding)
+MOVING_MPS = 0.3  # [m/s] slower than this a mover stands ...
+CREEP_MPS = 0.02  # [m/s] ... but from this on it creeps, and its path is followed at its own
+# pace: SUMO inches a car waiting in a junction forward at 0.04-0.1 m/s, into a standing ego's
+# corner (Town02 route 11 seed 2, tick 1711)
 FRONT_ZONE_M = EGO_LENGTH_M / 2.0 - 1.0  # [m] a walker meeting a moving ego further ahead than
 # this (of its centre: the front metre) is in front of it, where the ego must yield; one
 # meeting its flank or rear walks into it, and waits
@@ -91,7 +94,7 @@ class GiveWay:
         vehicles, walkers = {}, {}
         for a in movers:
             speed = self._probe_speed(a)
-            if speed < MOVING_MPS or math.hypot(a.x - cx, a.y - cy) > NEAR_M:
+            if speed < CREEP_MPS or math.hypot(a.x - cx, a.y - cy) > NEAR_M:
                 continue
             walker = a.kind is ObjectClass.PEDESTRIAN
             margin = WALKER_MARGIN_M if walker else VEHICLE_MARGIN_M
@@ -129,13 +132,15 @@ class GiveWay:
         return gone
 
     def _probe_speed(self, a: ActorState) -> float:
-        """The speed a mover's path is followed at: its own, or for one held and standing the
-        speed it would go at when released."""
+        """The speed a mover's path is followed at: its own (a creeping one's too), or for one
+        held and standing the speed it would go at when released; 0 for one standing."""
         if a.speed_mps >= MOVING_MPS:
             return a.speed_mps
         if a.id in self.held_walkers:
             return self.held_walkers[a.id]
-        return PROBE_MPS if a.id in self.held_vehicles else 0.0
+        if a.id in self.held_vehicles:
+            return PROBE_MPS
+        return a.speed_mps if a.speed_mps >= CREEP_MPS else 0.0
 
     def _release(self, ls: Any, vehicles: dict[str, float], walkers: dict[str, float]) -> None:
         for vid in sorted(set(self.held_vehicles) - set(vehicles)):
