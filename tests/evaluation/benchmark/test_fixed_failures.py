@@ -78,19 +78,15 @@ def town02(tmp_path_factory):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("name", "seed", "ticks", "beyond_m"), FIXED)
+@pytest.mark.parametrize(
+    ("routes", "name", "seed", "ticks", "beyond_m"),
+    [("town", *f) for f in FIXED] + [("town02", *f) for f in FIXED_TOWN02],
+)
 def test_a_fixed_route_failure_stays_fixed(
-    world, name: str, seed: int, ticks: int, beyond_m: float
+    request, routes: str, name: str, seed: int, ticks: int, beyond_m: float
 ) -> None:
-    _drive(world, "town", name, seed, ticks, beyond_m)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize(("name", "seed", "ticks", "beyond_m"), FIXED_TOWN02)
-def test_a_fixed_town02_route_failure_stays_fixed(
-    town02, name: str, seed: int, ticks: int, beyond_m: float
-) -> None:
-    _drive(town02, "town02", name, seed, ticks, beyond_m)
+    world = request.getfixturevalue("world" if routes == "town" else "town02")
+    _drive(world, routes, name, seed, ticks, beyond_m)
 
 
 def _drive(world, routes: str, name: str, seed: int, ticks: int, beyond_m: float) -> None:
