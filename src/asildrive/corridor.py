@@ -19,7 +19,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from asildrive.defaults import EGO_LENGTH_M, EGO_REAR_OVERHANG_M, EGO_WIDTH_M, PURSUIT_MIN_M
+from asildrive.defaults import AXLE_TO_BUMPER_M, EGO_REAR_OVERHANG_M, EGO_WIDTH_M, PURSUIT_MIN_M
 from asildrive.messages import DetectedObject, LaneRelation, ObjectClass, PerceptionState
 from asildrive.numeric import finite_or
 
@@ -346,7 +346,6 @@ SWEEP_M = 6.0  # [m] how far the body's sweep is followed: its rear passes a roa
 # the front corner (a car's length and a metre)
 SWEEP_STEP_M = 0.25
 SWEEP_LOOKAHEAD_M = PURSUIT_MIN_M  # the lateral controller's pure-pursuit look-ahead at low speed
-AXLE_TO_BUMPER_M = EGO_LENGTH_M - EGO_REAR_OVERHANG_M  # the rear axle this far behind the bumper
 _HALF_WIDTH_M = EGO_WIDTH_M / 2.0
 
 

@@ -16,6 +16,7 @@ UNKNOWN_SPEED_LIMIT_KMH = 30.0  # [km/h] assumed where the speed limit is unknow
 EGO_LENGTH_M = 4.7  # [m] Tesla Model 3 class car, as CARLA's vehicle.tesla.model3
 EGO_WIDTH_M = 2.1  # [m] with mirrors
 EGO_REAR_OVERHANG_M = 0.9  # [m] rear axle to rear bumper
+AXLE_TO_BUMPER_M = EGO_LENGTH_M - EGO_REAR_OVERHANG_M  # [m] rear axle to front bumper
 PURSUIT_MIN_M = 4.0  # [m] the lateral controller's shortest pure-pursuit look-ahead from the
 # rear axle (just past the bumper); the body's sweep (corridor) pursues the path the same way
 # Tesla Model 3 (CARLA blueprint ``vehicle.tesla.model3``): 2875 mm wheelbase, maker's data.

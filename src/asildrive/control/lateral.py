@@ -15,7 +15,7 @@ import math
 
 from asildrive.control.pid import PID
 from asildrive.control.vehicle import MAX_STEER_ANGLE_RAD, WHEELBASE_M, steer_from_curvature
-from asildrive.defaults import EGO_LENGTH_M, EGO_REAR_OVERHANG_M, PURSUIT_MIN_M
+from asildrive.defaults import AXLE_TO_BUMPER_M, PURSUIT_MIN_M
 from asildrive.messages import PerceptionState
 from asildrive.numeric import clamp, finite_or
 
@@ -33,7 +33,7 @@ class LateralConfig:
     feedforward_gain: float = 1.0  # 1 = full kinematic-bicycle curvature feed-forward
     pursuit_min_m: float = PURSUIT_MIN_M  # m, shortest look-ahead from the rear axle
     pursuit_time_s: float = 0.5  # s, look-ahead per m/s of speed
-    rear_axle_m: float = EGO_LENGTH_M - EGO_REAR_OVERHANG_M  # m, the rear axle behind the bumper
+    rear_axle_m: float = AXLE_TO_BUMPER_M  # m, the rear axle behind the bumper
     max_error_m: float = 3.5  # m, |lateral error| is clipped here (about one lane width)
     max_curvature_1pm: float = 0.2  # 1/m (5 m radius), bound on the feed-forward curvature
     max_steer: float = 1.0  # normalised steer limit, (0, 1]
