@@ -10,7 +10,7 @@ from asildrive.defaults import TICK_S
 from asildrive.messages import ObjectClass
 from asildrive.world.base import ActorState
 from asildrive.world.ego import EgoVehicle
-from asildrive.world.sumo.giveway import MAX_DECEL_MPS2, WALKER_JAM_S, GiveWay
+from asildrive.world.sumo.giveway import MAX_DECEL_MPS2, VEHICLE_JAM_S, WALKER_JAM_S, GiveWay
 
 
 class _Calls:
@@ -104,7 +104,7 @@ def test_a_walker_held_while_the_ego_stands_leaves_after_the_jam_time() -> None:
     ls, gw = _Calls(), GiveWay()
     waiting = _walker("w", 0.0, 2.5, -math.pi / 2, 1.3)
     ticks = round(WALKER_JAM_S / TICK_S)
-    gone = [gw.apply(ls, _ego(), [waiting]) for _ in range(ticks)]
+    gone = [gw.apply(ls, _ego(), [waiting]).walkers for _ in range(ticks)]
     assert gone[-1] == 1 and sum(gone) == 1
     assert ls.log[-1] == ("person.remove", "w", None)
     assert ("person.remove", "w", None) not in ls.log[:-1]
@@ -194,3 +194,53 @@ def test_only_walkers_ahead_of_a_standing_ego_cross_before_it_and_creeping_keeps
     assert len(ls.params) == 1 and gw.crossing == {"w_ahead"}
     gw.apply(ls, _ego(speed=1.2), [ahead, beside, behind])  # driving off: yielded to again
     assert ls.params[-1] == ("w_ahead", "junctionModel.ignoreIDs", "") and not gw.crossing
+
+
+def test_vehicles_ahead_of_a_standing_ego_inside_a_junction_go_before_it() -> None:
+    """Town02 route 21 seed 1: a cyclist stood 4 m before the standing ego's bumper inside the
+    junction for 60 s, SUMO having it follow the ego's twin on the merging internal lane (gap
+    0.1 m) while the ego waited for it. Vehicles ahead of a standing ego inside a junction do
+    not yield to it (junctionModel.ignoreIDs); on a normal lane, beside it or once it drives
+    off they do."""
+    ls, gw = _Calls(), GiveWay()
+
+    def vehicle(aid: str, x: float, lane: str, kind: ObjectClass = ObjectClass.VEHICLE):
+        return ActorState(aid, kind, x, 2.0, math.pi / 2, 0.0, 1.6, 0.65, lane_id=lane)
+
+    cyclist = vehicle("b_ahead", 7.0, ":188_4_0", ObjectClass.CYCLIST)
+    on_lane = vehicle("v_lane", 7.0, "8_1")
+    beside = vehicle("v_beside", 0.0, ":188_3_0")
+    gw.apply(ls, _ego(), [cyclist, on_lane, beside])
+    gw.apply(ls, _ego(), [cyclist, on_lane, beside])  # told once
+    assert ls.params == [("b_ahead", "junctionModel.ignoreIDs", "ego")] and gw.passing == {
+        "b_ahead"
+    }
+    left = vehicle(
+        "b_ahead", 9.0, "8_1", ObjectClass.CYCLIST
+    )  # out of the junction: as SUMO has it
+    gw.apply(ls, _ego(), [left, on_lane, beside])
+    assert ls.params[-1] == ("b_ahead", "junctionModel.ignoreIDs", "") and not gw.passing
+    gw.apply(ls, _ego(), [cyclist])
+    gw.apply(ls, _ego(speed=1.2), [cyclist])  # driving off: yielded to again
+    assert ls.params[-1] == ("b_ahead", "junctionModel.ignoreIDs", "") and not gw.passing
+
+
+def test_a_vehicle_held_standing_before_a_standing_egos_bumper_leaves_after_the_jam_time() -> None:
+    """town_05 seed 1: a cyclist whose lane the standing ego's nose blocked stood 1.6 m before
+    its bumper for 85 s, each waiting for the other (SUMO's vehicles do not steer around a
+    car). Held standing in front of the standing ego for VEHICLE_JAM_S, it leaves; one held
+    beside the ego, or in front of a moving one, stays held."""
+    ls, gw = _Calls(), GiveWay()
+    blocking = _car("v_front", 5.2, 0.5, math.pi, 0.0)  # facing the nose, 0.4 m off it
+    beside = _car("v_side", 0.0, 3.0, -math.pi / 2, 0.0)  # into the flank, beside the car
+    gw.held_vehicles = {"v_front": 0.0, "v_side": 0.0}  # held last tick
+    ticks = round(VEHICLE_JAM_S / TICK_S)
+    gone = [gw.apply(ls, _ego(), [blocking, beside]).vehicles for _ in range(ticks)]
+    assert gone[-1] == 1 and sum(gone) == 1
+    assert ("vehicle.remove", "v_front", None) in ls.log
+    assert ("vehicle.remove", "v_side", None) not in ls.log
+    assert gw.held_vehicles == {"v_side": 0.0} and "v_front" not in gw.blocking_ticks
+    ls, gw = _Calls(), GiveWay()
+    gw.held_vehicles = {"v_front": 0.0}
+    moving = [gw.apply(ls, _ego(speed=0.5), [blocking]).vehicles for _ in range(ticks)]
+    assert sum(moving) == 0 and gw.held_vehicles == {"v_front": 0.0}

@@ -51,7 +51,10 @@ def test_npc_behind_the_ego_brakes_for_it(world) -> None:
     assert not any(e.kind.value.startswith("collision") for e in obs.events)
 
 
-def test_npc_at_a_junction_waits_for_the_ego_inside_it(world) -> None:
+def test_npc_at_a_junction_passes_in_front_of_the_ego_standing_inside_it(world) -> None:
+    """A car crossing the junction into the edge a standing ego is entering goes before it,
+    clear of its box (SUMO alone had it wait inside the junction for the ego's twin while the
+    ego waited for it: the give-way's junction rule), and never touches it."""
     net = world.network
     edge = next(
         e
@@ -79,13 +82,16 @@ def test_npc_at_a_junction_waits_for_the_ego_inside_it(world) -> None:
     ls.route.add("cross", [cross, target])
     start = max(net.edge_length(cross) - 30.0, 0.0)
     ls.vehicle.add("crosser", "cross", departPos=f"{start:.1f}", departSpeed="6")
-    events = []
+    events, closest, edges = [], math.inf, set()
     for _ in range(200):
         events += world.step(BRAKE, None).events
-    assert ls.vehicle.getSpeed("crosser") < 0.5  # it brakes for the ego in the junction
-    cx, cy = ls.vehicle.getPosition("crosser")
-    ex, ey = world.ego.center
-    assert math.hypot(cx - ex, cy - ey) > 2.5
+        if "crosser" in ls.vehicle.getIDList():
+            cx, cy = ls.vehicle.getPosition("crosser")
+            ex, ey = world.ego.center
+            closest = min(closest, math.hypot(cx - ex, cy - ey))
+            edges.add(ls.vehicle.getRoadID("crosser"))
+    assert target in edges  # it went on into the edge
+    assert closest > 2.5
     assert not [e for e in events if e.kind.value.startswith("collision")]
 
 

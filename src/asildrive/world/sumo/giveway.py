@@ -16,7 +16,11 @@ itself: the crosswalk oracle judges that. Both go on when the conflict is gone. 
 held ``WALKER_JAM_S`` (each waits for the other: SUMO's walkers cannot step
 around a car) leaves the simulation, as the gridlocked vehicles of ``jams`` do. At a
 crossing, SUMO's walkers yield to cars where they have no priority; a car that stands for them
-is not yielded to (they cross in front of it, as people do).
+is not yielded to (they cross in front of it, as people do). Inside a junction the same holds
+for vehicles: SUMO's junction logic sees the ego only as the twin mapped onto its route's lane,
+and a car or cyclist standing in front of the ego's bumper waits for that twin (a foe link it
+has to let pass, or the "leader" on a lane merging with the twin's) while the ego waits for
+it; one ahead of a standing ego inside a junction does not yield to it.
 
 Scenario hazards' scripted actors are left to their scripts, parked cars do not move. The
 result depends only on the poses: the same episode and seed give the same traffic.
@@ -28,7 +32,7 @@ import contextlib
 import dataclasses
 import math
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, NamedTuple
 
 from asildrive.defaults import EGO_LENGTH_M, TICK_S
 from asildrive.messages import ObjectClass
@@ -43,6 +47,10 @@ VEHICLE_MARGIN_M = 0.3  # [m] the ego's box grown by this on every side for a dr
 WALKER_MARGIN_M = 0.1  # [m] ... and for a walker (who passes a car's side close by)
 WALKER_JAM_S = 10.0  # [s] a walker held this long without a break is in a deadlock (it waits
 # for the ego, the ego for it): it leaves, as jams.py's gridlocked vehicles do
+VEHICLE_JAM_S = 10.0  # [s] ... and so does a vehicle held standing in front of the standing
+# ego's bumper: its path runs through the ego's box, the ego's through it (SUMO's vehicles do
+# not steer around a car: town_05 seed 1, a cyclist 1.6 m before the bumper held 85 s, until
+# jams.py took it)
 MAX_DECEL_MPS2 = 4.5  # [m/s^2] the hardest a background driver brakes for the ego: SUMO's
 # default car decel, which its default speed mode caps ``setSpeed`` at anyway
 MIN_DECEL_MPS2 = 1.5  # [m/s^2] the gentlest braking once it has to slow down at all
@@ -64,8 +72,17 @@ MIN_RADIUS_M = 5.0  # [m] the tightest turn a mover's path is followed on
 NEAR_M = 30.0  # [m] movers further from the ego than this are not checked
 CROSS_NEAR_M = 20.0  # [m] walkers this near a standing ego, ahead of it, cross in front of it
 CROSS_RELEASE_MPS = 1.0  # [m/s] ... until it drives off at this speed (they yield to it again)
-IGNORE_KEY = "junctionModel.ignoreIDs"  # SUMO's per-person list of vehicles it does not yield to
+IGNORE_KEY = "junctionModel.ignoreIDs"  # SUMO's per-person or per-vehicle list of the vehicles
+# it does not yield to
+JUNCTION_PREFIX = ":"  # SUMO's internal (junction) lanes
 _TIMES = tuple(STEP_S * k for k in range(0, int(HORIZON_S / STEP_S) + 1))
+
+
+class Gone(NamedTuple):
+    """The deadlocked movers a tick's give-way took out of the simulation."""
+
+    walkers: int
+    vehicles: int
 
 
 @dataclasses.dataclass
@@ -76,22 +93,42 @@ class GiveWay:
     held_walkers: dict[str, float] = dataclasses.field(default_factory=dict)  # id -> its pace
     # when held (the speed its path is probed at while it stands)
     held_ticks: dict[str, int] = dataclasses.field(default_factory=dict)  # walker id -> ticks
+    blocking_ticks: dict[str, int] = dataclasses.field(default_factory=dict)  # vehicle id ->
+    # ticks held standing in front of the standing ego
     crossing: set[str] = dataclasses.field(default_factory=set)  # walkers who do not yield to
     # the standing ego at a crossing
+    passing: set[str] = dataclasses.field(default_factory=set)  # vehicles who do not yield to it
+    # inside a junction
     _yaw: dict[str, float] = dataclasses.field(default_factory=dict)
 
-    def apply(self, ls: Any, ego: EgoVehicle, actors: Iterable[ActorState]) -> int:
+    def apply(self, ls: Any, ego: EgoVehicle, actors: Iterable[ActorState]) -> Gone:
         """Hold the movers that would run into the ego and release the others (before
         ``simulationStep``); ``actors``: the world's actors of the last observation. How many
-        deadlocked walkers left the simulation (the traffic replaces them)."""
+        deadlocked walkers and vehicles left the simulation (the traffic replaces them)."""
         movers = [a for a in actors if not (a.parked or a.scripted)]
+        vehicles, walkers, blocking = self._holds(ego, movers)
+        vehicles_gone = self._clear_blocking(ls, vehicles, blocking)
+        self._release(ls, vehicles, walkers)
+        self._cross_before(ls, movers, ego)
+        for vid in sorted(vehicles):
+            _call(ls, ls.vehicle.setSpeed, vid, vehicles[vid])
+        self.held_vehicles = vehicles
+        return Gone(self._hold_walkers(ls, walkers), vehicles_gone)
+
+    def _holds(
+        self, ego: EgoVehicle, movers: list[ActorState]
+    ) -> tuple[dict[str, float], dict[str, float], set[str]]:
+        """The vehicles to hold (id -> the speed they get), the walkers (id -> their pace),
+        and the held vehicles standing in front of the standing ego's bumper."""
         yaw_rates = {a.id: _yaw_rate(a, self._yaw.get(a.id)) for a in movers}
         self._yaw = {a.id: a.yaw for a in movers}
         paths = {m: _ego_boxes(ego, m) for m in (VEHICLE_MARGIN_M, WALKER_MARGIN_M)}
         flank = _ego_boxes(ego, FLANK_MARGIN_M, (0.0,))[0][0]  # where it is now
         cx, cy = ego.center
+        c, s = math.cos(ego.yaw), math.sin(ego.yaw)
         standing = ego.speed_mps < MOVING_MPS
-        vehicles, walkers = {}, {}
+        front = ego.params.length_m / 2.0
+        vehicles, walkers, blocking = {}, {}, set()
         for a in movers:
             speed = self._probe_speed(a)
             if speed < CREEP_MPS or math.hypot(a.x - cx, a.y - cy) > NEAR_M:
@@ -111,12 +148,28 @@ class GiveWay:
                 walkers[a.id] = self.held_walkers.get(a.id, a.speed_mps)
             elif a.speed_mps < MOVING_MPS:
                 vehicles[a.id] = 0.0  # held and standing: stays
+                if standing and (a.x - cx) * c + (a.y - cy) * s > front:
+                    blocking.add(a.id)
             else:
                 vehicles[a.id] = _braked_speed(a.speed_mps, t)
-        self._release(ls, vehicles, walkers)
-        self._cross_before(ls, movers, ego)
-        for vid in sorted(vehicles):
-            _call(ls, ls.vehicle.setSpeed, vid, vehicles[vid])
+        return vehicles, walkers, blocking
+
+    def _clear_blocking(self, ls: Any, vehicles: dict[str, float], blocking: set[str]) -> int:
+        """Take out the vehicles held in front of the standing ego for ``VEHICLE_JAM_S``
+        (from ``vehicles`` too); how many."""
+        self.blocking_ticks = {vid: self.blocking_ticks.get(vid, 0) + 1 for vid in blocking}
+        gone = 0
+        for vid in sorted(blocking):
+            if self.blocking_ticks[vid] * TICK_S >= VEHICLE_JAM_S:
+                _call(ls, ls.vehicle.remove, vid)
+                del vehicles[vid], self.blocking_ticks[vid]
+                self.held_vehicles.pop(vid, None)  # gone: nothing to release
+                gone += 1
+        return gone
+
+    def _hold_walkers(self, ls: Any, walkers: dict[str, float]) -> int:
+        """Stop the walkers held this tick, taking out those held ``WALKER_JAM_S``; how many
+        left."""
         self.held_ticks = {pid: self.held_ticks.get(pid, 0) + 1 for pid in walkers}
         gone = 0
         for pid in sorted(walkers):
@@ -128,7 +181,6 @@ class GiveWay:
                 continue
             self.held_walkers[pid] = walkers[pid]
             _call(ls, ls.person.setSpeed, pid, 0.0)
-        self.held_vehicles = vehicles
         return gone
 
     def _probe_speed(self, a: ActorState) -> float:
@@ -150,39 +202,53 @@ class GiveWay:
             _call(ls, ls.person.setSpeed, pid, -1.0)  # its own pace again (its type's speed)
 
     def _cross_before(self, ls: Any, movers: list[ActorState], ego: EgoVehicle) -> None:
-        """Walkers ahead of a standing ego's front, within ``CROSS_NEAR_M``, cross in front of
-        it: SUMO's walkers yield to any car at a crossing they have no priority on, and would
-        wait for the ego that waits for them (town_21 seed 2: 30 s at the all-way stop). They
-        yield to it again once it drives off (``CROSS_RELEASE_MPS``: no flicker while it
-        creeps); walkers beside or behind it cross behind it as SUMO has them."""
+        """Movers ahead of a standing ego's front, within ``CROSS_NEAR_M``, go before it:
+        walkers (SUMO's walkers yield to any car at a crossing they have no priority on, and
+        would wait for the ego that waits for them: town_21 seed 2, 30 s at the all-way stop)
+        and vehicles inside a junction (SUMO has them wait for the ego's twin, on a foe link
+        or as the leader on a lane merging with its lane, while the ego waits for them: Town02
+        route 21 seed 1, a cyclist 4 m before the bumper held 60 s, until the jam clearing
+        took it; town_05 seed 1, 68 s). They yield to it again once it drives off
+        (``CROSS_RELEASE_MPS``: no flicker while it creeps); walkers beside or behind it cross
+        behind it as SUMO has them. The give-way still holds any of them whose path meets
+        the ego's box."""
         if ego.speed_mps >= CROSS_RELEASE_MPS:
-            self._set_crossing(ls, set())
+            self._set_ignoring(ls, set(), set())
             return
         if ego.speed_mps >= MOVING_MPS:
             return  # creeping: as it was
         cx, cy = ego.center
         c, s = math.cos(ego.yaw), math.sin(ego.yaw)
         front = ego.params.length_m / 2.0
-        near = {
-            a.id
+        ahead = [
+            a
             for a in movers
-            if a.kind is ObjectClass.PEDESTRIAN
-            and math.hypot(a.x - cx, a.y - cy) <= CROSS_NEAR_M
+            if math.hypot(a.x - cx, a.y - cy) <= CROSS_NEAR_M
             and (a.x - cx) * c + (a.y - cy) * s > front
+        ]
+        walkers = {a.id for a in ahead if a.kind is ObjectClass.PEDESTRIAN}
+        vehicles = {
+            a.id
+            for a in ahead
+            if a.kind is not ObjectClass.PEDESTRIAN and a.lane_id.startswith(JUNCTION_PREFIX)
         }
-        self._set_crossing(ls, near)
+        self._set_ignoring(ls, walkers, vehicles)
 
-    def _set_crossing(self, ls: Any, near: set[str]) -> None:
-        for pid in sorted(near - self.crossing):
-            _call(ls, ls.person.setParameter, pid, IGNORE_KEY, EGO_ID)
-        for pid in sorted(self.crossing - near):
-            _call(ls, ls.person.setParameter, pid, IGNORE_KEY, "")
-        self.crossing = near
+    def _set_ignoring(self, ls: Any, walkers: set[str], vehicles: set[str]) -> None:
+        for domain, now, was in (
+            (ls.person, walkers, self.crossing),
+            (ls.vehicle, vehicles, self.passing),
+        ):
+            for oid in sorted(now - was):
+                _call(ls, domain.setParameter, oid, IGNORE_KEY, EGO_ID)
+            for oid in sorted(was - now):
+                _call(ls, domain.setParameter, oid, IGNORE_KEY, "")
+        self.crossing, self.passing = walkers, vehicles
 
     def release_all(self, ls: Any) -> None:
         """Let every held mover go (a respawn: the running traffic goes on without the ego)."""
         self._release(ls, {}, {})
-        self._set_crossing(ls, set())
+        self._set_ignoring(ls, set(), set())
         self.reset()
 
     def reset(self) -> None:
@@ -190,7 +256,9 @@ class GiveWay:
         self.held_vehicles.clear()
         self.held_walkers.clear()
         self.held_ticks.clear()
+        self.blocking_ticks.clear()
         self.crossing.clear()
+        self.passing.clear()
         self._yaw.clear()
 
 

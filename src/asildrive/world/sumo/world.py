@@ -28,7 +28,7 @@ from asildrive.world.route import Route, RoutePlan
 from asildrive.world.scenario import HAZARDS, ResolvedScenario, Scenario, weather_schedule
 from asildrive.world.sumo import session, spawn
 from asildrive.world.sumo.egoroute import EgoRoute
-from asildrive.world.sumo.giveway import GiveWay
+from asildrive.world.sumo.giveway import GiveWay, Gone
 from asildrive.world.sumo.hazards import Hazard, make_hazard
 from asildrive.world.sumo.jams import clear_jams
 from asildrive.world.sumo.mapbuild import map_view
@@ -233,9 +233,9 @@ class SumoWorld:
         track.ego.step(command, TICK_S, road_friction(w))
         track.sync()
         self.hazard.tick()
-        walkers_gone = 0
+        gone = Gone(0, 0)
         if self.config.give_way:
-            walkers_gone = self.give_way.apply(ls, track.ego, self._actors)
+            gone = self.give_way.apply(ls, track.ego, self._actors)
         ls.simulationStep()
         track.check_in_sumo()
         self.tick += 1
@@ -244,8 +244,8 @@ class SumoWorld:
         cleared = clear_jams(ls, sensed)
         self.traffic.replenish(
             ls,
-            ls.simulation.getArrivedNumber() + cleared,
-            ls.simulation.getArrivedPersonNumber() + walkers_gone,
+            ls.simulation.getArrivedNumber() + cleared + gone.vehicles,
+            ls.simulation.getArrivedPersonNumber() + gone.walkers,
         )
         return self._observe((), sensed)
 
