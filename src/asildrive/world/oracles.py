@@ -298,17 +298,25 @@ def driving_score(
 BACKGROUND_RADIUS_M = 50.0  # background vehicles this near count for the minimum speed (ours)
 
 
-def background_speeds(obs: Observation) -> list[float]:
+def background_speeds(obs: Observation) -> tuple[float, ...]:
     """The speeds of the background vehicles for the minimum speed: as the Leaderboard's
     ``MinimumSpeedRouteTest`` (every vehicle whose role is ``background``, standing or
     moving), those within ``BACKGROUND_RADIUS_M`` (its Background Activity keeps its vehicles
-    around the ego), parked cars and hazard actors (its scenario actors) left out."""
+    around the ego), parked cars and hazard actors (its scenario actors) left out. Computed
+    once per observation (the route monitor and the decision tally both read it)."""
+    if _background_cache[0] is obs:
+        return _background_cache[1]
     e, r2 = obs.ego, BACKGROUND_RADIUS_M**2
-    return [
+    speeds = tuple(
         a.speed_mps
         for a in obs.actors
         if a.kind is ObjectClass.VEHICLE
         and not a.parked
         and not a.scripted
         and (a.x - e.x) ** 2 + (a.y - e.y) ** 2 <= r2
-    ]
+    )
+    _background_cache[0], _background_cache[1] = obs, speeds
+    return speeds
+
+
+_background_cache: list = [None, ()]  # the last observation and its background speeds
