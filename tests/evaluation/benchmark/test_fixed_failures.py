@@ -32,6 +32,14 @@ what must not happen, driven in-process for the first stretch of the route where
 - ``town02_11`` seed 2 (Town02): standing in its turn, the ego was touched at tick 1711 by a car
   that SUMO inched towards it at 0.04-0.1 m/s, which the give-way ignored (slower than
   0.3 m/s it counted as standing); a creeping mover's path is followed at its pace now.
+- ``town_05`` seed 1: a cyclist whose lane the ego's nose blocked in its left turn stood 1.6 m
+  before the standing ego's bumper, each waiting for the other, 68 s until the jam clearing
+  took it (94 m from tick 644 to 2040): a vehicle held 10 s before a standing ego's bumper
+  leaves now (``world/sumo/giveway.py``).
+- ``town02_21`` seed 1 (Town02): in its left turn the ego stood 60 s (264.6 m from tick 3090
+  to 4290), then 60 s more, behind a cyclist, then a car, 4 m before its bumper that SUMO had
+  wait for the ego's twin on the merging internal lane; vehicles ahead of a standing ego
+  inside a junction go before it now.
 """
 
 from __future__ import annotations
@@ -61,10 +69,12 @@ FIXED = (
     ("town_13", 2, 7100, 600.0),  # 624 m at the contact
     ("town_13", 0, 2500, 250.0),  # 292 m on the fix
     ("town_01", 1, 1100, 110.0),  # 136 m
+    ("town_05", 1, 1300, 120.0),  # 138 m on the fix
 )
 FIXED_TOWN02 = (
     ("town02_15", 2, 7500, 640.0),  # 650 m at tick 7430 on the fix
     ("town02_11", 2, 2500, 80.0),  # 92 m
+    ("town02_21", 1, 3800, 330.0),  # 374 m on the fix
 )
 
 
