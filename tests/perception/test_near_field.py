@@ -9,10 +9,10 @@ import math
 
 import pytest
 
-from asildrive.messages import LaneGeometry, ObjectClass, SensorFault
+from asildrive.messages import LaneGeometry, LaneRelation, ObjectClass, SensorFault
 from asildrive.perception.privileged import PrivilegedConfig
 from asildrive.perception.sensor.detector import Detection, SimulatedDetector
-from asildrive.perception.sensor.fusion import SensorPerception
+from asildrive.perception.sensor.fusion import CrosswalkMemory, SensorPerception
 from asildrive.perception.sensor.lidar import LidarCluster, LidarProcessor
 from asildrive.perception.sensor.objects import (
     FusedObject,
@@ -44,12 +44,13 @@ def _lidar_objects(
     fusion: ObjectFusion | None = None,
     detections: tuple[Detection, ...] = (),
     seed: int = 1,
+    crosswalk_m: float | None = None,
 ) -> list[FusedObject]:
     """The fused objects of one LiDAR scan of ``obs`` (the camera's boxes: ``detections``)."""
     cloud = LidarSimulator().scan(obs, seed)
     clusters = LidarProcessor().process(cloud, 0.0).clusters
     fusion = fusion or ObjectFusion(CameraSpec())
-    return list(fusion.fuse(detections, clusters, LaneGeometry(), obs, None))
+    return list(fusion.fuse(detections, clusters, LaneGeometry(), obs, crosswalk_m))
 
 
 def _bearing(x: float, y: float) -> float:
@@ -162,3 +163,51 @@ def test_sensor_perception_reports_the_walker_beside_the_corner(camera) -> None:
     faults = (SensorFault.LIDAR_DROPOUT,)
     state = blind.perceive(observation((walker,), weather=CLEAR, faults=faults, tick=1))
     assert not [o for o in state.objects if abs(o.bearing_deg) > 100.0]
+
+
+def test_a_crosswalk_is_remembered_at_its_place_while_the_car_drives_over_and_past_it() -> None:
+    """Sensor town_01 seed 0: a walker on the crossing beside the front corner (2 m ahead of the
+    centre, 2.5-3.8 m to its left) was not on a crosswalk for the objects once the camera no
+    longer saw the crossing under the car; the ego sped past it at 1.1 m/s (a crosswalk-yield
+    failure). The memory keeps the crossing where it was seen until the car is past it."""
+    memory = CrosswalkMemory(behind_m=6.0, aside_m=15.0)
+    assert memory.update(None, 0.0, 0.0, 0.0) is None
+    assert memory.update(10.0, 0.0, 0.0, 0.0) == 10.0  # seen 10 m ahead of the centre
+    assert memory.update(None, 8.0, 0.0, 0.0) == pytest.approx(2.0)  # under the front
+    assert memory.update(None, 14.0, 0.0, 0.0) == pytest.approx(-4.0)  # behind the centre
+    assert memory.update(None, 16.5, 0.0, 0.0) is None  # 6.5 m behind: forgotten
+    assert memory.update(None, 10.0, 0.0, 0.0) is None  # and stays so
+    memory.update(5.0, 0.0, 0.0, 0.0)
+    assert memory.update(None, 5.0, 20.0, math.pi / 2) is None  # 20 m aside: turned away
+    memory.update(5.0, 0.0, 0.0, 0.0)
+    assert memory.update(None, math.nan, 0.0, 0.0) is None  # an unknown pose forgets it
+
+
+def test_a_walker_beside_the_front_on_a_remembered_crosswalk_is_on_it() -> None:
+    obs = observation((_walker(1.0, 1.9),), weather=CLEAR)
+    (on,) = _lidar_objects(obs, crosswalk_m=1.5)
+    (off,) = _lidar_objects(obs, crosswalk_m=None)
+    assert on.obj.on_crosswalk and on.obj.kind is ObjectClass.PEDESTRIAN
+    assert not off.obj.on_crosswalk
+
+
+def test_a_row_of_parked_cars_at_the_kerb_stays_out_of_the_ego_lane(camera) -> None:
+    """Sensor town_01 seed 0: in a row of parked cars the camera box of each overlaps, in
+    bearing, the car before it; matched to the nearest cluster in its span (two cars merged,
+    near range 0.1 m), a box was put at that range on its own bearing, inside the ego lane, and
+    rule 133 (static obstacle in lane) held the car 180 s. A box takes the cluster its ground
+    contact agrees with, else its ground contact."""
+    row = tuple(
+        ActorState(f"parked_{k}", ObjectClass.VEHICLE, x, -2.9, 0.0, 0.0, 4.5, 1.8, parked=True)
+        for k, x in enumerate((1.7, 7.5, 13.4, 19.3))
+    )
+    for seed in range(3):
+        rig = SensorRig(camera, LidarSimulator(), seed=seed)
+        perception = SensorPerception(rig, SimulatedDetector(rig.camera_spec, seed))
+        for tick in range(3):
+            state = perception.perceive(observation(row, weather=CLEAR, tick=tick))
+        placed = {t["id"]: t for t in perception.last_trace["objects"] if t["id"]}
+        assert "parked_1" in placed and len(placed) >= 2, placed  # the far ones may be hidden
+        for t in placed.values():
+            assert -3.9 < t["y"] < -1.75, t  # at the kerb, not in the lane
+        assert not [o for o in state.objects if o.lane is LaneRelation.EGO_LANE], state.objects

@@ -8,7 +8,10 @@ Per tick (Section 3.1 of the paper):
    localisation stack would give), its confidence capped at ``map_lane_confidence``; the trace
    says which source was used;
 2. markings (``markings.MarkingDetector``): crosswalk and stop line ahead and their distances,
-   the lane width; the junction's topology (approach, control, exits) is the map's;
+   the lane width; the junction's topology (approach, control, exits) is the map's. The last
+   crosswalk seen is remembered at its place (``CrosswalkMemory``) while the car drives over
+   and past it, out of the camera's view, so that a walker on it beside or behind the front is
+   still on a crosswalk for the objects;
 3. objects: the detector's boxes (simulated or YOLO11) with ranges from LiDAR clusters, lane
    relations against the detected lane, speeds from a tracker (``objects.ObjectFusion``); the
    road-user clusters no box explains, at every bearing within the 30 m near field (beside and
@@ -67,6 +70,35 @@ class SensorFusionConfig:
     camera_range_m: float = 80.0  # free space from camera objects when the LiDAR is out
     light_range_m: float = 60.0  # a governing light farther than this is not read
     light_hold_ticks: int = 30  # a definite colour is kept this long while the head is unread
+    crosswalk_behind_m: float = 6.0  # a remembered crosswalk is forgotten this far behind the
+    # ego's centre (the crosswalk oracle judges walkers within 3 m + half a car's length of it)
+    crosswalk_aside_m: float = 15.0  # ... or this far to its side (the car turned away)
+
+
+@dataclasses.dataclass
+class CrosswalkMemory:
+    """The last crosswalk the camera saw, kept at its place in the world while the car drives
+    over and past it (the camera sees a crosswalk only ahead of the bumper)."""
+
+    behind_m: float = SensorFusionConfig.crosswalk_behind_m
+    aside_m: float = SensorFusionConfig.crosswalk_aside_m
+    point: tuple[float, float] | None = None
+
+    def update(self, seen_m: float | None, x: float, y: float, yaw: float) -> float | None:
+        """The crosswalk's middle along the ego's heading from its centre: the one seen now
+        (``seen_m``, then remembered), else the remembered one; None when there is none."""
+        c, s = math.cos(yaw), math.sin(yaw)
+        if seen_m is not None:
+            self.point = (x + seen_m * c, y + seen_m * s)
+            return seen_m
+        if self.point is None:
+            return None
+        dx, dy = self.point[0] - x, self.point[1] - y
+        along, aside = dx * c + dy * s, -dx * s + dy * c
+        if not (along >= -self.behind_m and abs(aside) <= self.aside_m):  # NaN: forgotten too
+            self.point = None
+            return None
+        return along
 
 
 class SensorPerception:
@@ -91,6 +123,8 @@ class SensorPerception:
         self.perception_ms = 0.0  # wall time of the last perceive() after the capture
         self.stage_ms: dict[str, float] = {}  # ... and of its stages
         self._light_hold: tuple[TrafficLightState, int] | None = None  # last colour, its tick
+        c = self.config
+        self.crosswalks = CrosswalkMemory(c.crosswalk_behind_m, c.crosswalk_aside_m)
 
     @classmethod
     def for_world(cls, world: Any, seed: int, options: PerceptionOptions) -> SensorPerception:
@@ -131,9 +165,9 @@ class SensorPerception:
         detections = self.detector.detect(image, obs) if image is not None else ()
         clock.lap("detector")
         crosswalk = _crosswalk_distance(marks)
-        fused = self.objects.fuse(
-            detections, lidar.clusters if lidar else None, lane, obs, crosswalk
-        )
+        e = obs.ego
+        known = self.crosswalks.update(crosswalk, e.x, e.y, e.yaw)  # also one under the car
+        fused = self.objects.fuse(detections, lidar.clusters if lidar else None, lane, obs, known)
         self.seen_ids = tuple(sorted({f.actor_id for f in fused if f.actor_id}))
         light, light_trace = self._light(image, detections, obs, marks)
         front = self._free_space(lidar, fused, obs)

@@ -57,6 +57,9 @@ from asildrive.world.sensors.spec import CameraSpec
 @dataclasses.dataclass(frozen=True)
 class ObjectFusionConfig:
     max_match_m: float = 8.0  # a LiDAR cluster this far from the ground-plane guess is not it
+    max_match_share: float = 0.3  # ... nor one off it by more than this share of the guess ...
+    max_match_min_m: float = 2.0  # ... and this much (near the car the guess is good to a metre
+    # or two; the cluster of two parked cars merged has its near range at the first one's)
     angle_margin_deg: float = 1.0  # widen the box's angular span by this for matching
     gate_m: float = 3.0  # tracker association radius (map frame)
     alpha: float = 0.5  # velocity smoothing
@@ -236,16 +239,27 @@ class ObjectFusion:
         a_hi, a_lo = self._angle(u0) + margin, self._angle(u1) - margin
         ground = self.ground_point((u0 + u1) / 2.0, v1)
         guess = math.hypot(ground[0] - self.spec.x_m, ground[1]) if ground else None
-        best = None
+        best = None  # (score, near range, index): the cluster whose near range the box's
+        # ground contact agrees with best (nearest without one). Not simply the nearest: a car
+        # in a row of parked cars overlaps, in bearing, the one before it, whose cluster then
+        # put it at that car's range on its own bearing, inside the ego lane (sensor town_01
+        # seed 0: held 180 s by "static obstacles" 2 m ahead)
+        c = self.config
+        tolerance = (
+            min(max(c.max_match_share * guess, c.max_match_min_m), c.max_match_m)
+            if guess is not None
+            else math.inf
+        )
         for k, (lo, hi, near, _, _, _) in enumerate(spans):
             if hi < a_lo or lo > a_hi:
                 continue
-            if guess is not None and abs(near - guess) > self.config.max_match_m:
+            if guess is not None and abs(near - guess) > tolerance:
                 continue
-            if best is None or near < best[0]:
-                best = (near, k)
+            score = abs(near - guess) if guess is not None else near
+            if best is None or score < best[0]:
+                best = (score, near, k)
         if best is not None:
-            near, k = best
+            _, near, k = best
             a = self._angle((u0 + u1) / 2.0)
             x = self.spec.x_m + near * math.cos(a)
             y = self.spec.y_m + near * math.sin(a)
