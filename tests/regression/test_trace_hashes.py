@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "8d5a8fe78da5209c757569d3f8cff334ab501eb3"
+BEHAVIOUR_COMMIT = "b97bb6e4ed801333791464a2a30b0090af9f30fe"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
