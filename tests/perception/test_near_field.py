@@ -44,13 +44,13 @@ def _lidar_objects(
     fusion: ObjectFusion | None = None,
     detections: tuple[Detection, ...] = (),
     seed: int = 1,
-    crosswalk_m: float | None = None,
+    crosswalks_m: tuple[float, ...] = (),
 ) -> list[FusedObject]:
     """The fused objects of one LiDAR scan of ``obs`` (the camera's boxes: ``detections``)."""
     cloud = LidarSimulator().scan(obs, seed)
     clusters = LidarProcessor().process(cloud, 0.0).clusters
     fusion = fusion or ObjectFusion(CameraSpec())
-    return list(fusion.fuse(detections, clusters, LaneGeometry(), obs, crosswalk_m))
+    return list(fusion.fuse(detections, clusters, LaneGeometry(), obs, crosswalks_m))
 
 
 def _bearing(x: float, y: float) -> float:
@@ -169,26 +169,36 @@ def test_a_crosswalk_is_remembered_at_its_place_while_the_car_drives_over_and_pa
     """Sensor town_01 seed 0: a walker on the crossing beside the front corner (2 m ahead of the
     centre, 2.5-3.8 m to its left) was not on a crosswalk for the objects once the camera no
     longer saw the crossing under the car; the ego sped past it at 1.1 m/s (a crosswalk-yield
-    failure). The memory keeps the crossing where it was seen until the car is past it."""
+    failure). The memory keeps each crossing where it was seen until the car is past it."""
     memory = CrosswalkMemory(behind_m=6.0, aside_m=15.0)
-    assert memory.update(None, 0.0, 0.0, 0.0) is None
-    assert memory.update(10.0, 0.0, 0.0, 0.0) == 10.0  # seen 10 m ahead of the centre
-    assert memory.update(None, 8.0, 0.0, 0.0) == pytest.approx(2.0)  # under the front
-    assert memory.update(None, 14.0, 0.0, 0.0) == pytest.approx(-4.0)  # behind the centre
-    assert memory.update(None, 16.5, 0.0, 0.0) is None  # 6.5 m behind: forgotten
-    assert memory.update(None, 10.0, 0.0, 0.0) is None  # and stays so
+    assert memory.update(None, 0.0, 0.0, 0.0) == ()
+    assert memory.update(10.0, 0.0, 0.0, 0.0) == (10.0,)  # seen 10 m ahead of the centre
+    assert memory.update(None, 8.0, 0.0, 0.0) == pytest.approx((2.0,))  # under the front
+    # the far crossing of the junction comes into view: both are kept, nearest first
+    assert memory.update(20.0, 9.0, 0.0, 0.0) == pytest.approx((1.0, 20.0))
+    assert memory.update(18.5, 10.0, 0.0, 0.0) == pytest.approx((0.0, 18.5))  # the far one again
+    assert memory.update(None, 14.0, 0.0, 0.0) == pytest.approx((-4.0, 14.5))  # one behind
+    assert memory.update(None, 16.5, 0.0, 0.0) == pytest.approx((12.0,))  # 6.5 m behind: gone
+    assert memory.update(None, 35.5, 0.0, 0.0) == ()  # and the other one too
     memory.update(5.0, 0.0, 0.0, 0.0)
-    assert memory.update(None, 5.0, 20.0, math.pi / 2) is None  # 20 m aside: turned away
+    assert memory.update(None, 5.0, 20.0, math.pi / 2) == ()  # 20 m aside: turned away
     memory.update(5.0, 0.0, 0.0, 0.0)
-    assert memory.update(None, math.nan, 0.0, 0.0) is None  # an unknown pose forgets it
+    assert memory.update(None, math.nan, 0.0, 0.0) == ()  # an unknown pose forgets it
+    for k in range(6):
+        memory.update(5.0, 10.0 * k, 0.0, 0.0)
+    assert len(memory.points) <= CrosswalkMemory.KEPT
 
 
-def test_a_walker_beside_the_front_on_a_remembered_crosswalk_is_on_it() -> None:
-    obs = observation((_walker(1.0, 1.9),), weather=CLEAR)
-    (on,) = _lidar_objects(obs, crosswalk_m=1.5)
-    (off,) = _lidar_objects(obs, crosswalk_m=None)
+@pytest.mark.parametrize(("x", "y"), [(1.0, 1.9), (0.0, 2.5), (-2.0, 2.5), (2.0, -3.0)])
+def test_a_walker_beside_the_car_on_a_remembered_crosswalk_is_on_it(x: float, y: float) -> None:
+    """Beside the front corner, level with the centre, beside the rear door: on the crossing
+    under the car (its middle where the walker is) it is a crosswalk walker, without one not."""
+    obs = observation((_walker(x, y),), weather=CLEAR)
+    (on,) = _lidar_objects(obs, crosswalks_m=(x + 0.5,))
+    (off,) = _lidar_objects(obs)
+    (far,) = _lidar_objects(obs, crosswalks_m=(x + 8.0,))  # the crossing ahead, not this one
     assert on.obj.on_crosswalk and on.obj.kind is ObjectClass.PEDESTRIAN
-    assert not off.obj.on_crosswalk
+    assert not off.obj.on_crosswalk and not far.obj.on_crosswalk
 
 
 def test_a_row_of_parked_cars_at_the_kerb_stays_out_of_the_ego_lane(camera) -> None:

@@ -221,13 +221,14 @@ def test_vehicles_ahead_of_a_standing_ego_inside_a_junction_go_before_it() -> No
     gw.apply(ls, _ego(), [left, on_lane, beside])
     assert ls.params[-1] == ("b_ahead", "junctionModel.ignoreIDs", "") and not gw.passing
     gw.apply(ls, _ego(), [cyclist])
+    assert ls.params[-1] == ("b_ahead", "junctionModel.ignoreIDs", "ego") and gw.passing
     gw.apply(ls, _ego(speed=1.2), [cyclist])  # driving off: yielded to again
     assert ls.params[-1] == ("b_ahead", "junctionModel.ignoreIDs", "") and not gw.passing
 
 
 def test_a_vehicle_held_standing_before_a_standing_egos_bumper_leaves_after_the_jam_time() -> None:
-    """town_05 seed 1: a cyclist whose lane the standing ego's nose blocked stood 1.6 m before
-    its bumper for 85 s, each waiting for the other (SUMO's vehicles do not steer around a
+    """town_05 seed 1: a cyclist whose lane the standing ego's nose blocked stood before its
+    bumper for 68 s, each waiting for the other (SUMO's vehicles do not steer around a
     car). Held standing in front of the standing ego for VEHICLE_JAM_S, it leaves; one held
     beside the ego, or in front of a moving one, stays held."""
     ls, gw = _Calls(), GiveWay()
@@ -244,3 +245,9 @@ def test_a_vehicle_held_standing_before_a_standing_egos_bumper_leaves_after_the_
     gw.held_vehicles = {"v_front": 0.0}
     moving = [gw.apply(ls, _ego(speed=0.5), [blocking]).vehicles for _ in range(ticks)]
     assert sum(moving) == 0 and gw.held_vehicles == {"v_front": 0.0}
+    ls, gw = _Calls(), GiveWay()  # a break in the hold starts the count again
+    gw.held_vehicles = {"v_front": 0.0}
+    gone = [gw.apply(ls, _ego(), [blocking]).vehicles for _ in range(ticks - 1)]
+    gw.apply(ls, _ego(speed=0.5), [blocking])
+    gone += [gw.apply(ls, _ego(), [blocking]).vehicles for _ in range(ticks - 1)]
+    assert sum(gone) == 0 and gw.blocking_ticks == {"v_front": ticks - 1}

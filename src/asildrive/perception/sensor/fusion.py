@@ -8,10 +8,10 @@ Per tick (Section 3.1 of the paper):
    localisation stack would give), its confidence capped at ``map_lane_confidence``; the trace
    says which source was used;
 2. markings (``markings.MarkingDetector``): crosswalk and stop line ahead and their distances,
-   the lane width; the junction's topology (approach, control, exits) is the map's. The last
-   crosswalk seen is remembered at its place (``CrosswalkMemory``) while the car drives over
-   and past it, out of the camera's view, so that a walker on it beside or behind the front is
-   still on a crosswalk for the objects;
+   the lane width; the junction's topology (approach, control, exits) is the map's. The
+   crosswalks seen are remembered at their place (``CrosswalkMemory``) while the car drives
+   over and past them, out of the camera's view, so that a walker on one beside or behind the
+   front is still on a crosswalk for the objects;
 3. objects: the detector's boxes (simulated or YOLO11) with ranges from LiDAR clusters, lane
    relations against the detected lane, speeds from a tracker (``objects.ObjectFusion``); the
    road-user clusters no box explains, at every bearing within the 30 m near field (beside and
@@ -31,7 +31,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from typing import Any
+from typing import Any, ClassVar
 
 from asildrive.messages import (
     IntersectionInfo,
@@ -77,28 +77,34 @@ class SensorFusionConfig:
 
 @dataclasses.dataclass
 class CrosswalkMemory:
-    """The last crosswalk the camera saw, kept at its place in the world while the car drives
-    over and past it (the camera sees a crosswalk only ahead of the bumper)."""
+    """The crosswalks the camera saw, each kept at its place in the world while the car drives
+    over and past it (the camera sees a crosswalk only ahead of the bumper; entering a junction
+    the far crosswalk comes into view while the near one is under the car)."""
 
     behind_m: float = SensorFusionConfig.crosswalk_behind_m
     aside_m: float = SensorFusionConfig.crosswalk_aside_m
-    point: tuple[float, float] | None = None
+    points: list[tuple[float, float]] = dataclasses.field(default_factory=list)
 
-    def update(self, seen_m: float | None, x: float, y: float, yaw: float) -> float | None:
-        """The crosswalk's middle along the ego's heading from its centre: the one seen now
-        (``seen_m``, then remembered), else the remembered one; None when there is none."""
+    SAME_M: ClassVar[float] = 4.0  # a sighting this near a remembered crosswalk is that one
+    KEPT: ClassVar[int] = 4  # at most this many (the arms of a junction)
+
+    def update(self, seen_m: float | None, x: float, y: float, yaw: float) -> tuple[float, ...]:
+        """The middles of the crosswalks seen and remembered, along the ego's heading from its
+        centre (negative: behind it), nearest first; ``seen_m``: the one seen now, if any."""
         c, s = math.cos(yaw), math.sin(yaw)
-        if seen_m is not None:
-            self.point = (x + seen_m * c, y + seen_m * s)
-            return seen_m
-        if self.point is None:
-            return None
-        dx, dy = self.point[0] - x, self.point[1] - y
-        along, aside = dx * c + dy * s, -dx * s + dy * c
-        if not (along >= -self.behind_m and abs(aside) <= self.aside_m):  # NaN: forgotten too
-            self.point = None
-            return None
-        return along
+        if seen_m is not None and math.isfinite(seen_m):
+            px, py = x + seen_m * c, y + seen_m * s
+            kept = [p for p in self.points if math.hypot(p[0] - px, p[1] - py) > self.SAME_M]
+            self.points = [*kept, (px, py)][-self.KEPT :]
+        out, kept = [], []
+        for px, py in self.points:
+            dx, dy = px - x, py - y
+            along, aside = dx * c + dy * s, -dx * s + dy * c
+            if along >= -self.behind_m and abs(aside) <= self.aside_m:  # NaN: forgotten too
+                kept.append((px, py))
+                out.append(along)
+        self.points = kept
+        return tuple(sorted(out, key=abs))
 
 
 class SensorPerception:
@@ -166,7 +172,7 @@ class SensorPerception:
         clock.lap("detector")
         crosswalk = _crosswalk_distance(marks)
         e = obs.ego
-        known = self.crosswalks.update(crosswalk, e.x, e.y, e.yaw)  # also one under the car
+        known = self.crosswalks.update(crosswalk, e.x, e.y, e.yaw)  # also those under the car
         fused = self.objects.fuse(detections, lidar.clusters if lidar else None, lane, obs, known)
         self.seen_ids = tuple(sorted({f.actor_id for f in fused if f.actor_id}))
         light, light_trace = self._light(image, detections, obs, marks)

@@ -3,15 +3,18 @@
 Per detection box:
 
 - bearing from the box's centre column (pinhole model, the camera's mount);
-- range from the LiDAR: the nearest cluster whose angular span (seen from the camera) overlaps
-  the box's, within ``max_match_m`` of the ground-plane estimate; without a match (LiDAR out,
-  too few returns) from the ground plane: the ray through the box's bottom centre meets z = 0.
+- range from the LiDAR: of the clusters whose angular span (seen from the camera) overlaps the
+  box's, the one whose near range agrees best with the ground-plane estimate (the ray through
+  the box's bottom centre meets z = 0), within ``max_match_share`` of it and at least
+  ``max_match_min_m`` (``max_match_m`` at most); without a match (LiDAR out, too few returns,
+  a cluster of two cars merged) from the ground plane.
   Range is measured from the ego's front bumper to the object's near side, as in privileged mode;
 - lane relation from the lateral position against the detected lane (centre line
   ``y(x) = -offset - heading * x + curvature * x^2 / 2`` in the ego frame): ego lane within half
   a lane width, oncoming one lane to the left, right of the lane (parked, kerb) or sidewalk for
   walkers beyond it, crossing when a tracked object moves mostly across the lane or stands on a
-  detected crosswalk;
+  crosswalk (one detected, or remembered under and behind the car: within
+  ``crosswalk_half_depth_m`` of its middle along the car);
 - closing speed and own speed from a tracker: detections are matched to last tick's tracks of
   the same kind by nearest map-frame position within ``gate_m`` (the ego's pose from
   localisation); velocities are smoothed with ``alpha``.
@@ -123,7 +126,7 @@ class ObjectFusion:
         clusters: tuple[LidarCluster, ...] | None,
         lane: LaneGeometry,
         obs: Observation,
-        crosswalk_m: float | None,
+        crosswalks_m: tuple[float, ...],
         dt: float = TICK_S,
     ) -> tuple[FusedObject, ...]:
         users = [k for k in clusters if not k.structure] if clusters else []
@@ -140,11 +143,11 @@ class ObjectFusion:
             matched.add(used)
             track = self._track(det.kind, x, y, rng, obs, dt)
             tracks.append(track)
-            fused.append(self._object(det, track, x, y, rng, source, lane, obs, crosswalk_m))
+            fused.append(self._object(det, track, x, y, rng, source, lane, obs, crosswalks_m))
         live = SensorFault.LIDAR_FROZEN not in obs.faults  # a frozen LiDAR's clusters are stale
         for k, cluster in enumerate(users):
             if k not in matched and live:
-                lidar_only = self._lidar_object(cluster, lane, obs, dt, crosswalk_m)
+                lidar_only = self._lidar_object(cluster, lane, obs, dt, crosswalks_m)
                 if lidar_only is not None:
                     tracks.append(lidar_only[1])
                     fused.append(lidar_only[0])
@@ -157,7 +160,7 @@ class ObjectFusion:
         lane: LaneGeometry,
         obs: Observation,
         dt: float,
-        crosswalk_m: float | None,
+        crosswalks_m: tuple[float, ...],
     ) -> tuple[FusedObject, _Track] | None:
         """A road-user cluster no camera box explains (outside the camera's view, or missed),
         at any bearing within the near field: reported with the class of the track it
@@ -183,7 +186,7 @@ class ObjectFusion:
             source = "size" if classified else "unclassified"
         track = self._track(kind, cx, cy, rng, obs, dt)
         det = Detection(kind, c.lidar_only_confidence, (0.0, 0.0, 0.0, 0.0))
-        fused = self._object(det, track, cx, cy, rng, "lidar_only", lane, obs, crosswalk_m)
+        fused = self._object(det, track, cx, cy, rng, "lidar_only", lane, obs, crosswalks_m)
         return dataclasses.replace(fused, kind_source=source), track
 
     # --- geometry --------------------------------------------------------------------------
@@ -312,14 +315,13 @@ class ObjectFusion:
         source: str,
         lane: LaneGeometry,
         obs: Observation,
-        crosswalk_m: float | None,
+        crosswalks_m: tuple[float, ...],
     ) -> FusedObject:
         front = obs.ego.length_m / 2.0
         bearing = math.degrees(math.atan2(y, x - front))
         on_crosswalk = (
             det.kind is ObjectClass.PEDESTRIAN
-            and crosswalk_m is not None
-            and abs(rng - crosswalk_m) <= self.config.crosswalk_half_depth_m
+            and any(abs(x - m) <= self.config.crosswalk_half_depth_m for m in crosswalks_m)
             and abs(y - _lane_centre(lane, x)) <= 1.5 * lane.lane_width_m
         )
         relation = self._relation(det.kind, x, y, track, lane, obs, on_crosswalk)

@@ -155,20 +155,24 @@ def curve_survival(c: StepContext, bonus: float = 0.05, min_progress_m: float = 
 
 def curvature_consistency(c: StepContext, sharp_curvature: float = 0.03) -> float:
     """V3: -|steer - feed-forward target|, the target the pure-pursuit steer (Coulter 1992)
-    that puts the rear axle on the arc through the adaptive-lookahead waypoint (6 m or 12 m
-    before the front bumper, at its angle; the car's wheelbase and steering lock). Ours: the
-    paper names "a feed-forward steering target from the waypoint angle" without its law; the
-    stack's own lateral controller, which tracks the lane, stays within 0.012 of it on average
-    in the curves of three held-out worlds (a fixed gain of 2 on the angle was 0.18-0.38 off
-    and paid V3 -0.21 a curve step for driving well, more than its progress earned)."""
+    whose arc takes the rear axle through the adaptive-lookahead waypoint (6 m or 12 m ahead at
+    its angle; the car's wheelbase and steering lock). Ours: the paper names "a feed-forward
+    steering target from the waypoint angle" without its law, and where the rear axle sits:
+    the angle is measured from the ego's centre (the lane geometry's point), and the axle is
+    taken ``AXLE_TO_BUMPER_M`` (3.8 m) behind it. Of 0, 1.45 m (the true centre-to-axle) and
+    3.8 m this keeps the stack's lane-tracking PID closest in the curves of three held-out
+    worlds (mean |steer - target| 0.051, 0.027, 0.012): the lane's curvature is the bend's
+    ahead, which the PID steers into gradually. A fixed gain of 2 on the angle was 0.18-0.38
+    off and paid V3 -0.21 a curve step for driving well, more than its progress earned."""
     sharp = abs(c.curvature_1pm) >= sharp_curvature
     ahead, angle = (6.0, c.wp_angle_6_rad) if sharp else (12.0, c.wp_angle_12_rad)
     return -abs(c.steer - pursuit_steer(angle, ahead))
 
 
 def pursuit_steer(angle_rad: float, ahead_m: float) -> float:
-    """The normalised steer (> 0 right, within [-1, 1]) whose arc takes the rear axle through
-    the point ``ahead_m`` before the front bumper at ``angle_rad`` (> 0 left) off the heading."""
+    """The normalised steer (> 0 right, within [-1, 1]) whose arc takes the rear axle, taken
+    ``AXLE_TO_BUMPER_M`` behind the point the angle is measured from, through the point
+    ``ahead_m`` ahead of that one at ``angle_rad`` (> 0 left) off the heading."""
     x = AXLE_TO_BUMPER_M + ahead_m * math.cos(angle_rad)
     y = ahead_m * math.sin(angle_rad)
     curvature = 2.0 * y / (x * x + y * y)

@@ -20,7 +20,8 @@ is not yielded to (they cross in front of it, as people do). Inside a junction t
 for vehicles: SUMO's junction logic sees the ego only as the twin mapped onto its route's lane,
 and a car or cyclist standing in front of the ego's bumper waits for that twin (a foe link it
 has to let pass, or the "leader" on a lane merging with the twin's) while the ego waits for
-it; one ahead of a standing ego inside a junction does not yield to it.
+it; one inside a junction ahead of a standing ego does not yield to it, and one held
+``VEHICLE_JAM_S`` before a standing ego's bumper leaves.
 
 Scenario hazards' scripted actors are left to their scripts, parked cars do not move. The
 result depends only on the poses: the same episode and seed give the same traffic.
@@ -28,7 +29,6 @@ result depends only on the poses: the same episode and seed give the same traffi
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
 from collections.abc import Iterable
@@ -47,10 +47,10 @@ VEHICLE_MARGIN_M = 0.3  # [m] the ego's box grown by this on every side for a dr
 WALKER_MARGIN_M = 0.1  # [m] ... and for a walker (who passes a car's side close by)
 WALKER_JAM_S = 10.0  # [s] a walker held this long without a break is in a deadlock (it waits
 # for the ego, the ego for it): it leaves, as jams.py's gridlocked vehicles do
-VEHICLE_JAM_S = 10.0  # [s] ... and so does a vehicle held standing in front of the standing
-# ego's bumper: its path runs through the ego's box, the ego's through it (SUMO's vehicles do
-# not steer around a car: town_05 seed 1, a cyclist 1.6 m before the bumper held 85 s, until
-# jams.py took it)
+VEHICLE_JAM_S = 10.0  # [s] ... and so does a vehicle held standing before the bumper of the
+# standing ego: its path runs through the ego's box, the ego's through it (SUMO's vehicles do
+# not steer around a car: town_05 seed 1, a cyclist whose lane the ego's nose blocked, 68 s
+# until jams.py took it)
 MAX_DECEL_MPS2 = 4.5  # [m/s^2] the hardest a background driver brakes for the ego: SUMO's
 # default car decel, which its default speed mode caps ``setSpeed`` at anyway
 MIN_DECEL_MPS2 = 1.5  # [m/s^2] the gentlest braking once it has to slow down at all
@@ -161,10 +161,9 @@ class GiveWay:
         gone = 0
         for vid in sorted(blocking):
             if self.blocking_ticks[vid] * TICK_S >= VEHICLE_JAM_S:
-                _call(ls, ls.vehicle.remove, vid)
+                gone += _call(ls, ls.vehicle.remove, vid)  # not if it had left already
                 del vehicles[vid], self.blocking_ticks[vid]
                 self.held_vehicles.pop(vid, None)  # gone: nothing to release
-                gone += 1
         return gone
 
     def _hold_walkers(self, ls: Any, walkers: dict[str, float]) -> int:
@@ -174,10 +173,9 @@ class GiveWay:
         gone = 0
         for pid in sorted(walkers):
             if self.held_ticks[pid] * TICK_S >= WALKER_JAM_S:
-                _call(ls, ls.person.remove, pid)
+                gone += _call(ls, ls.person.remove, pid)
                 self.held_walkers.pop(pid, None)
                 del self.held_ticks[pid]
-                gone += 1
                 continue
             self.held_walkers[pid] = walkers[pid]
             _call(ls, ls.person.setSpeed, pid, 0.0)
@@ -208,7 +206,7 @@ class GiveWay:
         and vehicles inside a junction (SUMO has them wait for the ego's twin, on a foe link
         or as the leader on a lane merging with its lane, while the ego waits for them: Town02
         route 21 seed 1, a cyclist 4 m before the bumper held 60 s, until the jam clearing
-        took it; town_05 seed 1, 68 s). They yield to it again once it drives off
+        took it, then a car). They yield to it again once it drives off
         (``CROSS_RELEASE_MPS``: no flicker while it creeps); walkers beside or behind it cross
         behind it as SUMO has them. The give-way still holds any of them whose path meets
         the ego's box."""
@@ -262,9 +260,13 @@ class GiveWay:
         self._yaw.clear()
 
 
-def _call(ls: Any, fn: Any, *args: Any) -> None:
-    with contextlib.suppress(ls.TraCIException):  # it has left since the last observation
+def _call(ls: Any, fn: Any, *args: Any) -> bool:
+    """Call a libsumo setter; False when the mover has left since the last observation."""
+    try:
         fn(*args)
+    except ls.TraCIException:
+        return False
+    return True
 
 
 def _yaw_rate(a: ActorState, last_yaw: float | None) -> float:

@@ -241,10 +241,11 @@ class SumoWorld:
         self.tick += 1
         self.time_s = self.tick * TICK_S
         sensed = self.observer.sensed(track)  # the results keep a removed vehicle this tick
-        cleared = clear_jams(ls, sensed)
+        clear_jams(ls, sensed)  # SUMO counts these as arrived this step
         self.traffic.replenish(
             ls,
-            ls.simulation.getArrivedNumber() + cleared + gone.vehicles,
+            ls.simulation.getArrivedNumber() + gone.vehicles,  # the jams' removals after the
+            # step are in it already, the give-way's before it are not
             ls.simulation.getArrivedPersonNumber() + gone.walkers,
         )
         return self._observe((), sensed)
