@@ -74,8 +74,19 @@ def test_curve_terms_by_hand() -> None:
     assert terms.curve_survival(dataclasses.replace(BASE, progress_m=0.01)) == 0.0
     assert terms.curve_survival(dataclasses.replace(BASE, is_curve=False)) == 0.0
     assert terms.curve_survival(dataclasses.replace(BASE, off_road=True)) == 0.0
-    # feed-forward target -2 * 0.2 = -0.4 (sharp bend: 6 m lookahead); steer 0.2 -> -0.6
-    assert terms.curvature_consistency(BASE, gain=2.0, sharp_curvature=0.03) == pytest.approx(-0.6)
+    # feed-forward target: pure pursuit to the 6 m point (sharp bend) 0.2 rad left; the rear
+    # axle 3.8 m behind the bumper: x 9.680, y 1.192, curvature 0.02504 1/m, wheel 0.07184 rad,
+    # steer -0.05880 (left); steer 0.2 -> -0.2588
+    assert terms.pursuit_steer(0.2, 6.0) == pytest.approx(-0.05880, abs=1e-4)
+    assert terms.curvature_consistency(BASE, sharp_curvature=0.03) == pytest.approx(
+        -0.2588, abs=1e-4
+    )
+    gentle = dataclasses.replace(BASE, curvature_1pm=0.01)  # the 12 m point, 0.3 rad left
+    x, y = 3.8 + 12.0 * math.cos(0.3), 12.0 * math.sin(0.3)
+    target = -math.atan(2.875 * 2.0 * y / (x * x + y * y)) / math.radians(70.0)
+    assert terms.curvature_consistency(gentle) == pytest.approx(-abs(0.2 - target))
+    assert terms.pursuit_steer(0.0, 6.0) == 0.0 and terms.pursuit_steer(math.nan, 6.0) == 0.0
+    assert 0.4 < terms.pursuit_steer(-1.5, 6.0) < 1.0  # far to the right: steer right
     # waypoint 17 deg to the left, steering right: counter-steer
     assert terms.counter_steer(BASE, threshold_deg=10.0) == -1.0
     assert terms.counter_steer(dataclasses.replace(BASE, steer=-0.2)) == 0.0

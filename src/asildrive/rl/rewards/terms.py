@@ -16,6 +16,10 @@ import dataclasses
 import math
 from collections.abc import Callable
 
+from asildrive.defaults import EGO_LENGTH_M, EGO_REAR_OVERHANG_M, MAX_STEER_ANGLE_RAD, WHEELBASE_M
+
+AXLE_TO_BUMPER_M = EGO_LENGTH_M - EGO_REAR_OVERHANG_M  # [m] rear axle to front bumper
+
 GROUPS = ("lane_keeping", "smoothness", "curve_tracking", "safety", "progress")
 
 
@@ -151,13 +155,28 @@ def curve_survival(c: StepContext, bonus: float = 0.05, min_progress_m: float = 
     return bonus if _curve_progress(c, min_progress_m) else 0.0
 
 
-def curvature_consistency(
-    c: StepContext, gain: float = 2.0, sharp_curvature: float = 0.03
-) -> float:
-    """V3: -|steer - feed-forward target|, the target ``-gain * wp_angle`` (clipped to [-1, 1])
-    from the adaptive-lookahead waypoint angle (steer > 0 is right, the angle > 0 is left)."""
-    target = max(-1.0, min(1.0, -gain * _adaptive_angle(c, sharp_curvature)))
-    return -abs(c.steer - target)
+def curvature_consistency(c: StepContext, sharp_curvature: float = 0.03) -> float:
+    """V3: -|steer - feed-forward target|, the target the pure-pursuit steer (Coulter 1992)
+    that puts the rear axle on the arc through the adaptive-lookahead waypoint (6 m or 12 m
+    before the front bumper, at its angle; the car's wheelbase and steering lock). Ours: the
+    paper names "a feed-forward steering target from the waypoint angle" without its law; the
+    stack's own lateral controller, which tracks the lane, stays within 0.012 of it on average
+    in the curves of three held-out worlds (a fixed gain of 2 on the angle was 0.18-0.38 off
+    and paid V3 -0.21 a curve step for driving well, more than its progress earned)."""
+    sharp = abs(c.curvature_1pm) >= sharp_curvature
+    ahead, angle = (6.0, c.wp_angle_6_rad) if sharp else (12.0, c.wp_angle_12_rad)
+    return -abs(c.steer - pursuit_steer(angle, ahead))
+
+
+def pursuit_steer(angle_rad: float, ahead_m: float) -> float:
+    """The normalised steer (> 0 right, within [-1, 1]) whose arc takes the rear axle through
+    the point ``ahead_m`` before the front bumper at ``angle_rad`` (> 0 left) off the heading."""
+    x = AXLE_TO_BUMPER_M + ahead_m * math.cos(angle_rad)
+    y = ahead_m * math.sin(angle_rad)
+    curvature = 2.0 * y / (x * x + y * y)
+    wheel = math.atan(WHEELBASE_M * curvature)
+    steer = -wheel / MAX_STEER_ANGLE_RAD
+    return max(-1.0, min(1.0, steer)) if steer == steer else 0.0
 
 
 def counter_steer(c: StepContext, threshold_deg: float = 10.0) -> float:

@@ -15,8 +15,9 @@ terms:
   - {term: oscillation_rate, weight: 1.0, origin: paper, params: {max_oscillation: 1.0, curve_weight: 1.5}}
   - {term: jerk_capped, weight: 1.0, origin: paper, params: {max_jerk: 0.5}}
   - {term: anticipation_adaptive, weight: 1.0, origin: paper, params: {sharp_curvature: 0.03}}
-  # target = -2 x the waypoint angle (rad), clipped to [-1, 1] (the gain is ours)
-  - {term: curvature_consistency, weight: 1.0, origin: paper, params: {gain: 2.0, sharp_curvature: 0.03}}
+  # target: the pure-pursuit steer to the waypoint (ours: the paper gives no law; a fixed gain
+  # of 2 on the angle punished the lane-tracking steer 0.2 a curve step, see terms.py)
+  - {term: curvature_consistency, weight: 1.0, origin: paper, params: {sharp_curvature: 0.03}}
   - {term: counter_steer, weight: 1.0, origin: paper, params: {threshold_deg: 10.0}}
   # curve_weight 2 (ours)
   - {term: heading_alignment_curve_weighted, weight: 1.0, origin: paper, params: {curve_weight: 2.0}}
