@@ -16,7 +16,8 @@ import dataclasses
 import math
 from collections.abc import Callable
 
-from asildrive.defaults import AXLE_TO_BUMPER_M, MAX_STEER_ANGLE_RAD, WHEELBASE_M
+from asildrive.control.vehicle import steer_from_curvature
+from asildrive.defaults import AXLE_TO_BUMPER_M
 
 GROUPS = ("lane_keeping", "smoothness", "curve_tracking", "safety", "progress")
 
@@ -130,9 +131,17 @@ def anticipation(c: StepContext, lookahead_m: float = 12.0) -> float:
     return math.cos(angle) - 1.0
 
 
+def _adaptive(c: StepContext, sharp_curvature: float) -> tuple[float, float]:
+    """The curvature-adaptive lookahead (m) and the waypoint angle there: 6 m in sharp bends,
+    12 m else."""
+    if abs(c.curvature_1pm) >= sharp_curvature:
+        return 6.0, c.wp_angle_6_rad
+    return 12.0, c.wp_angle_12_rad
+
+
 def _adaptive_angle(c: StepContext, sharp_curvature: float) -> float:
-    """The waypoint angle at the curvature-adaptive lookahead: 6 m in sharp bends, 12 m else."""
-    return c.wp_angle_6_rad if abs(c.curvature_1pm) >= sharp_curvature else c.wp_angle_12_rad
+    """The waypoint angle at the curvature-adaptive lookahead."""
+    return _adaptive(c, sharp_curvature)[1]
 
 
 def anticipation_adaptive(c: StepContext, sharp_curvature: float = 0.03) -> float:
@@ -164,8 +173,7 @@ def curvature_consistency(c: StepContext, sharp_curvature: float = 0.03) -> floa
     worlds (mean |steer - target| 0.051, 0.027, 0.012): the lane's curvature is the bend's
     ahead, which the PID steers into gradually. A fixed gain of 2 on the angle was 0.18-0.38
     off and paid V3 -0.21 a curve step for driving well, more than its progress earned."""
-    sharp = abs(c.curvature_1pm) >= sharp_curvature
-    ahead, angle = (6.0, c.wp_angle_6_rad) if sharp else (12.0, c.wp_angle_12_rad)
+    ahead, angle = _adaptive(c, sharp_curvature)
     return -abs(c.steer - pursuit_steer(angle, ahead))
 
 
@@ -175,10 +183,7 @@ def pursuit_steer(angle_rad: float, ahead_m: float) -> float:
     ``ahead_m`` ahead of that one at ``angle_rad`` (> 0 left) off the heading."""
     x = AXLE_TO_BUMPER_M + ahead_m * math.cos(angle_rad)
     y = ahead_m * math.sin(angle_rad)
-    curvature = 2.0 * y / (x * x + y * y)
-    wheel = math.atan(WHEELBASE_M * curvature)
-    steer = -wheel / MAX_STEER_ANGLE_RAD
-    return max(-1.0, min(1.0, steer)) if steer == steer else 0.0
+    return steer_from_curvature(2.0 * y / (x * x + y * y))
 
 
 def counter_steer(c: StepContext, threshold_deg: float = 10.0) -> float:
