@@ -48,6 +48,7 @@ class Observer:
 
     def __init__(self, network: RoadNetwork, config: Any) -> None:
         self.network, self.config = network, config
+        self.crossing_ids = frozenset(c.id for c in network.crossings)
         self.ls: Any = None
 
     def subscribe(self, ls: Any) -> None:
@@ -127,7 +128,8 @@ class Observer:
         edges = [route.current] + ([route.exit.to_edge] if route.exit else [])
         oncoming = {net.driving_lane(o) for o in (net.opposite_edge(e) for e in edges) if o}
         crossing = {net.driving_lane(e) for e in net.incoming_edges(node) if e != route.current}
-        return {a.id: _relation(a, own, oncoming, crossing, f":{node}_") for a in actors}
+        crosswalks, prefix = self.crossing_ids, f":{node}_"
+        return {a.id: _relation(a, own, oncoming, crossing, crosswalks, prefix) for a in actors}
 
     # --- the ego ---------------------------------------------------------------------------
 
@@ -251,13 +253,23 @@ class Observer:
 
 
 def _relation(
-    a: ActorState, own: frozenset[str], oncoming: set[str], crossing: set[str], junction_prefix: str
+    a: ActorState,
+    own: frozenset[str],
+    oncoming: set[str],
+    crossing: set[str],
+    crosswalks: frozenset[str],
+    junction_prefix: str,
 ) -> LaneRelation:
+    """``crosswalks``: the network's crossing edges (a walker's lane id is its road id). A
+    walker on a junction's walking area (the corner where it waits for its signal, or walks
+    round to the next crossing) is on the sidewalk: the junction's id may hold "_c" too
+    (town junction ``n_c1``: its walking area ``:n_c1_w0`` read as a crossing held the ego 30 s
+    at a green light for a walker waiting at the kerb, town_07 seed 1)."""
     if a.parked:
         return LaneRelation.RIGHT_LANE
     lane = a.lane_id
     if a.kind is ObjectClass.PEDESTRIAN:
-        if lane.startswith(":") and "_c" in lane:
+        if lane in crosswalks:
             return LaneRelation.CROSSING
         return LaneRelation.SIDEWALK if lane else LaneRelation.UNKNOWN
     if lane in own:
