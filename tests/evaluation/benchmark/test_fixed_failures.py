@@ -36,6 +36,10 @@ what must not happen, driven in-process for the first stretch of the route where
   before the standing ego's bumper, each waiting for the other, 68 s until the jam clearing
   took it (94 m from tick 644 to 2040): a vehicle held 10 s before a standing ego's bumper
   leaves now (``world/sumo/giveway.py``).
+- ``town_11`` seed 2: standing in a queue just after its left turn, 0.5 m off its lane's
+  centre and angled 5 deg, the ego was touched at its rear corner (tick 6411) by a car in the
+  oncoming lane whose turn rate (its lane's last polyline vertex) took its predicted path
+  away while its lane bent back: the give-way follows a car's path straight on too.
 - ``town02_21`` seed 1 (Town02): in its left turn the ego stood 60 s (264.6 m from tick 3090
   to 4290), then 60 s more, behind a cyclist, then a car, 4 m before its bumper that SUMO had
   wait for the ego's twin on the merging internal lane; vehicles ahead of a standing ego
@@ -70,6 +74,7 @@ FIXED = (
     ("town_13", 0, 2500, 250.0),  # 292 m on the fix
     ("town_01", 1, 1100, 110.0),  # 136 m
     ("town_05", 1, 1300, 120.0),  # 138 m on the fix
+    ("town_11", 2, 7500, 660.0),  # 653 m at the contact, 668 m on the fix
 )
 FIXED_TOWN02 = (
     ("town02_15", 2, 7500, 640.0),  # 650 m at tick 7430 on the fix

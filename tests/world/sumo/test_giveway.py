@@ -251,3 +251,20 @@ def test_a_vehicle_held_standing_before_a_standing_egos_bumper_leaves_after_the_
     gw.apply(ls, _ego(speed=0.5), [blocking])
     gone += [gw.apply(ls, _ego(), [blocking]).vehicles for _ in range(ticks - 1)]
     assert sum(gone) == 0 and gw.blocking_ticks == {"v_front": ticks - 1}
+
+
+def test_a_car_whose_turn_takes_it_away_but_whose_heading_runs_into_the_ego_brakes() -> None:
+    """Its turn rate is the last vertex of its lane, not where the lane bends next: the path
+    straight on counts too (town_11 seed 2, a car in the oncoming lane touching the rear corner
+    of a standing ego)."""
+    ls, gw = _Calls(), GiveWay()
+    yaw = math.pi + math.radians(8.0)  # coming west along the ego's left, angled in by 8 deg
+    turning = math.radians(0.7)  # ... and turning right, away from it, by 0.7 deg a tick
+    gw.apply(ls, _ego(), [_car("v", 60.0, 2.9, yaw + turning, 6.5)])  # far off: its heading
+    assert ls.log == []
+    gw.apply(ls, _ego(), [_car("v", 10.0, 2.9, yaw, 6.5)])
+    assert [c[1] for c in ls.log] == ["v"] and ls.log[0][2] < 6.5
+    ls, gw = _Calls(), GiveWay()  # one passing parallel, turning the same, is left alone
+    gw.apply(ls, _ego(), [_car("w", 60.0, 3.5, math.pi + turning, 6.5)])
+    gw.apply(ls, _ego(), [_car("w", 10.0, 3.5, math.pi, 6.5)])
+    assert ls.log == []

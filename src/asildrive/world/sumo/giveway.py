@@ -136,6 +136,11 @@ class GiveWay:
             walker = a.kind is ObjectClass.PEDESTRIAN
             margin = WALKER_MARGIN_M if walker else VEHICLE_MARGIN_M
             hit = _conflict(a, speed, yaw_rates[a.id], paths[margin], ego.yaw)
+            if hit is None and not walker and yaw_rates[a.id] != 0.0:
+                hit = _conflict(a, speed, 0.0, paths[margin], ego.yaw)  # straight on: a
+                # car's turn rate is its lane's last polyline vertex, not where the lane goes
+                # next (town_11 seed 2: one turning away, whose lane bent back along a standing
+                # ego's rear corner, held 0.3 s before it touched)
             if walker and not standing and _beside(a, speed, flank, (cx, cy), ego.yaw):
                 hit = (0.0, -math.inf)  # at the car's side, whatever its path: SUMO may
                 # shift it into the car
