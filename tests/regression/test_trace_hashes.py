@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "d16e77968b9b258ff1b2435bbb7a9451e32923eb"
+BEHAVIOUR_COMMIT = "3ca38735dadeeebb05488a27a33a569568dd5c7a"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
