@@ -36,6 +36,10 @@ what must not happen, driven in-process for the first stretch of the route where
   before the standing ego's bumper, each waiting for the other, 68 s until the jam clearing
   took it (94 m from tick 644 to 2040): a vehicle held 10 s before a standing ego's bumper
   leaves now (``world/sumo/giveway.py``).
+- ``town_01`` seed 1, further on: at the junction entry, 779 m, a cyclist 2 m before the
+  standing ego's bumper, on the turn lane SUMO had mapped the ego's twin onto, followed the
+  twin (its leader) while the ego waited for it, 184 s until the route was blocked: a vehicle
+  standing there behind the twin for 10 s leaves.
 - ``town_11`` seed 2: standing in a queue just after its left turn, 0.5 m off its lane's
   centre and angled 5 deg, the ego was touched at its rear corner (tick 6411) by a car in the
   oncoming lane whose turn rate (its lane's last polyline vertex) took its predicted path
@@ -72,7 +76,7 @@ FIXED = (
     ("town_21", 1, 1800, 30.0),  # 40 m
     ("town_13", 2, 7100, 600.0),  # 624 m at the contact
     ("town_13", 0, 2500, 250.0),  # 292 m on the fix
-    ("town_01", 1, 1100, 110.0),  # 136 m
+    ("town_01", 1, 8300, 785.0),  # 136 m at tick 1100; 790 m at 8190 on the twin fix
     ("town_05", 1, 1300, 120.0),  # 138 m on the fix
     ("town_11", 2, 7500, 660.0),  # 653 m at the contact, 668 m on the fix
 )

@@ -19,8 +19,10 @@ class _Calls:
     def __init__(self) -> None:
         self.log: list[tuple[str, str, float | None]] = []
         self.params: list[tuple[str, str, str]] = []  # setParameter calls, apart
+        self.leaders: dict[str, tuple[str, float]] = {}  # what getLeader answers
         self.TraCIException = RuntimeError
         self.vehicle = _Domain(self.log, "vehicle", self.params)
+        self.vehicle.leaders = self.leaders
         self.person = _Domain(self.log, "person", self.params)
 
 
@@ -30,6 +32,9 @@ class _Domain:
 
     def setSpeed(self, oid: str, speed: float) -> None:  # noqa: N802 (libsumo's name)
         self.log.append((f"{self.name}.setSpeed", oid, speed))
+
+    def getLeader(self, oid: str, dist: float = 100.0):  # noqa: N802 (libsumo's name)
+        return self.leaders.get(oid)
 
     def remove(self, oid: str) -> None:
         self.log.append((f"{self.name}.remove", oid, None))
@@ -268,3 +273,23 @@ def test_a_car_whose_turn_takes_it_away_but_whose_heading_runs_into_the_ego_brak
     gw.apply(ls, _ego(), [_car("w", 60.0, 3.5, math.pi + turning, 6.5)])
     gw.apply(ls, _ego(), [_car("w", 10.0, 3.5, math.pi, 6.5)])
     assert ls.log == []
+
+
+def test_a_vehicle_standing_behind_the_twin_before_a_standing_egos_bumper_leaves() -> None:
+    """town_01 seed 1: SUMO put the ego's twin on the turn lane of a cyclist 2 m before the
+    standing ego's bumper; the cyclist followed the twin (its leader, -2.3 m) while the ego
+    waited for it. Standing there behind the twin for VEHICLE_JAM_S it leaves; one whose
+    leader is another car, or behind the ego, stays."""
+    ls, gw = _Calls(), GiveWay()
+    cyclist = ActorState("b", ObjectClass.CYCLIST, 4.4, 2.7, math.pi / 2, 0.0, 1.8, 0.65)
+    queued = _car("v_queue", 9.0, 0.0, 0.0, 0.0)  # a queue ahead: its leader is a car
+    behind = _car("v_behind", -7.0, 0.0, 0.0, 0.0)
+    ls.leaders.update({"b": ("ego", -2.3), "v_queue": ("v9", 3.0), "v_behind": ("ego", 2.0)})
+    ticks = round(VEHICLE_JAM_S / TICK_S)
+    gone = [gw.apply(ls, _ego(), [cyclist, queued, behind]).vehicles for _ in range(ticks)]
+    assert gone[-1] == 1 and sum(gone) == 1
+    assert [c for c in ls.log if c[0] == "vehicle.remove"] == [("vehicle.remove", "b", None)]
+    ls, gw = _Calls(), GiveWay()  # while the ego moves, nothing is counted
+    ls.leaders["b"] = ("ego", -2.3)
+    moving = [gw.apply(ls, _ego(speed=0.5), [cyclist]).vehicles for _ in range(ticks)]
+    assert sum(moving) == 0 and not gw.blocking_ticks

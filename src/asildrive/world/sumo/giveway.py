@@ -21,7 +21,8 @@ for vehicles: SUMO's junction logic sees the ego only as the twin mapped onto it
 and a car or cyclist standing in front of the ego's bumper waits for that twin (a foe link it
 has to let pass, or the "leader" on a lane merging with the twin's) while the ego waits for
 it; one inside a junction ahead of a standing ego does not yield to it, and one held
-``VEHICLE_JAM_S`` before a standing ego's bumper leaves.
+``VEHICLE_JAM_S`` before a standing ego's bumper leaves, as does one standing there that long
+behind the twin (SUMO's leader of it: the twin mapped onto its lane).
 
 Scenario hazards' scripted actors are left to their scripts, parked cars do not move. The
 result depends only on the poses: the same episode and seed give the same traffic.
@@ -107,6 +108,8 @@ class GiveWay:
         deadlocked walkers and vehicles left the simulation (the traffic replaces them)."""
         movers = [a for a in actors if not (a.parked or a.scripted)]
         vehicles, walkers, blocking = self._holds(ego, movers)
+        if ego.speed_mps < MOVING_MPS:
+            blocking |= _waiting_for_the_twin(ls, ego, movers)
         vehicles_gone = self._clear_blocking(ls, vehicles, blocking)
         self._release(ls, vehicles, walkers)
         self._cross_before(ls, movers, ego)
@@ -167,7 +170,8 @@ class GiveWay:
         for vid in sorted(blocking):
             if self.blocking_ticks[vid] * TICK_S >= VEHICLE_JAM_S:
                 gone += _call(ls, ls.vehicle.remove, vid)  # not if it had left already
-                del vehicles[vid], self.blocking_ticks[vid]
+                vehicles.pop(vid, None)  # (one waiting for the twin is not held)
+                del self.blocking_ticks[vid]
                 self.held_vehicles.pop(vid, None)  # gone: nothing to release
         return gone
 
@@ -263,6 +267,33 @@ class GiveWay:
         self.crossing.clear()
         self.passing.clear()
         self._yaw.clear()
+
+
+def _waiting_for_the_twin(ls: Any, ego: EgoVehicle, movers: list[ActorState]) -> set[str]:
+    """The vehicles standing before a standing ego's bumper (within ``CROSS_NEAR_M``) whose
+    leader in SUMO is the ego's twin: ``moveToXY`` can map the twin onto the lane of a vehicle
+    in front of the ego, which then follows it, overlapping, while the ego waits for that
+    vehicle (town_01 seed 1: a cyclist 2 m before the bumper on the turn lane the twin was put
+    on stood 184 s, until the route was blocked). ``junctionModel.ignoreIDs`` does not reach
+    car following, and the jam clearing skips a vehicle with the twin further along its
+    lane."""
+    cx, cy = ego.center
+    c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+    front = ego.params.length_m / 2.0
+    out = set()
+    for a in movers:
+        if a.kind is ObjectClass.PEDESTRIAN or a.speed_mps >= MOVING_MPS:
+            continue
+        along = (a.x - cx) * c + (a.y - cy) * s
+        if along <= front or math.hypot(a.x - cx, a.y - cy) > CROSS_NEAR_M:
+            continue
+        try:
+            leader = ls.vehicle.getLeader(a.id, CROSS_NEAR_M)
+        except ls.TraCIException:
+            continue  # left since the last observation
+        if leader and leader[0] == EGO_ID:
+            out.add(a.id)
+    return out
 
 
 def _call(ls: Any, fn: Any, *args: Any) -> bool:
