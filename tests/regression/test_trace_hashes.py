@@ -15,7 +15,7 @@ from regression import trace_hashes
 
 EXPECTED = orjson.loads(trace_hashes.HASHES.read_bytes())
 # the commit whose behaviour the hashes record
-BEHAVIOUR_COMMIT = "3ca38735dadeeebb05488a27a33a569568dd5c7a"
+BEHAVIOUR_COMMIT = "a6fad1cbf16f4961101fa0854e3b92f39d381545"
 
 
 def test_the_hashes_name_the_behaviour_commit() -> None:
