@@ -78,6 +78,21 @@ def test_training_resumes_a_folder(tmp_path: Path) -> None:
     assert again["episodes"] >= rows + 2
 
 
+def test_a_finished_run_is_passed_not_saved_again(tmp_path: Path) -> None:
+    """A resumed experiment calls train on its finished runs: their model and train.json
+    (its training seconds) stay as they were."""
+    first = train("speed", "v0", episodes=3, out_dir=tmp_path, steps_per_episode=60, config=TINY)
+    model, record = (tmp_path / "model.zip").read_bytes(), (tmp_path / "train.json").read_text()
+    again = train("speed", "v0", episodes=3, out_dir=tmp_path, steps_per_episode=60, config=TINY)
+    assert again == json.loads(json.dumps(first)) and again["seconds"] > 0
+    assert (tmp_path / "model.zip").read_bytes() == model
+    assert (tmp_path / "train.json").read_text() == record
+    other = train(
+        "speed", "v0", episodes=3, out_dir=tmp_path, steps_per_episode=60, seed=7, config=TINY
+    )  # another seed: not the finished run, trained on
+    assert other["seed"] == 7
+
+
 def test_unknown_controller_lists_the_choices(tmp_path: Path) -> None:
     with pytest.raises(TrainError, match="choose from: curve, speed"):
         train("brakes", "v0", episodes=1, out_dir=tmp_path)

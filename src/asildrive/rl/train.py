@@ -324,6 +324,18 @@ def train(
     reward_file = version_file(reward, versions).resolve() if controller == "curve" else None
     version = parse_version(reward_file) if reward_file else None
     env_reward = str(reward_file) if reward_file else reward  # the workers load the file
+    curve = controller == "curve"  # the observation the policy takes and where it steered
+    recorded = {"observation": observation if curve else None, "acts": acts if curve else None}
+    same = {
+        "controller": controller,
+        "reward": reward if version else None,
+        "seed": seed,
+        "ppo": dataclasses.asdict(cfg),
+        **recorded,
+    }
+    finished = _finished(out_dir, episodes, same)
+    if finished is not None:
+        return finished  # a resumed experiment passes its finished runs: nothing is re-saved
     import torch
     from stable_baselines3 import PPO
 
@@ -374,11 +386,30 @@ def train(
         budget = (episodes - done) * steps_per_episode + cfg.n_steps
         model.learn(total_timesteps=budget, callback=callback, reset_num_timesteps=done == 0)
     seconds = time.perf_counter() - start
-    curve = controller == "curve"  # the observation the policy takes and where it steered
-    recorded = {"observation": observation if curve else None, "acts": acts if curve else None}
     return _save(
         model, out_dir, controller, reward, version, episodes, seconds, cfg, seed, recorded
     )
+
+
+def _finished(out_dir: Path, episodes: int, same: dict[str, Any]) -> dict[str, Any] | None:
+    """The figures of a run in ``out_dir`` that has trained its ``episodes`` with the
+    settings ``same`` records (its ``train.json``, ``model.zip`` and ``policy.npz`` are written
+    at the end), else None; so resuming does not rewrite its model and its ``seconds`` with
+    those of a no-op."""
+    record = out_dir / "train.json"
+    if not (record.is_file() and (out_dir / "model.zip").is_file()):
+        return None
+    if not (out_dir / "policy.npz").is_file():
+        return None
+    try:
+        figures = json.loads(record.read_text())
+    except (OSError, ValueError):
+        return None  # damaged: the run is resumed (and the record rewritten)
+    ok = isinstance(figures, dict) and figures.get("requested") == episodes
+    ok = ok and all(figures.get(k) == json.loads(json.dumps(v)) for k, v in same.items())
+    if not ok or _done_rows(out_dir / "episodes.csv") < episodes:
+        return None
+    return figures
 
 
 def check_choices(
