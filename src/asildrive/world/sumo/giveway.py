@@ -25,7 +25,8 @@ it; one inside a junction ahead of a standing ego does not yield to it, and one 
 behind the twin (SUMO's leader of it: the twin mapped onto its lane).
 
 Scenario hazards' scripted actors are left to their scripts, parked cars do not move. The
-result depends only on the poses: the same episode and seed give the same traffic.
+result depends only on the poses (and on SUMO's leader of a vehicle standing before a standing
+ego): the same episode and seed give the same traffic.
 """
 
 from __future__ import annotations

@@ -263,7 +263,7 @@ def _relation(
     """``crosswalks``: the network's crossing edges (a walker's lane id is its road id). A
     walker on a junction's walking area (the corner where it waits for its signal, or walks
     round to the next crossing) is on the sidewalk: the junction's id may hold "_c" too
-    (town junction ``n_c1``: its walking area ``:n_c1_w0`` read as a crossing held the ego 30 s
+    (town junction ``n_c1``: its walking area ``:n_c1_w0`` read as a crossing held the ego 58 s
     at a green light for a walker waiting at the kerb, town_07 seed 1)."""
     if a.parked:
         return LaneRelation.RIGHT_LANE
